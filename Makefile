@@ -1,0 +1,38 @@
+# Hydrone PDSAC. `make train` and `make test` set up everything they need (venv, pinned
+# packages, colcon build); each part is skipped when already up to date.
+SHELL := /bin/bash
+IN_ENV := scripts/in_env.sh
+ARGS ?=
+
+.PHONY: setup test lint train bench-sim bench-learner bench-graph reproduce lock clean
+
+setup:
+	@scripts/bootstrap.sh
+
+test: setup
+	@scripts/test.sh $(ARGS)
+
+lint: setup
+	@$(IN_ENV) ruff check .
+
+train: setup
+	@scripts/train.sh $(ARGS)
+
+bench-sim: setup
+	@$(IN_ENV) python -m hydrone_sim.bench $(ARGS)
+
+bench-learner: setup
+	@$(IN_ENV) python -m pdsac_learner.bench $(ARGS)
+
+bench-graph: setup
+	@$(IN_ENV) python -m pdsac_learner.bench_graph $(ARGS)
+
+reproduce: setup
+	@scripts/reproduce.sh $(ARGS)
+
+# Regenerate requirements.lock from requirements.in in a scratch venv.
+lock:
+	@scripts/lock.sh
+
+clean:
+	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log .bootstrap/ws.sha

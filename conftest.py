@@ -1,0 +1,128 @@
+"""Shared pytest fixtures for every package's test/ and for tests/.
+
+ROS tests get a ROS_DOMAIN_ID of their own (never shared by two tests of one run, nor by two
+pytest-xdist workers) and discovery limited to this host, so tests never cross-talk. Processes
+started through `procs` are killed with their whole process group when the test ends, passed
+or failed, so no orphan outlives a test.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from collections.abc import Iterator
+
+import pytest
+
+# Domains 120..219: above the usual 0..101 that people use by hand. Each test takes a block of
+# DOMAIN_BLOCK consecutive ids (a graph test needs a learner domain plus one per actor).
+_DOMAIN_FIRST = 120
+DOMAIN_BLOCK = 6
+_BLOCKS_PER_WORKER = 4
+_counter = {"n": 0}
+
+
+def _worker_index() -> int:
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    return int(worker[2:]) if worker.startswith("gw") else 0
+
+
+def allocate_domain_block() -> int:
+    """First id of a block of DOMAIN_BLOCK domain ids not used by any other live test."""
+    block = _worker_index() * _BLOCKS_PER_WORKER + _counter["n"] % _BLOCKS_PER_WORKER
+    _counter["n"] += 1
+    return _DOMAIN_FIRST + block * DOMAIN_BLOCK
+
+
+@pytest.fixture
+def ros_domain() -> int:
+    """A ROS_DOMAIN_ID for this test alone (the first of a block of DOMAIN_BLOCK ids)."""
+    return allocate_domain_block()
+
+
+@pytest.fixture
+def ros_env(ros_domain: int) -> dict[str, str]:
+    """os.environ for child processes of this test: own domain, localhost-only discovery."""
+    env = dict(os.environ)
+    env["ROS_DOMAIN_ID"] = str(ros_domain)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+@pytest.fixture
+def ros_domain_env(ros_domain: int, monkeypatch: pytest.MonkeyPatch) -> int:
+    """Sets this process's own ROS_DOMAIN_ID (for rclpy used inside the test) to the test's."""
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(ros_domain))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return ros_domain
+
+
+class ProcessGroup:
+    """Starts child processes in their own sessions and kills each whole group at the end."""
+
+    def __init__(self) -> None:
+        self.procs: list[subprocess.Popen] = []
+
+    def start(self, args: list[str], **kwargs) -> subprocess.Popen:
+        kwargs.setdefault("stdout", subprocess.PIPE)
+        kwargs.setdefault("stderr", subprocess.STDOUT)
+        kwargs.setdefault("text", True)
+        proc = subprocess.Popen(args, start_new_session=True, **kwargs)
+        self.procs.append(proc)
+        return proc
+
+    @staticmethod
+    def signal_group(proc: subprocess.Popen, sig: int) -> None:
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            pass
+
+    def stop(self, proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 10.0) -> int:
+        """Sends sig to the process group, waits, then SIGKILLs what is left; returns the rc."""
+        if proc.poll() is None:
+            self.signal_group(proc, sig)
+            try:
+                proc.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                pass
+        # Anything the process left in its group (children) goes too.
+        self.signal_group(proc, signal.SIGKILL)
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            pass
+        return proc.returncode
+
+    def stop_all(self) -> None:
+        for proc in reversed(self.procs):
+            self.stop(proc, timeout=5.0)
+
+
+@pytest.fixture
+def procs() -> Iterator[ProcessGroup]:
+    group = ProcessGroup()
+    try:
+        yield group
+    finally:
+        group.stop_all()
+
+
+def wait_for(predicate, timeout: float, interval: float = 0.05, what: str = "condition"):
+    """Polls predicate() until it returns a truthy value; fails the test after timeout s."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(interval)
+    pytest.fail(f"timed out after {timeout:.0f} s waiting for {what}")
+
+
+@pytest.fixture(name="wait_for")
+def wait_for_fixture():
+    """The wait_for helper as a fixture: wait_for(predicate, timeout, what=...)."""
+    return wait_for
