@@ -11,6 +11,9 @@ cd "$root"
 state="$root/.bootstrap"
 mkdir -p "$state"
 die() { echo "bootstrap: $*" >&2; exit 1; }
+# One bootstrap at a time per checkout (two colcon builds in one workspace corrupt it).
+exec 9>"$state/lock"
+flock 9
 
 python_bin="${HYDRONE_PYTHON:-python3.11}"
 command -v "$python_bin" >/dev/null 2>&1 || python_bin=python3
@@ -54,9 +57,11 @@ SHIM
 fi
 
 # 3. colcon build of the workspace
-ws_hash=$( { find ros2_ws/src -type f ! -path '*/__pycache__/*' ! -name '*.pyc' | LC_ALL=C sort;
-             find ros2_ws/src -type f ! -name '*.py' ! -name '*.pyc' ! -path '*/__pycache__/*' -print0 \
-               | LC_ALL=C sort -z | xargs -0 -r sha256sum; } | sha256sum | cut -d' ' -f1)
+# Python sources are symlinked (--symlink-install), so only the other files (package.xml,
+# setup.py/cfg, CMakeLists, msg/srv, config and world YAML) decide whether to rebuild.
+ws_hash=$(find ros2_ws/src -type f \( ! -name '*.py' -o -name setup.py \) ! -path '*/__pycache__/*' \
+            ! -path '*/test/*' ! -name '*.pyc' -print0 | LC_ALL=C sort -z | xargs -0 -r sha256sum \
+          | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$state/ws.sha" 2>/dev/null)" != "$ws_hash" ] || [ ! -f ros2_ws/install/local_setup.bash ]; then
   echo "bootstrap: colcon build of ros2_ws"
   log="$state/colcon-build.log"

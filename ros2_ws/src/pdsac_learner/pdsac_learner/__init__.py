@@ -1,0 +1,1 @@
+"""pdsac_learner."""
