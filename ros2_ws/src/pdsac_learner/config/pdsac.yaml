@@ -1,0 +1,59 @@
+# Defaults of the PDSAC learning core (pdsac_learner.config.load_config reads this file; the
+# learner node can pass it as --params-file). Settings from REFERENCE.md section 3, paper first.
+# `presets.<method with - as _>` holds the keys each method sets; -p overrides win over it.
+/**:
+  ros__parameters:
+    method: pdsac-p                 # sac | sac-p | pdsac | pdsac-p (sets the three keys below)
+    critic: categorical             # mlp (SAC) | categorical (C51 atoms, the paper) | quantile
+    prioritized: true               # proportional PER (Schaul et al.)
+    n_explorers: 4                  # exploring actors (the evaluator comes on top)
+
+    # networks: 3 x 256 ReLU (paper; the authors' code used 2 x 256)
+    actor_hidden: [256, 256, 256]
+    critic_hidden: [256, 256, 256]
+    log_std_min: -5.0               # clamp of the Gaussian policy's log-std
+    log_std_max: 2.0
+
+    # SAC
+    actor_lr: 0.0005
+    critic_lr: 0.0005
+    alpha_lr: 0.0005
+    batch_size: 256
+    gamma: 0.99
+    tau: 0.001                      # Polyak factor, applied every update
+    init_alpha: 1.0
+    target_entropy_per_dim: -1.0    # target entropy = this * |A| (-3 for the drone)
+    n_step: 1                       # 1..5, bootstrap gamma^k * (1 - terminated)
+
+    # distributional critics
+    n_atoms: 51                     # categorical: atoms evenly spaced on [v_min, v_max]
+    v_min: -20.0
+    v_max: 200.0
+    n_quantiles: 51                 # quantile: quantiles per twin
+    top_quantiles_to_drop: 0        # TQC truncation: drop this many of the 2*n_quantiles pooled
+    huber_kappa: 1.0
+
+    # replay
+    replay_capacity: 1000000
+    per_alpha: 0.6
+    per_beta0: 0.4                  # annealed linearly to 1.0 over max_updates
+    per_eps: 0.0001
+
+    # schedule (learner node and train_local)
+    max_updates: 500000
+    replay_ratio: 1.0               # learner updates per inserted transition
+    min_replay: 5000                # transitions stored before the first update
+    torch_threads: 1                # fastest on 2 cores (make bench-learner)
+    seed: 0
+
+    # train_local
+    env: HydroneNav-v0              # any gymnasium id; HydroneNav-v0 gets world=<world>
+    world: env1
+    max_episode_steps: 0            # 0: the env's own time limit
+    checkpoint_every: 10000         # updates between checkpoints (0: only at the end)
+
+    presets:
+      sac: {critic: mlp, prioritized: false, n_explorers: 1}
+      sac_p: {critic: mlp, prioritized: true, n_explorers: 1}
+      pdsac: {critic: categorical, prioritized: false, n_explorers: 4}
+      pdsac_p: {critic: categorical, prioritized: true, n_explorers: 4}

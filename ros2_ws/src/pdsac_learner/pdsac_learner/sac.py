@@ -1,0 +1,242 @@
+"""Soft actor-critic with a plain, categorical or quantile twin critic (cfg["critic"]).
+
+API:
+    agent = Agent(cfg, obs_dim, act_dim)          cfg from pdsac_learner.config.load_config
+    metrics, priorities = agent.update(batch)     one critic, actor and temperature step + Polyak
+    agent.act(obs, deterministic=False) -> np     actions in [-1, 1]
+    agent.policy (GaussianPolicy), agent.critic, agent.critic_target, agent.updates
+    agent.architecture() -> dict; agent.state_dict() / agent.load_state_dict(state)
+    ReplayRatio(updates_per_transition, min_replay).owed(updates_done, transitions_inserted)
+
+`batch` is the dict of numpy arrays that replay.sample returns: obs, actions, rewards (the
+n-step discounted sum), next_obs, n_steps (k), terminated, and optionally weights (importance
+weights; all ones when absent). The bootstrap factor is d = gamma^k * (1 - terminated): a
+time-limit truncation is not a termination, so it bootstraps.
+
+`metrics` (floats, one tensor-to-list sync per update): critic_loss, actor_loss, alpha_loss,
+alpha, entropy (-mean log pi), q_mean (the policy's min-twin Q), priority_mean.
+`priorities` (float32 [B]): the per-sample critic loss for PER, before importance weighting:
+|TD error| (mlp), KL(target || prediction) (categorical: the cross-entropy minus the target's
+entropy, so a perfect fit gives 0), quantile Huber loss (quantile); averaged over the twins.
+
+Critics (all twins, n_members=2, one TwinCritic):
+- mlp (SAC): target r + d (min_i Q'_i(s', a') - alpha log pi(a'|s')), MSE per twin.
+- categorical (the paper's DSAC): logits over n_atoms on [v_min, v_max]; the target is the
+  next-state distribution of the target twin with the lower mean, atoms shifted to
+  r + d (z - alpha log pi) and projected (distributional.categorical_target); cross-entropy per
+  twin. The policy maximises the lower of the twins' means.
+- quantile: n_quantiles per twin, quantile Huber loss. With top_quantiles_to_drop = 0 the
+  target is the lower-mean target twin's quantiles and the policy uses the lower twin mean (as
+  above); with top_quantiles_to_drop > 0 it is TQC: the target is the pooled sorted quantiles
+  of both target twins minus the top ones, and the policy uses the mean over all quantiles.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import torch
+
+from pdsac_learner import distributional as dist
+from pdsac_learner.networks import TwinCritic
+from pdsac_learner.policy import GaussianPolicy, policy_architecture
+
+METRIC_NAMES = (
+    "critic_loss", "actor_loss", "alpha_loss", "alpha", "entropy", "q_mean", "priority_mean",
+)
+
+
+class Agent:
+    def __init__(self, cfg: dict, obs_dim: int, act_dim: int) -> None:
+        self.cfg = dict(cfg)
+        self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
+        self.kind = cfg["critic"]
+        self.gamma = float(cfg["gamma"])
+        self.tau = float(cfg["tau"])
+        self.target_entropy = float(cfg["target_entropy_per_dim"]) * self.act_dim
+        critic_out = {"mlp": 1, "categorical": cfg["n_atoms"], "quantile": cfg["n_quantiles"]}
+        if self.kind not in critic_out:
+            raise ValueError(f"unknown critic '{self.kind}' (mlp, categorical or quantile)")
+
+        self.policy = GaussianPolicy(
+            obs_dim, act_dim, cfg["actor_hidden"], cfg["log_std_min"], cfg["log_std_max"]
+        )
+        self.critic = TwinCritic(obs_dim, act_dim, cfg["critic_hidden"], critic_out[self.kind])
+        self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+        self.log_alpha = torch.tensor(math.log(cfg["init_alpha"]), requires_grad=True)
+        self.support = dist.categorical_support(cfg["v_min"], cfg["v_max"], cfg["n_atoms"])
+        self.taus = dist.quantile_midpoints(cfg["n_quantiles"])
+        self.drop = int(cfg["top_quantiles_to_drop"])
+
+        adam = dict(foreach=True)  # multi-tensor Adam: one kernel per op over all parameters
+        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"], **adam)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"], **adam)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"], **adam)
+        self._critic_params = list(self.critic.parameters())
+        self._target_params = list(self.critic_target.parameters())
+        self.updates = 0
+
+    # -- acting -------------------------------------------------------------------------------
+
+    @property
+    def alpha(self) -> float:
+        return float(self.log_alpha.exp())
+
+    def act(self, obs: np.ndarray, deterministic: bool = False) -> np.ndarray:
+        return self.policy.act(obs, deterministic)
+
+    # -- learning -----------------------------------------------------------------------------
+
+    def q_values(self, out: torch.Tensor) -> torch.Tensor:
+        """Expected Q of each twin, [2, B], from the critic's output [2, B, out]."""
+        if self.kind == "mlp":
+            return out.squeeze(-1)
+        if self.kind == "categorical":
+            return dist.expected_value(out, self.support)
+        return out.mean(-1)
+
+    def _policy_q(self, out: torch.Tensor) -> torch.Tensor:
+        if self.kind == "quantile" and self.drop > 0:
+            return out.mean((0, 2))  # TQC: mean over all quantiles of all members
+        return self.q_values(out).min(0).values
+
+    @torch.no_grad()
+    def _target(self, next_obs, rewards, discounts, alpha) -> torch.Tensor:
+        next_action, next_log_prob = self.policy.sample(next_obs)
+        out = self.critic_target(next_obs, next_action)
+        soft_shift = alpha * next_log_prob
+        if self.kind == "mlp":
+            return rewards + discounts * (out.squeeze(-1).min(0).values - soft_shift)
+        if self.kind == "quantile" and self.drop > 0:
+            quantiles = dist.truncated_pooled_quantiles(out, self.drop)
+        else:
+            lower = self.q_values(out).argmin(0)  # per sample: the twin with the lower mean
+            chosen = out[lower, torch.arange(out.shape[1])]
+            if self.kind == "categorical":
+                probs = torch.softmax(chosen, dim=-1)
+                return dist.categorical_target(
+                    probs, self.support, rewards, discounts, soft_shift,
+                    self.cfg["v_min"], self.cfg["v_max"],
+                )
+            quantiles = chosen
+        return rewards[:, None] + discounts[:, None] * (quantiles - soft_shift[:, None])
+
+    def _critic_losses(self, out: torch.Tensor, target: torch.Tensor):
+        """(per-sample loss summed over the twins [B], per-sample priority [B])."""
+        if self.kind == "mlp":
+            td = out.squeeze(-1) - target
+            return td.square().sum(0), td.detach().abs().mean(0)
+        if self.kind == "categorical":
+            ce = dist.cross_entropy(out, target)
+            target_entropy = torch.special.xlogy(target, target).sum(-1)
+            return ce.sum(0), (ce.detach() + target_entropy).mean(0)
+        loss = dist.quantile_huber_loss(out, target, self.taus, self.cfg["huber_kappa"])
+        return loss.sum(0), loss.detach().mean(0)
+
+    def update(self, batch: dict) -> tuple[dict[str, float], np.ndarray]:
+        obs = torch.as_tensor(batch["obs"], dtype=torch.float32)
+        actions = torch.as_tensor(batch["actions"], dtype=torch.float32)
+        rewards = torch.as_tensor(batch["rewards"], dtype=torch.float32)
+        next_obs = torch.as_tensor(batch["next_obs"], dtype=torch.float32)
+        n_steps = torch.as_tensor(batch["n_steps"]).to(torch.float32)
+        not_terminated = 1.0 - torch.as_tensor(batch["terminated"]).to(torch.float32)
+        weights = batch.get("weights")
+        weights = None if weights is None else torch.as_tensor(weights, dtype=torch.float32)
+        discounts = torch.pow(self.gamma, n_steps) * not_terminated
+        alpha = self.log_alpha.detach().exp()
+
+        # critic
+        target = self._target(next_obs, rewards, discounts, alpha)
+        per_sample, priorities = self._critic_losses(self.critic(obs, actions), target)
+        critic_loss = (per_sample * weights).mean() if weights is not None else per_sample.mean()
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        # actor (critic weights frozen: their gradients are not needed here)
+        self.critic.requires_grad_(False)
+        new_actions, log_prob = self.policy.sample(obs)
+        q = self._policy_q(self.critic(obs, new_actions))
+        actor_loss = (alpha * log_prob - q).mean()
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+        self.critic.requires_grad_(True)
+
+        # temperature: raise alpha when the entropy is below its target, lower it when above
+        log_prob = log_prob.detach()
+        alpha_loss = -(self.log_alpha * (log_prob + self.target_entropy)).mean()
+        self.alpha_opt.zero_grad(set_to_none=True)
+        alpha_loss.backward()
+        self.alpha_opt.step()
+
+        with torch.no_grad():
+            torch._foreach_lerp_(self._target_params, self._critic_params, self.tau)
+        self.updates += 1
+
+        values = torch.stack([
+            critic_loss.detach(), actor_loss.detach(), alpha_loss.detach(), alpha,
+            -log_prob.mean(), q.detach().mean(), priorities.mean(),
+        ]).tolist()
+        return dict(zip(METRIC_NAMES, values, strict=True)), priorities.numpy()
+
+    # -- state ----------------------------------------------------------------------------------
+
+    def architecture(self) -> dict:
+        """What a checkpoint must match to be loaded into this agent."""
+        return {
+            "obs_dim": self.obs_dim,
+            "act_dim": self.act_dim,
+            "critic": self.kind,
+            "critic_hidden": self.critic.hidden,
+            "critic_out": self.critic.out_dim,
+            "v_min": float(self.cfg["v_min"]) if self.kind == "categorical" else None,
+            "v_max": float(self.cfg["v_max"]) if self.kind == "categorical" else None,
+            "policy": policy_architecture(self.policy),
+        }
+
+    def state_dict(self) -> dict:
+        return {
+            "policy": self.policy.state_dict(),
+            "critic": self.critic.state_dict(),
+            "critic_target": self.critic_target.state_dict(),
+            "log_alpha": self.log_alpha.detach().clone(),
+            "actor_opt": self.actor_opt.state_dict(),
+            "critic_opt": self.critic_opt.state_dict(),
+            "alpha_opt": self.alpha_opt.state_dict(),
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.policy.load_state_dict(state["policy"])
+        self.critic.load_state_dict(state["critic"])
+        self.critic_target.load_state_dict(state["critic_target"])
+        with torch.no_grad():
+            self.log_alpha.copy_(state["log_alpha"])
+        self.actor_opt.load_state_dict(state["actor_opt"])
+        self.critic_opt.load_state_dict(state["critic_opt"])
+        self.alpha_opt.load_state_dict(state["alpha_opt"])
+        self.updates = int(state["updates"])
+
+
+class ReplayRatio:
+    """Rate limiter: at most updates_per_transition updates per transition after min_replay.
+
+    owed(updates_done, inserted) is how many more updates may run now; 0 until `inserted`
+    reaches min_replay, then floor(ratio * (inserted - min_replay)) in total, so a learner that
+    obeys it never runs ahead of its actors (and no burst follows the warm-up).
+    """
+
+    def __init__(self, updates_per_transition: float, min_replay: int = 0) -> None:
+        if updates_per_transition <= 0:
+            raise ValueError(f"updates_per_transition must be > 0, got {updates_per_transition}")
+        self.ratio = float(updates_per_transition)
+        self.min_replay = int(min_replay)
+
+    def allowed(self, inserted: int) -> int:
+        return max(0, math.floor(self.ratio * (inserted - self.min_replay) + 1e-9))
+
+    def owed(self, updates_done: int, inserted: int) -> int:
+        return max(0, self.allowed(inserted) - updates_done)
