@@ -1,0 +1,35 @@
+# Defaults of the Hydrone simulator and the paper's task (hydrone_sim.config.SimConfig and
+# TaskConfig, which document each field). ROS parameter-file format, so the sim node takes this
+# file as --params-file; the ROS-free core reads it with hydrone_sim.config.load_sim_params.
+/**:
+  ros__parameters:
+    # --- simulator (SimConfig) ---
+    world: env1
+    control_period: 0.2        # s of simulated time per control step
+    max_substep: 0.1           # m between contact checks
+    max_linear: 0.25           # m/s
+    max_angular: 0.1           # rad/s
+    max_vertical: 0.25         # m/s
+    response_lag: 0.0          # s, first-order time constant (0: instantaneous)
+    cmd_noise: 0.0             # std as a fraction of each limit
+    drone_radius: 0.25         # m
+    drone_height: 0.2          # m
+    n_beams: 23
+    fov: 6.283185307179586     # rad (360 deg)
+    range_min: 0.5             # m
+    range_max: 10.0            # m
+    lidar_noise: 0.0           # m
+    vertical_rangefinders: false
+    # --- task (TaskConfig) ---
+    arrival_radius: 0.85       # m
+    collision_range: 0.65      # m
+    z_min: 0.2                 # m
+    z_max: 4.0                 # m
+    arrival_reward: 200.0
+    collision_reward: -20.0
+    step_reward: 0.0
+    max_steps: 500
+    shaping: 0.0               # off in every reported number
+    include_prev_action: false
+    goal_clearance: 0.8        # m
+    min_goal_distance: 1.0     # m

@@ -1,0 +1,199 @@
+"""Simulator and task settings: dataclasses with defaults read from config/sim.yaml.
+
+API:
+    SimConfig, TaskConfig: frozen dataclasses, one field per setting (units in the comments).
+    load_sim_params(path=None, overrides=None) -> (SimConfig, TaskConfig)
+        Reads the `ros__parameters` of the YAML (ROS parameter-file format, `/**:` or any single
+        node name) and applies `overrides` ({field: value}). Keys of the file that are neither
+        SimConfig nor TaskConfig fields are node parameters (sim_node's) and are ignored here;
+        override keys must be fields. Wrong types, out-of-range values and unknown override keys
+        raise ValueError with one line.
+    make_configs(sim=None, task=None) -> (SimConfig, TaskConfig): defaults of the YAML with
+        `sim` / `task` applied, each a dataclass instance or a {field: value} dict.
+    read_param_file(path) -> dict: the flat `ros__parameters` of a parameter file.
+    default_params_path() -> Path of the installed config/sim.yaml (else the source tree's).
+    SIM_FIELDS, TASK_FIELDS: field name -> (type, doc) for the node's parameter descriptors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, get_type_hints
+
+import yaml
+
+
+def _f(default: Any, doc: str) -> Any:
+    """A dataclass field whose description feeds the node's parameter descriptor."""
+    return field(default=default, metadata={"doc": doc})
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Physics and sensors of one simulated drone."""
+
+    world: str = _f("env1", "world name (hydrone_sim/worlds/<name>.yaml) or path to a world file")
+    control_period: float = _f(0.2, "s of simulated time per step() (one scan per period)")
+    max_substep: float = _f(0.1, "m: longest move between two contact checks (anti-tunnelling)")
+    max_linear: float = _f(0.25, "m/s, |linear.x| limit (commands are clipped)")
+    max_angular: float = _f(0.1, "rad/s, |angular.z| limit")
+    max_vertical: float = _f(0.25, "m/s, |linear.z| limit")
+    response_lag: float = _f(0.0, "s, first-order time constant of the velocity response (0: none)")
+    cmd_noise: float = _f(0.0, "std of Gaussian command noise, as a fraction of each limit")
+    drone_radius: float = _f(0.25, "m, collision cylinder of the body (Hydrone ~0.5 m across)")
+    drone_height: float = _f(0.2, "m, height of the collision cylinder")
+    n_beams: int = _f(23, "horizontal lidar beams")
+    fov: float = _f(2.0 * math.pi, "rad, lidar field of view, centred on the heading")
+    range_min: float = _f(0.5, "m, returns closer than this read range_min")
+    range_max: float = _f(10.0, "m, no return within range_max reads +inf")
+    lidar_noise: float = _f(0.0, "m, std of Gaussian noise on finite returns")
+    vertical_rangefinders: bool = _f(False, "extra up/down rangefinders (not in the paper)")
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """The paper's navigation task: rewards, termination, observation, goal sampling."""
+
+    arrival_radius: float = _f(0.85, "m, 3-D distance to the goal that counts as arrival")
+    collision_range: float = _f(0.65, "m, a horizontal return below this is a collision")
+    z_min: float = _f(0.2, "m, flying lower is a collision")
+    z_max: float = _f(4.0, "m, flying higher is a collision")
+    arrival_reward: float = _f(200.0, "reward on arrival (only if no collision that step)")
+    collision_reward: float = _f(-20.0, "reward on collision")
+    step_reward: float = _f(0.0, "reward of every other step (the paper's tables: 0)")
+    max_steps: int = _f(500, "steps per episode, then truncation")
+    shaping: float = _f(0.0, "progress shaping coefficient per m of distance gained (0: off)")
+    include_prev_action: bool = _f(False, "append the previous action to the observation")
+    goal_clearance: float = _f(0.8, "m, sampled goals keep this distance from every obstacle")
+    min_goal_distance: float = _f(1.0, "m, sampled goals keep this distance from the start")
+
+
+def _field_table(cls: type) -> dict[str, tuple[type, str]]:
+    hints = get_type_hints(cls)
+    return {f.name: (hints[f.name], f.metadata["doc"]) for f in dataclasses.fields(cls)}
+
+
+SIM_FIELDS: dict[str, tuple[type, str]] = _field_table(SimConfig)
+TASK_FIELDS: dict[str, tuple[type, str]] = _field_table(TaskConfig)
+
+_POSITIVE = ("> 0", lambda v: v > 0)
+_NON_NEGATIVE = (">= 0", lambda v: v >= 0)
+_RANGES: dict[str, tuple[str, Any]] = {
+    "control_period": _POSITIVE,
+    "max_substep": _POSITIVE,
+    "max_linear": _NON_NEGATIVE,
+    "max_angular": _NON_NEGATIVE,
+    "max_vertical": _NON_NEGATIVE,
+    "response_lag": _NON_NEGATIVE,
+    "cmd_noise": _NON_NEGATIVE,
+    "drone_radius": _POSITIVE,
+    "drone_height": _POSITIVE,
+    "n_beams": ("an integer >= 1", lambda v: v >= 1),
+    "fov": ("in (0, 2*pi]", lambda v: 0 < v <= 2 * math.pi + 1e-9),
+    "range_min": _NON_NEGATIVE,
+    "range_max": _POSITIVE,
+    "lidar_noise": _NON_NEGATIVE,
+    "arrival_radius": _POSITIVE,
+    "collision_range": _NON_NEGATIVE,
+    "max_steps": ("an integer >= 1", lambda v: v >= 1),
+    "goal_clearance": _NON_NEGATIVE,
+    "min_goal_distance": _NON_NEGATIVE,
+}
+
+
+def default_params_path() -> Path:
+    """The installed share/hydrone_sim/config/sim.yaml, else the source tree's copy."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        installed = Path(get_package_share_directory("hydrone_sim")) / "config" / "sim.yaml"
+        if installed.is_file():
+            return installed
+    except (ImportError, LookupError):
+        pass
+    return Path(__file__).resolve().parent.parent / "config" / "sim.yaml"
+
+
+def read_param_file(path: str | Path) -> dict[str, Any]:
+    """The flat `ros__parameters` dict of a ROS parameter file (one node entry)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise ValueError(f"cannot read parameter file {path}: {err.strerror}") from None
+    except yaml.YAMLError as err:
+        raise ValueError(f"parameter file {path} is not valid YAML: {_one_line(err)}") from None
+    if not isinstance(data, dict) or len(data) != 1:
+        raise ValueError(f"parameter file {path}: expected one node entry such as '/**:'")
+    (entry,) = data.values()
+    if not isinstance(entry, dict) or not isinstance(entry.get("ros__parameters"), dict):
+        raise ValueError(f"parameter file {path}: expected 'ros__parameters:' under the node")
+    return dict(entry["ros__parameters"])
+
+
+def _check(name: str, value: Any, kind: type) -> Any:
+    """The value converted to the field's type, or ValueError naming the field."""
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if kind is bool and not isinstance(value, bool):
+        raise ValueError(f"{name} must be true or false, got {value!r}")
+    if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    if not isinstance(value, kind):
+        raise ValueError(f"{name} must be a {kind.__name__}, got {value!r}")
+    if kind is float and not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if name in _RANGES:
+        text, ok = _RANGES[name]
+        if not ok(value):
+            raise ValueError(f"{name} must be {text}, got {value!r}")
+    return value
+
+
+def _build(params: dict[str, Any]) -> tuple[SimConfig, TaskConfig]:
+    sim = {k: _check(k, v, SIM_FIELDS[k][0]) for k, v in params.items() if k in SIM_FIELDS}
+    task = {k: _check(k, v, TASK_FIELDS[k][0]) for k, v in params.items() if k in TASK_FIELDS}
+    sim_cfg, task_cfg = SimConfig(**sim), TaskConfig(**task)
+    if sim_cfg.range_min >= sim_cfg.range_max:
+        raise ValueError("range_min must be below range_max")
+    if task_cfg.z_min >= task_cfg.z_max:
+        raise ValueError("z_min must be below z_max")
+    return sim_cfg, task_cfg
+
+
+def load_sim_params(
+    path: str | Path | None = None, overrides: dict[str, Any] | None = None
+) -> tuple[SimConfig, TaskConfig]:
+    """(SimConfig, TaskConfig) from the parameter file (default: config/sim.yaml) + overrides."""
+    params = read_param_file(path or default_params_path())
+    for key, value in (overrides or {}).items():
+        if key not in SIM_FIELDS and key not in TASK_FIELDS:
+            raise ValueError(f"unknown simulator/task setting {key!r}")
+        params[key] = value
+    return _build(params)
+
+
+def make_configs(
+    sim: SimConfig | dict[str, Any] | None = None, task: TaskConfig | dict[str, Any] | None = None
+) -> tuple[SimConfig, TaskConfig]:
+    """Defaults of config/sim.yaml with `sim` and `task` applied (instances or dicts)."""
+    overrides: dict[str, Any] = {}
+    for given, cls in ((sim, SimConfig), (task, TaskConfig)):
+        if isinstance(given, cls):
+            overrides.update(dataclasses.asdict(given))
+        elif isinstance(given, dict):
+            fields = SIM_FIELDS if cls is SimConfig else TASK_FIELDS
+            unknown = [k for k in given if k not in fields]
+            if unknown:
+                raise ValueError(f"unknown {cls.__name__} setting {unknown[0]!r}")
+            overrides.update(given)
+        elif given is not None:
+            raise ValueError(f"expected a {cls.__name__} or a dict, got {type(given).__name__}")
+    return load_sim_params(overrides=overrides)
+
+
+def _one_line(err: Exception) -> str:
+    return " ".join(str(err).split())

@@ -1,0 +1,325 @@
+"""The drone in a pybullet world: kinematic velocity control, contact, lidar.
+
+API:
+    DroneSim(world, config=SimConfig(), seed=None): one pybullet DIRECT client of its own (every
+        call passes physicsClientId, so instances in one process never interfere).
+      reset(pose=None): pose = (position float64[3], quaternion float64[4] xyzw); None: the
+          world's start. Only the quaternion's yaw is used (roll and pitch stay 0). Velocities
+          and the lag state go to zero; step count to 0; sim_time keeps running.
+      reseed(seed): reseeds the command- and lidar-noise generator.
+      step(cmd): cmd = (linear_x m/s, angular_z rad/s, linear_z m/s) in the body frame, clipped
+          to the limits (ValueError if not finite). Advances control_period s of simulated time.
+      pose -> (position float64[3], quaternion float64[4] xyzw), copies.
+      yaw -> float (rad).
+      velocity -> (linear float64[3], angular float64[3]) in the body frame (base_link), as
+          nav_msgs/Odometry's twist carries it.
+      scan() -> float32[n_beams]: horizontal lidar ranges in m; +inf where nothing is hit
+          within range_max; returns closer than range_min read range_min. Beam i points at
+          angle_min + i * angle_increment (rad, counter-clockwise from the body's +x, REP-103),
+          i.e. the fan is centred on the heading: for a full circle angle_increment = fov / n,
+          otherwise fov / (n - 1). Computed once per step (one rayTestBatch), then cached.
+      vertical_scan() -> float32[2]: (up, down) rangefinder ranges, same conventions; only with
+          vertical_rangefinders (RuntimeError otherwise).
+      in_contact() -> bool: the body touched an obstacle or wall during the last step (or sits
+          in one after reset).
+      angle_min, angle_increment, angle_max, beam_angles float64[n] (rad): lidar geometry.
+      steps (control steps since reset), sim_time (s of simulated time since construction).
+      close(); also a context manager.
+
+Motion model: roll and pitch stay 0; each control period is integrated in substeps, as many as
+needed so that no substep moves the body more than max_substep (so even fast commands cannot
+tunnel through thin obstacles). Optional first-order lag (time constant response_lag, exact
+exponential per substep) and Gaussian command noise (std cmd_noise x limit, re-clipped). A
+substep that would bring the body into contact is undone: the drone stops at the obstacle, its
+velocity drops to 0 and in_contact() reports it.
+
+The static geometry exists twice in the client: as one compound body of exact boxes and
+cylinders (contacts: one getClosestPoints call per substep) and as one triangle mesh (rays:
+Bullet's ray test against convex cylinders iterates GJK and is ~7x slower than against a BVH
+mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true cylinders). Collision filter
+groups keep the rays off the exact body and off the drone.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as pb
+
+from hydrone_sim.config import SimConfig
+from hydrone_sim.world import Box, World, rotation_from_quaternion
+
+Pose = tuple[np.ndarray, np.ndarray]
+
+# Collision filter groups: rays see only the mesh; contacts use the exact shapes.
+_RAY_GROUP, _CONTACT_GROUP, _DRONE_GROUP = 1, 2, 4
+MESH_TOLERANCE = 0.002  # m, largest gap between a cylinder and its polygon (chord sagitta)
+
+
+def world_mesh(world: World) -> tuple[np.ndarray, np.ndarray]:
+    """All obstacles as one triangle mesh: (vertices float64[V, 3], triangles int[T, 3])."""
+    vertices, triangles, offset = [], [], 0
+    for obstacle in world.obstacles:
+        if isinstance(obstacle, Box):
+            local, faces = _box_mesh(obstacle.size / 2)
+        else:
+            local, faces = _cylinder_mesh(obstacle.radius, obstacle.length)
+        rotation = rotation_from_quaternion(obstacle.quaternion)
+        vertices.append(local @ rotation.T + obstacle.center)
+        triangles.append(faces + offset)
+        offset += len(local)
+    return np.concatenate(vertices), np.concatenate(triangles)
+
+
+def _box_mesh(half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
+             (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]  # fmt: skip
+    return signs * half, np.array(faces)
+
+
+def _cylinder_mesh(radius: float, length: float) -> tuple[np.ndarray, np.ndarray]:
+    # As few sides as keep every chord within MESH_TOLERANCE of the true surface.
+    sides = max(8, math.ceil(math.pi / math.acos(max(1.0 - MESH_TOLERANCE / radius, -1.0))))
+    angles = np.arange(sides) * (2 * math.pi / sides)
+    ring = np.stack([np.cos(angles), np.sin(angles)], axis=1) * radius
+    half = length / 2
+    vertices = np.concatenate(
+        [np.c_[ring, np.full(sides, -half)], np.c_[ring, np.full(sides, half)],
+         [[0.0, 0.0, -half], [0.0, 0.0, half]]]
+    )  # fmt: skip
+    i = np.arange(sides)
+    j = (i + 1) % sides
+    bottom, top = 2 * sides, 2 * sides + 1
+    faces = np.concatenate(
+        [np.stack([i, j, sides + j], 1), np.stack([i, sides + j, sides + i], 1),
+         np.stack([np.full(sides, bottom), j, i], 1), np.stack([np.full(sides, top), sides + i, sides + j], 1)]
+    )  # fmt: skip
+    return vertices, faces
+
+
+def yaw_from_quaternion(q) -> float:
+    x, y, z, w = (float(v) for v in q)
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+class DroneSim:
+    def __init__(self, world: World, config: SimConfig | None = None, seed: int | None = None):
+        self.world = world
+        self.config = config = config or SimConfig()
+        self._rng = np.random.default_rng(seed)
+        self._client = pb.connect(pb.DIRECT)
+        self._contact_body, self._ray_body = self._build_world()
+        shape = pb.createCollisionShape(
+            pb.GEOM_CYLINDER,
+            radius=config.drone_radius,
+            height=config.drone_height,
+            physicsClientId=self._client,
+        )
+        self._drone = pb.createMultiBody(0, shape, physicsClientId=self._client)
+        pb.setCollisionFilterGroupMask(
+            self._drone, -1, _DRONE_GROUP, 0, physicsClientId=self._client
+        )
+
+        n = config.n_beams
+        full_circle = config.fov >= 2 * math.pi - 1e-9
+        self.angle_increment = config.fov / n if full_circle else config.fov / max(n - 1, 1)
+        self.angle_min = -self.angle_increment * (n - 1) / 2
+        self.angle_max = self.angle_min + self.angle_increment * (n - 1)
+        self.beam_angles = self.angle_min + self.angle_increment * np.arange(n)
+        n_rays = n + (2 if config.vertical_rangefinders else 0)
+        self._ray_from = np.zeros((n_rays, 3))
+        self._ray_to = np.zeros((n_rays, 3))
+
+        top_speed = math.hypot(config.max_linear, config.max_vertical)
+        self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
+        self._lag_gain = (
+            1.0 - math.exp(-config.control_period / self._substeps / config.response_lag)
+            if config.response_lag > 0
+            else 1.0
+        )
+        self.sim_time = 0.0
+        self.reset()
+
+    # --- set-up -----------------------------------------------------------------------------
+
+    def _build_world(self) -> tuple[int, int]:
+        """(exact compound body for contacts, triangle-mesh body for rays); -1 when empty."""
+        obstacles = self.world.obstacles
+        if not obstacles:
+            return -1, -1
+        client = self._client
+        boxes = [o for o in obstacles if isinstance(o, Box)]
+        cylinders = [o for o in obstacles if not isinstance(o, Box)]
+        exact = pb.createCollisionShapeArray(
+            shapeTypes=[pb.GEOM_BOX] * len(boxes) + [pb.GEOM_CYLINDER] * len(cylinders),
+            halfExtents=[(b.size / 2).tolist() for b in boxes] + [[0.0] * 3] * len(cylinders),
+            radii=[0.0] * len(boxes) + [c.radius for c in cylinders],
+            lengths=[0.0] * len(boxes) + [c.length for c in cylinders],
+            collisionFramePositions=[o.center.tolist() for o in boxes + cylinders],
+            collisionFrameOrientations=[o.quaternion.tolist() for o in boxes + cylinders],
+            physicsClientId=client,
+        )
+        vertices, triangles = world_mesh(self.world)
+        mesh = pb.createCollisionShape(
+            pb.GEOM_MESH,
+            vertices=vertices.tolist(),
+            indices=triangles.ravel().tolist(),
+            physicsClientId=client,
+        )
+        contact_body = pb.createMultiBody(0, exact, physicsClientId=client)
+        ray_body = pb.createMultiBody(0, mesh, physicsClientId=client)
+        pb.setCollisionFilterGroupMask(contact_body, -1, _CONTACT_GROUP, 0, physicsClientId=client)
+        pb.setCollisionFilterGroupMask(ray_body, -1, _RAY_GROUP, _RAY_GROUP, physicsClientId=client)
+        return contact_body, ray_body
+
+    def close(self) -> None:
+        if self._client is not None and pb.isConnected(physicsClientId=self._client):
+            pb.disconnect(physicsClientId=self._client)
+        self._client = None
+
+    def __enter__(self) -> DroneSim:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:  # interpreter shutdown: pybullet may already be gone
+            pass
+
+    # --- state ------------------------------------------------------------------------------
+
+    def reseed(self, seed: int | None) -> None:
+        self._rng = np.random.default_rng(seed)
+
+    def reset(self, pose: Pose | None = None) -> None:
+        if pose is None:
+            position, yaw = self.world.start_position, self.world.start_yaw
+        else:
+            position, yaw = pose[0], yaw_from_quaternion(pose[1])
+        x, y, z = (float(v) for v in position)
+        if not all(math.isfinite(v) for v in (x, y, z, yaw)):
+            raise ValueError("reset pose must be finite")
+        self._x, self._y, self._z, self._yaw = x, y, z, yaw
+        self._vx = self._wz = self._vz = 0.0
+        self.steps = 0
+        self._scan_cache = None
+        self._contact = self._touches(x, y, z)
+
+    @property
+    def pose(self) -> Pose:
+        half = self._yaw / 2
+        return (
+            np.array([self._x, self._y, self._z]),
+            np.array([0.0, 0.0, math.sin(half), math.cos(half)]),
+        )
+
+    @property
+    def yaw(self) -> float:
+        return self._yaw
+
+    @property
+    def velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.array([self._vx, 0.0, self._vz]), np.array([0.0, 0.0, self._wz])
+
+    def in_contact(self) -> bool:
+        return self._contact
+
+    def _touches(self, x: float, y: float, z: float) -> bool:
+        """Moves the body to (x, y, z) and tells whether it touches any static geometry."""
+        pb.resetBasePositionAndOrientation(
+            self._drone, (x, y, z), (0.0, 0.0, 0.0, 1.0), physicsClientId=self._client
+        )
+        if self._contact_body < 0:
+            return False
+        return bool(
+            pb.getClosestPoints(self._drone, self._contact_body, 0.0, physicsClientId=self._client)
+        )
+
+    # --- motion -----------------------------------------------------------------------------
+
+    def step(self, cmd) -> None:
+        cfg = self.config
+        linear, angular, vertical = float(cmd[0]), float(cmd[1]), float(cmd[2])
+        if not (math.isfinite(linear) and math.isfinite(angular) and math.isfinite(vertical)):
+            raise ValueError(f"command must be finite, got {list(cmd)}")
+        if cfg.cmd_noise > 0:
+            noise = self._rng.normal(0.0, cfg.cmd_noise, 3)
+            linear += noise[0] * cfg.max_linear
+            angular += noise[1] * cfg.max_angular
+            vertical += noise[2] * cfg.max_vertical
+        linear = min(max(linear, -cfg.max_linear), cfg.max_linear)
+        angular = min(max(angular, -cfg.max_angular), cfg.max_angular)
+        vertical = min(max(vertical, -cfg.max_vertical), cfg.max_vertical)
+
+        dt = cfg.control_period / self._substeps
+        gain = self._lag_gain
+        contact = False
+        for _ in range(self._substeps):
+            vx = self._vx + (linear - self._vx) * gain
+            wz = self._wz + (angular - self._wz) * gain
+            vz = self._vz + (vertical - self._vz) * gain
+            heading = self._yaw + wz * dt / 2  # midpoint heading: exact for constant rates
+            x = self._x + vx * math.cos(heading) * dt
+            y = self._y + vx * math.sin(heading) * dt
+            z = self._z + vz * dt
+            if self._touches(x, y, z):
+                self._touches(self._x, self._y, self._z)  # back to the last free pose
+                self._vx = self._wz = self._vz = 0.0
+                contact = True
+                break
+            self._x, self._y, self._z = x, y, z
+            self._yaw = math.remainder(self._yaw + wz * dt, 2 * math.pi)
+            self._vx, self._wz, self._vz = vx, wz, vz
+        self._contact = contact
+        self.steps += 1
+        self.sim_time += cfg.control_period
+        self._scan_cache = None
+
+    # --- sensing ----------------------------------------------------------------------------
+
+    def _cast(self) -> np.ndarray:
+        """All ranges of this step (horizontal beams, then up/down), one rayTestBatch."""
+        if self._scan_cache is not None:
+            return self._scan_cache
+        cfg = self.config
+        n = cfg.n_beams
+        angles = self.beam_angles + self._yaw
+        self._ray_from[:] = (self._x, self._y, self._z)
+        self._ray_to[:n, 0] = np.cos(angles)
+        self._ray_to[:n, 1] = np.sin(angles)
+        self._ray_to[:n, :2] *= cfg.range_max
+        self._ray_to[:n, 0] += self._x
+        self._ray_to[:n, 1] += self._y
+        self._ray_to[:n, 2] = self._z
+        if cfg.vertical_rangefinders:
+            self._ray_to[n:, :2] = (self._x, self._y)
+            self._ray_to[n:, 2] = (self._z + cfg.range_max, self._z - cfg.range_max)
+        hits = pb.rayTestBatch(
+            self._ray_from,
+            self._ray_to,
+            numThreads=1,
+            collisionFilterMask=_RAY_GROUP,
+            physicsClientId=self._client,
+        )
+        inf = math.inf
+        ranges = np.array([h[2] if h[0] >= 0 else inf for h in hits]) * cfg.range_max
+        if cfg.lidar_noise > 0:
+            finite = np.isfinite(ranges)
+            ranges[finite] += self._rng.normal(0.0, cfg.lidar_noise, int(finite.sum()))
+            ranges[finite] = np.minimum(ranges[finite], cfg.range_max)
+        np.maximum(ranges, cfg.range_min, out=ranges)
+        self._scan_cache = ranges.astype(np.float32)
+        return self._scan_cache
+
+    def scan(self) -> np.ndarray:
+        return self._cast()[: self.config.n_beams].copy()
+
+    def vertical_scan(self) -> np.ndarray:
+        if not self.config.vertical_rangefinders:
+            raise RuntimeError("vertical rangefinders are off (vertical_rangefinders: false)")
+        return self._cast()[self.config.n_beams :].copy()

@@ -1,0 +1,274 @@
+"""Worlds: the rooms of the paper as data (hydrone_sim/worlds/*.yaml), loaded and validated.
+
+API:
+    load_world(name_or_path) -> World: a bundled world by name (`env1`, `env2`, `env3`) or a
+        path to a world file (anything with a .yaml/.yml suffix or a path separator).
+    available_worlds() -> list[str]: the bundled world names.
+    WorldError(ValueError): unknown world or malformed file; its message is one line naming the
+        file and the problem (and the available worlds for an unknown name).
+    World: name, path, walls / boxes / cylinders (tuples of Box / Cylinder), obstacles (all of
+        them), start_position float64[3], start_yaw (rad), start_quaternion float64[4] (xyzw),
+        goal_low / goal_high float64[3] (training-goal region), eval_targets float64[n, 3],
+        clearance(points[..., 3]) -> float64[...]: signed distance (m) from each point to the
+        nearest obstacle surface (negative inside one).
+
+World file schema (every key is checked; unknown keys are errors; lengths in m, angles in deg):
+    name: env2                       # optional, default: the file's stem
+    description: "..."               # optional
+    start: {position: [x, y, z], yaw_deg: 0.0}
+    goal_region: {x: [lo, hi], y: [lo, hi], z: [lo, hi]}
+    eval_targets: [[x, y, z], ...]   # at least one
+    walls: [box, ...]                # the room's walls, as boxes
+    boxes: [box, ...]                # optional
+    cylinders: [cylinder, ...]       # optional
+    box:      {center: [x, y, z], size: [sx, sy, sz], rpy_deg: [roll, pitch, yaw]}  # rpy optional
+    cylinder: {center: [x, y, z], radius: r, length: l, rpy_deg: [...]}  # axis = local z
+
+Orientation: rpy_deg are fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as in ROS);
+a cylinder with rpy_deg [0, 90, 0] lies along x. Hand-written signed-distance functions (boxes,
+finite cylinders) serve goal sampling because the actor must check goals without a pybullet
+client.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
+
+
+class WorldError(ValueError):
+    """An unknown world name or a malformed world file (one-line message)."""
+
+
+def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Quaternion (x, y, z, w) of fixed-axis roll, pitch, yaw in radians."""
+    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    return np.array(
+        [
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy,
+        ]
+    )
+
+
+def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
+    """3 x 3 rotation matrix (columns: the local axes in world coordinates) of xyzw."""
+    x, y, z, w = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+@dataclass(frozen=True)
+class Box:
+    center: np.ndarray  # m, float64[3]
+    size: np.ndarray  # m, full edge lengths along the local axes
+    quaternion: np.ndarray  # xyzw
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        local = (points - self.center) @ rotation_from_quaternion(self.quaternion)
+        q = np.abs(local) - self.size / 2
+        outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+        return outside + np.minimum(q.max(axis=-1), 0.0)
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    center: np.ndarray  # m, float64[3]
+    radius: float  # m
+    length: float  # m, along the local z axis
+    quaternion: np.ndarray  # xyzw
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        local = (points - self.center) @ rotation_from_quaternion(self.quaternion)
+        radial = np.hypot(local[..., 0], local[..., 1]) - self.radius
+        axial = np.abs(local[..., 2]) - self.length / 2
+        outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
+        return outside + np.minimum(np.maximum(radial, axial), 0.0)
+
+
+@dataclass(frozen=True)
+class World:
+    name: str
+    path: Path
+    description: str
+    walls: tuple[Box, ...]
+    boxes: tuple[Box, ...]
+    cylinders: tuple[Cylinder, ...]
+    start_position: np.ndarray
+    start_yaw: float
+    goal_low: np.ndarray
+    goal_high: np.ndarray
+    eval_targets: np.ndarray
+
+    @property
+    def obstacles(self) -> tuple[Box | Cylinder, ...]:
+        return self.walls + self.boxes + self.cylinders
+
+    @property
+    def start_quaternion(self) -> np.ndarray:
+        return quaternion_from_rpy(0.0, 0.0, self.start_yaw)
+
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        """Signed distance (m) from each point [..., 3] to the nearest obstacle surface."""
+        points = np.asarray(points, dtype=np.float64)
+        distances = [obstacle.signed_distance(points) for obstacle in self.obstacles]
+        if not distances:
+            return np.full(points.shape[:-1], np.inf)
+        return np.min(distances, axis=0)
+
+
+def available_worlds() -> list[str]:
+    """Names of the bundled worlds."""
+    return sorted(p.stem for p in WORLDS_DIR.glob("*.yaml"))
+
+
+def load_world(name_or_path: str | Path) -> World:
+    """A bundled world by name, or the world file at a path; WorldError if neither works."""
+    text = str(name_or_path)
+    looks_like_path = (
+        isinstance(name_or_path, Path) or text.endswith((".yaml", ".yml")) or ("/" in text)
+    )
+    if looks_like_path:
+        path = Path(text).expanduser()
+        if not path.is_file():
+            raise WorldError(f"world file {text} does not exist")
+    else:
+        path = WORLDS_DIR / f"{text}.yaml"
+        if not path.is_file():
+            names = ", ".join(available_worlds())
+            raise WorldError(
+                f"unknown world {text!r} (available: {names}; or a path to a .yaml world file)"
+            )
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise WorldError(f"cannot read world file {path}: {err.strerror}") from None
+    except yaml.YAMLError as err:
+        problem = " ".join(str(err).split())
+        raise WorldError(f"world file {path} is not valid YAML: {problem}") from None
+    return _parse(data, path)
+
+
+# --- schema checks: each raises WorldError("<file>: <where>: <problem>") ---------------------
+
+_TOP_REQUIRED = {"start", "goal_region", "eval_targets", "walls"}
+_TOP_OPTIONAL = {"name", "description", "boxes", "cylinders"}
+
+
+class _Checker:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, where: str, problem: str) -> WorldError:
+        return WorldError(f"world file {self.path}: {where}: {problem}")
+
+    def mapping(self, value: Any, where: str, required: set[str], optional: set[str]) -> dict:
+        if not isinstance(value, dict):
+            raise self.fail(where, f"expected a mapping, got {type(value).__name__}")
+        unknown = sorted(set(map(str, value)) - required - optional)
+        if unknown:
+            allowed = ", ".join(sorted(required | optional))
+            raise self.fail(where, f"unknown key {unknown[0]!r} (allowed: {allowed})")
+        missing = sorted(required - set(value))
+        if missing:
+            raise self.fail(where, f"missing key {missing[0]!r}")
+        return value
+
+    def number(self, value: Any, where: str, positive: bool = False) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(where, f"expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise self.fail(where, f"expected a finite number, got {value!r}")
+        if positive and value <= 0:
+            raise self.fail(where, f"must be > 0, got {value!r}")
+        return float(value)
+
+    def vector(self, value: Any, where: str, n: int = 3, positive: bool = False) -> np.ndarray:
+        if not isinstance(value, list) or len(value) != n:
+            raise self.fail(where, f"expected a list of {n} numbers, got {value!r}")
+        return np.array([self.number(v, where, positive) for v in value])
+
+    def items(self, value: Any, where: str) -> list:
+        if not isinstance(value, list):
+            raise self.fail(where, f"expected a list, got {type(value).__name__}")
+        return value
+
+    def orientation(self, item: dict, where: str) -> np.ndarray:
+        rpy = self.vector(item.get("rpy_deg", [0, 0, 0]), f"{where}.rpy_deg")
+        return quaternion_from_rpy(*np.radians(rpy))
+
+    def box(self, item: Any, where: str) -> Box:
+        item = self.mapping(item, where, {"center", "size"}, {"rpy_deg"})
+        return Box(
+            center=self.vector(item["center"], f"{where}.center"),
+            size=self.vector(item["size"], f"{where}.size", positive=True),
+            quaternion=self.orientation(item, where),
+        )
+
+    def cylinder(self, item: Any, where: str) -> Cylinder:
+        item = self.mapping(item, where, {"center", "radius", "length"}, {"rpy_deg"})
+        return Cylinder(
+            center=self.vector(item["center"], f"{where}.center"),
+            radius=self.number(item["radius"], f"{where}.radius", positive=True),
+            length=self.number(item["length"], f"{where}.length", positive=True),
+            quaternion=self.orientation(item, where),
+        )
+
+
+def _parse(data: Any, path: Path) -> World:
+    check = _Checker(path)
+    data = check.mapping(data, "top level", _TOP_REQUIRED, _TOP_OPTIONAL)
+    name = data.get("name", path.stem)
+    description = data.get("description", "")
+    if not isinstance(name, str) or not isinstance(description, str):
+        raise check.fail("name/description", "expected strings")
+
+    start = check.mapping(data["start"], "start", {"position"}, {"yaw_deg"})
+    region = check.mapping(data["goal_region"], "goal_region", {"x", "y", "z"}, set())
+    bounds = [check.vector(region[axis], f"goal_region.{axis}", n=2) for axis in "xyz"]
+    for axis, (low, high) in zip("xyz", bounds, strict=True):
+        if low >= high:
+            raise check.fail(f"goal_region.{axis}", f"lower bound {low} is not below {high}")
+    targets = check.items(data["eval_targets"], "eval_targets")
+    if not targets:
+        raise check.fail("eval_targets", "expected at least one target")
+
+    return World(
+        name=name,
+        path=path,
+        description=description,
+        walls=tuple(
+            check.box(b, f"walls[{i}]") for i, b in enumerate(check.items(data["walls"], "walls"))
+        ),
+        boxes=tuple(
+            check.box(b, f"boxes[{i}]")
+            for i, b in enumerate(check.items(data.get("boxes", []), "boxes"))
+        ),
+        cylinders=tuple(
+            check.cylinder(c, f"cylinders[{i}]")
+            for i, c in enumerate(check.items(data.get("cylinders", []), "cylinders"))
+        ),
+        start_position=check.vector(start["position"], "start.position"),
+        start_yaw=math.radians(check.number(start.get("yaw_deg", 0.0), "start.yaw_deg")),
+        goal_low=np.array([b[0] for b in bounds]),
+        goal_high=np.array([b[1] for b in bounds]),
+        eval_targets=np.array(
+            [check.vector(t, f"eval_targets[{i}]") for i, t in enumerate(targets)]
+        ),
+    )
