@@ -1,3 +1,238 @@
 #!/usr/bin/env bash
-echo "train: the distributed training graph is not built yet (issue 5)" >&2
-exit 2
+# Distributed PDSAC training on one machine: the learner plus K sim + actor pairs, each actor and
+# its sim on a ROS domain of their own (actor 0 evaluates, the others explore). Every process
+# runs in its own process group with its log in OUT/logs; a process that dies is restarted with
+# backoff (the learner with resume:=true); Ctrl-C / SIGTERM stops everything, no orphans left.
+# Exits when the learner reaches --updates, after printing the evaluator's success rate.
+set -euo pipefail
+
+usage() {
+  cat <<'EOF'
+usage: scripts/train.sh [options]        (make train ARGS="...")
+
+  --method M           sac | sac-p | pdsac | pdsac-p                     (default pdsac-p)
+  --world W            env1 | env2 | env3 or a world file                (default env1)
+  --actors K           sim + actor pairs incl. the evaluator, pdsac*: K-1 explorers
+                       (sac and sac-p always use 1 explorer + the evaluator)  (default 5)
+  --updates N          learner updates to run (default: sized for ~20 min on 2 cores)
+  --out DIR            run directory (default runs/<method>-<world>-<time>)
+  --resume             continue the run in --out from its newest checkpoint
+  --learner-domain D   ROS domain of the learner (default 10)
+  --sim-domain-base B  actor i and its sim use domain B+i (default 11)
+  --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
+  --actor-param K:=V   actor parameter (repeatable)
+  --sim-param K:=V     sim parameter (repeatable)
+  --no-final-eval      skip the final evaluation episodes
+  -h, --help           this text
+
+Defaults of `make train` (no arguments): PDSAC-P in env1 with K = 5, sized to finish in
+about 20 minutes on a 2-core machine.
+EOF
+}
+
+die() { echo "train.sh: $*" >&2; exit 2; }
+
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
+LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false
+# Default length of the main job: measured update rate of the whole graph on 2 cores.
+DEFAULT_UPDATES=30000
+LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
+SHARED_KEYS=" actor_hidden log_std_min log_std_max n_step gamma "
+
+need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
+is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
+check_param() { [[ "$2" =~ ^[A-Za-z_][A-Za-z0-9_.]*:=.*$ ]] || die "$1 wants KEY:=VALUE, got '$2'"; }
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0 ;;
+    --method) need_value "$@"; METHOD="$2"; shift 2 ;;
+    --world) need_value "$@"; WORLD="$2"; shift 2 ;;
+    --actors) need_value "$@"; ACTORS="$2"; ACTORS_GIVEN=true; shift 2 ;;
+    --updates) need_value "$@"; UPDATES="$2"; shift 2 ;;
+    --out) need_value "$@"; OUT="$2"; shift 2 ;;
+    --resume) RESUME=true; shift ;;
+    --learner-domain) need_value "$@"; LEARNER_DOMAIN="$2"; shift 2 ;;
+    --sim-domain-base) need_value "$@"; SIM_BASE="$2"; shift 2 ;;
+    --param) need_value "$@"; check_param "$1" "$2"; LEARNER_PARAMS+=("$2"); shift 2 ;;
+    --actor-param) need_value "$@"; check_param "$1" "$2"; ACTOR_PARAMS+=("$2"); shift 2 ;;
+    --sim-param) need_value "$@"; check_param "$1" "$2"; SIM_PARAMS+=("$2"); shift 2 ;;
+    --no-final-eval) FINAL_EVAL=false; shift ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+
+case "$METHOD" in
+  sac|sac-p) EXPLORERS=1
+    if $ACTORS_GIVEN && [ "$ACTORS" != 2 ]; then
+      echo "train.sh: $METHOD uses one explorer + the evaluator (--actors $ACTORS ignored)" >&2
+    fi
+    ACTORS=2 ;;
+  pdsac|pdsac-p)
+    is_uint "$ACTORS" && [ "$ACTORS" -ge 2 ] || die "--actors must be an integer >= 2, got '$ACTORS'"
+    EXPLORERS=$((ACTORS - 1)) ;;
+  *) die "unknown method '$METHOD' (choose from sac, sac-p, pdsac, pdsac-p)" ;;
+esac
+UPDATES="${UPDATES:-$DEFAULT_UPDATES}"
+is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
+is_uint "$LEARNER_DOMAIN" && [ "$LEARNER_DOMAIN" -le 232 ] || die "--learner-domain must be in 0..232"
+is_uint "$SIM_BASE" && [ $((SIM_BASE + ACTORS - 1)) -le 232 ] || die "--sim-domain-base + actors must stay in 0..232"
+if [ "$LEARNER_DOMAIN" -ge "$SIM_BASE" ] && [ "$LEARNER_DOMAIN" -lt $((SIM_BASE + ACTORS)) ]; then
+  die "--learner-domain $LEARNER_DOMAIN collides with the sim domains $SIM_BASE..$((SIM_BASE + ACTORS - 1))"
+fi
+case "$WORLD" in
+  */*|*.yaml) [ -f "$WORLD" ] || die "world file '$WORLD' does not exist"; WORLD="$(cd "$(dirname "$WORLD")" && pwd)/$(basename "$WORLD")" ;;
+  env1|env2|env3) ;;
+  *) die "unknown world '$WORLD' (env1, env2, env3 or a path to a world file)" ;;
+esac
+OUT="${OUT:-runs/$METHOD-$(basename "${WORLD%.yaml}")-$(date +%Y%m%d-%H%M%S)}"
+if ! $RESUME && [ -d "$OUT/checkpoints" ] && [ -n "$(ls -A "$OUT/checkpoints" 2>/dev/null)" ]; then
+  die "$OUT already holds a run; pass --resume to continue it or choose another --out"
+fi
+mkdir -p "$OUT/logs"
+OUT="$(cd "$OUT" && pwd)"
+
+# shellcheck disable=SC1091
+. "$ROOT/scripts/env.sh"
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+
+executable() {  # executable PKG EXE -> the command that runs it
+  local installed="$ROOT/ros2_ws/install/$1/lib/$1/$2"
+  if [ -x "$installed" ]; then echo "$installed"
+  elif command -v ros2 >/dev/null; then echo "ros2 run $1 $2"
+  else die "$1 $2 is not built; run 'make setup'"; fi
+}
+LEARNER_EXE=$(executable pdsac_learner learner)
+ACTOR_EXE=$(executable pdsac_actor actor)
+SIM_EXE=$(executable hydrone_sim sim)
+
+ros_params() { local p; for p in "$@"; do printf -- '-p\n%s\n' "$p"; done; }
+ACTOR_SHARED=()
+for p in "${LEARNER_PARAMS[@]}"; do
+  case "$SHARED_KEYS" in *" ${p%%:=*} "*) ACTOR_SHARED+=("$p") ;; esac
+done
+
+final_eval_episodes() { $FINAL_EVAL && echo 20 || echo 0; }
+
+# Command line of each process, by name: learner, sim<i>, actor<i>.
+command_for() {
+  local name="$1" resume="$2" i
+  case "$name" in
+    learner)
+      mapfile -t extra < <(ros_params "${LEARNER_PARAMS[@]}")
+      echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
+      printf '%s\n' $LEARNER_EXE --ros-args -p "method:=$METHOD" -p "world:=$WORLD" \
+        -p "run_dir:=$OUT" -p "max_updates:=$UPDATES" -p "resume:=$resume" \
+        -p "n_actors:=$ACTORS" -p "final_eval_episodes:=$(final_eval_episodes)" "${extra[@]}" ;;
+    sim*)
+      i="${name#sim}"
+      mapfile -t extra < <(ros_params "${SIM_PARAMS[@]}")
+      echo "ROS_DOMAIN_ID=$((SIM_BASE + i))"
+      printf '%s\n' $SIM_EXE --ros-args -p "world:=$WORLD" "${extra[@]}" ;;
+    actor*)
+      i="${name#actor}"
+      local role=explore; [ "$i" = 0 ] && role=evaluate
+      mapfile -t extra < <(ros_params "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
+      echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
+      printf '%s\n' $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
+        -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
+        -p "sim_domain_base:=$SIM_BASE" "${extra[@]}" ;;
+  esac
+}
+
+declare -A PID=() BACKOFF=() STARTED=() RETIRED=()
+NAMES=(learner)
+for ((i = 0; i < ACTORS; i++)); do NAMES+=("sim$i" "actor$i"); done
+
+start() {  # start NAME [resume]: its own session (process group), log appended to logs/NAME.log
+  local name="$1" resume="${2:-false}" lines domain
+  mapfile -t lines < <(command_for "$name" "$resume")
+  domain="${lines[0]#ROS_DOMAIN_ID=}"
+  echo "=== $(date -u +%FT%TZ) start: ${lines[*]:1}" >>"$OUT/logs/$name.log"
+  ROS_DOMAIN_ID="$domain" setsid "${lines[@]:1}" >>"$OUT/logs/$name.log" 2>&1 </dev/null &
+  PID[$name]=$!
+  STARTED[$name]=$SECONDS
+}
+
+signal_group() { kill "-$1" -- "-$2" 2>/dev/null || true; }
+
+stop_all() {  # actors first (they flush), then sims, the learner last (final checkpoint)
+  local name pid group deadline
+  for group in actor sim learner; do
+    for name in "${!PID[@]}"; do
+      [[ "$name" == "$group"* ]] && signal_group INT "${PID[$name]}"
+    done
+    deadline=$((SECONDS + 15))
+    for name in "${!PID[@]}"; do
+      [[ "$name" == "$group"* ]] || continue
+      pid="${PID[$name]}"
+      while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do sleep 0.2; done
+      signal_group KILL "$pid"
+      wait "$pid" 2>/dev/null || true
+      unset "PID[$name]"
+    done
+  done
+}
+
+on_signal() {
+  trap '' INT TERM
+  echo "train.sh: stopping (signal)" >&2
+  stop_all
+  exit 130
+}
+trap on_signal INT TERM
+
+echo "train.sh: $METHOD on $WORLD, $EXPLORERS explorer(s) + evaluator, $UPDATES updates, run dir $OUT"
+echo "train.sh: learner domain $LEARNER_DOMAIN, sims on $SIM_BASE..$((SIM_BASE + ACTORS - 1)), logs in $OUT/logs"
+for name in "${NAMES[@]}"; do
+  if [ "$name" = learner ]; then start learner "$RESUME"; else start "$name"; fi
+  BACKOFF[$name]=1
+done
+
+last_progress=""
+learner_rc=""
+while :; do
+  sleep 1 & wait $! || true
+  for name in "${NAMES[@]}"; do
+    [ -n "${RETIRED[$name]:-}" ] && continue
+    pid="${PID[$name]:-}"
+    [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null && continue
+    rc=0; wait "$pid" 2>/dev/null || rc=$?
+    if [ "$name" = learner ] && [ "$rc" = 0 ]; then learner_rc=0; break 2; fi
+    if [ "$rc" = 2 ] && [ $((SECONDS - ${STARTED[$name]})) -lt 30 ]; then
+      echo "train.sh: $name refused to start (exit 2): $(grep -v '^===' "$OUT/logs/$name.log" | tail -n 1)" >&2
+      stop_all; exit 2
+    fi
+    # A process that ran for a while gets a fresh backoff; one that keeps dying waits longer.
+    [ $((SECONDS - ${STARTED[$name]})) -gt 60 ] && BACKOFF[$name]=1
+    echo "train.sh: $name exited (rc $rc); restarting in ${BACKOFF[$name]} s" >&2
+    sleep "${BACKOFF[$name]}" & wait $! || true
+    if [ "$name" = learner ]; then start learner true; else start "$name"; fi
+    BACKOFF[$name]=$(( BACKOFF[$name] * 2 > 30 ? 30 : BACKOFF[$name] * 2 ))
+  done
+  # Progress: the learner's newest progress line; explorers retire at the final evaluation.
+  line=$(grep -a 'updates [0-9]*/' "$OUT/logs/learner.log" 2>/dev/null | tail -n 1 || true)
+  if [ -n "$line" ] && [ "$line" != "$last_progress" ]; then
+    echo "${line#*]: }"; last_progress="$line"
+  fi
+  if [ -z "${RETIRED[actor1]:-}" ] && grep -aq 'final evaluation: waiting' "$OUT/logs/learner.log" 2>/dev/null; then
+    for ((i = 1; i < ACTORS; i++)); do
+      for name in "actor$i" "sim$i"; do
+        RETIRED[$name]=1; signal_group INT "${PID[$name]}"
+      done
+    done
+  fi
+done
+
+stop_all
+if [ -f "$OUT/final_eval.json" ]; then
+  python - "$OUT/final_eval.json" <<'EOF'
+import json, sys
+r = json.load(open(sys.argv[1]))
+print(f"train.sh: evaluator success rate {r['success_rate']:.1f} % over {r['episodes']} episodes "
+      f"(policy v{r['policy_version']}, {r['learner_updates']} updates), "
+      f"return {r['return_mean']:.1f} +- {r['return_std']:.1f}")
+EOF
+fi
+echo "train.sh: done; run directory $OUT"

@@ -1,0 +1,372 @@
+"""PDSAC actor: runs episodes against its own sim and feeds the learner (one process, two domains).
+
+`ros2 run pdsac_actor actor --ros-args -p actor_id:=1 -p role:=explore -p world:=env1`
+
+- Sim side: a context on ROS domain sim_domain_base + actor_id drives the hydrone_sim node in
+  lockstep (pdsac_actor.lockstep), spun in the main thread.
+- Learner side: a context on learner_domain, spun by its own thread: subscribes
+  /pdsac/policy (the newest PolicyWeights only), publishes /pdsac/experience (TransitionBatch,
+  explore role) and /pdsac/episodes (EpisodeStats, every role).
+- Observations and rewards come from hydrone_sim.task.NavTask (the gym env's code); n-step
+  transitions from pdsac_learner.nstep; actions from pdsac_learner.policy (uniform random until
+  the first weights arrive).
+- Weights: explorers switch to new weights at the next control step (as soon as they arrive);
+  the evaluator switches at the next episode, so each evaluation episode is one policy's.
+  Weights of another architecture are rejected (the old ones stay; one warning per kind).
+- Learner away: batches wait in a bounded outbox (oldest dropped beyond outbox_batches).
+  Sim away or restarting: the episode is aborted and resets are retried with backoff.
+- SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
+  at exit), exit code 0.
+"""
+
+from __future__ import annotations
+
+import array
+import math
+import signal
+import sys
+import threading
+import time
+
+import numpy as np
+import rclpy
+import torch
+from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
+from hydrone_sim.config import load_sim_params
+from hydrone_sim.task import NavTask
+from hydrone_sim.world import WorldError, load_world
+from pdsac_learner.config import load_config
+from pdsac_learner.nstep import NStepBuilder
+from pdsac_learner.policy import ArchitectureMismatch, GaussianPolicy, load_flat
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+from pdsac_actor.experience import Outbox, PackedBatch, TransitionPacker
+from pdsac_actor.lockstep import LockstepSim, SimUnavailable
+from pdsac_actor.params import declare_all, package_config, read_ros_params, yaml_comments
+
+EXPERIENCE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                            reliability=ReliabilityPolicy.RELIABLE)
+EPISODES_QOS = EXPERIENCE_QOS
+WEIGHTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Keys of pdsac.yaml the actor needs (architecture and n-step); -p overrides them too.
+LEARNER_KEYS = ("actor_hidden", "log_std_min", "log_std_max", "n_step", "gamma")
+ROLES = ("explore", "evaluate")
+OUTCOMES = {"arrived": EpisodeStats.OUTCOME_ARRIVED, "collision": EpisodeStats.OUTCOME_COLLISION,
+            "timeout": EpisodeStats.OUTCOME_TIMEOUT}
+
+
+class LatestSlot:
+    """Holds only the newest message: a late reader never gets a queued older one."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._item = None
+
+    def put(self, item) -> None:
+        with self._lock:
+            self._item = item
+
+    def take(self):
+        with self._lock:
+            item, self._item = self._item, None
+        return item
+
+
+def _f32(values: np.ndarray) -> array.array:
+    out = array.array("f")
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float32).tobytes())
+    return out
+
+
+def _u8(values: np.ndarray) -> array.array:
+    out = array.array("B")
+    out.frombytes(np.ascontiguousarray(values, dtype=np.uint8).tobytes())
+    return out
+
+
+def batch_message(batch: PackedBatch, actor_id: int, sequence: int, stamp) -> TransitionBatch:
+    n, d = batch.obs.shape
+    msg = TransitionBatch()
+    msg.header.stamp = stamp
+    msg.actor_id, msg.policy_version, msg.sequence = actor_id, batch.policy_version, sequence
+    msg.batch_size, msg.obs_dim, msg.act_dim = n, d, batch.actions.shape[1]
+    msg.obs, msg.next_obs = _f32(batch.obs), _f32(batch.next_obs)
+    msg.actions, msg.rewards = _f32(batch.actions), _f32(batch.rewards)
+    msg.n_steps, msg.terminated = _u8(batch.n_steps), _u8(batch.terminated)
+    return msg
+
+
+def read_parameters(args: list[str]) -> dict:
+    """All parameters (actor.yaml + the pdsac.yaml keys above, -p overrides applied).
+
+    The domains are parameters themselves, so they are read on a short-lived context before the
+    two real ones exist."""
+    actor_yaml = package_config("pdsac_actor", "actor.yaml")
+    defaults = read_ros_params(actor_yaml)
+    descriptions = yaml_comments(actor_yaml)
+    context = Context()
+    rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = Node("actor_parameters", context=context, start_parameter_services=False)
+        params = declare_all(node, defaults, descriptions)
+        learner_cfg = load_config(params["method"], params["pdsac_config"] or None)
+        params.update(declare_all(node, {k: learner_cfg[k] for k in LEARNER_KEYS},
+                                  {k: f"from pdsac.yaml: {k}" for k in LEARNER_KEYS}))
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+    return params
+
+
+class Actor:
+    """One actor: its sim client, the policy, the n-step builder and the learner links."""
+
+    def __init__(self, params: dict, args: list[str], stop: threading.Event) -> None:
+        self.p, self.stop = params, stop
+        self.actor_id, self.role = int(params["actor_id"]), params["role"]
+        self.evaluate = self.role == "evaluate"
+        sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
+        self.task = NavTask(load_world(params["world"]), task_cfg)
+        self.rng = np.random.default_rng(params["seed"] + self.actor_id)
+        torch.manual_seed(params["seed"] + self.actor_id)
+        torch.set_num_threads(params["torch_threads"])
+        self.policy = GaussianPolicy(self.task.obs_dim, self.task.act_dim, params["actor_hidden"],
+                                     params["log_std_min"], params["log_std_max"])
+        self.policy_version = 0  # 0 = random actions
+        self.pending_weights = LatestSlot()
+        self.rejected: set[str] = set()
+        self.packer = TransitionPacker(params["batch_size"], self.task.obs_dim,
+                                       self.task.act_dim)
+        self.outbox = Outbox(params["outbox_batches"])
+        self.sequence = 0
+        self.episodes = self.steps = 0
+
+        name = f"actor_{self.actor_id}"
+        self.sim_context, self.learner_context = Context(), Context()
+        sim_domain = params["sim_domain_base"] + self.actor_id
+        for context, domain in ((self.sim_context, sim_domain),
+                                (self.learner_context, params["learner_domain"])):
+            rclpy.init(args=args, context=context, domain_id=domain,
+                       signal_handler_options=SignalHandlerOptions.NO)
+        self.sim_node = Node(name, context=self.sim_context)
+        self.learner_node = Node(name, context=self.learner_context)
+        self.log = self.learner_node.get_logger()
+        self.sim_executor = SingleThreadedExecutor(context=self.sim_context)
+        self.sim_executor.add_node(self.sim_node)
+        self.learner_executor = SingleThreadedExecutor(context=self.learner_context)
+        self.learner_executor.add_node(self.learner_node)
+        self.sim = LockstepSim(self.sim_node, self.sim_executor, params["step_timeout"],
+                               params["reset_timeout"])
+        self.experience_pub = self.learner_node.create_publisher(
+            TransitionBatch, "/pdsac/experience", EXPERIENCE_QOS)
+        self.episodes_pub = self.learner_node.create_publisher(
+            EpisodeStats, "/pdsac/episodes", EPISODES_QOS)
+        self.learner_node.create_subscription(PolicyWeights, "/pdsac/policy",
+                                              self.pending_weights.put, WEIGHTS_QOS)
+        self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
+        self.log.info(f"actor {self.actor_id} ({self.role}) on sim domain {sim_domain}, "
+                      f"learner domain {params['learner_domain']}, world {params['world']}, "
+                      f"obs_dim {self.task.obs_dim}")
+
+    def _spin_learner(self) -> None:
+        try:
+            self.learner_executor.spin()
+        except ExternalShutdownException:
+            pass
+
+    # --- weights ---------------------------------------------------------------------------
+    def maybe_swap_weights(self) -> None:
+        msg = self.pending_weights.take()
+        if msg is None or msg.version == self.policy_version:
+            return
+        try:
+            load_flat(self.policy, msg.architecture, np.frombuffer(msg.data, np.float32))
+        except ArchitectureMismatch as err:
+            key = f"{msg.architecture}/{len(msg.data)}"
+            if key not in self.rejected:
+                self.rejected.add(key)
+                self.log.warning(f"rejected policy version {msg.version}: {err}; "
+                                 f"keeping version {self.policy_version}")
+            return
+        self.policy_version = int(msg.version)
+
+    def choose_action(self, obs: np.ndarray) -> np.ndarray:
+        if self.policy_version == 0 and not self.evaluate:
+            return self.rng.uniform(-1.0, 1.0, self.task.act_dim).astype(np.float32)
+        return self.policy.act(obs, deterministic=self.evaluate).astype(np.float32)
+
+    # --- experience ------------------------------------------------------------------------
+    def queue_batch(self, batch: PackedBatch | None) -> None:
+        if batch is None or self.evaluate:
+            return
+        stamp = self.learner_node.get_clock().now().to_msg()
+        self.outbox.push(batch_message(batch, self.actor_id, self.sequence, stamp))
+        self.sequence += 1
+        self.flush_outbox()
+
+    def flush_outbox(self) -> None:
+        # Reliable + keep-last: with no learner matched the batches would be lost, so keep them.
+        if len(self.outbox) and self.experience_pub.get_subscription_count() > 0:
+            for msg in self.outbox.pop_all():
+                self.experience_pub.publish(msg)
+
+    # --- episodes --------------------------------------------------------------------------
+    def episode_goal(self) -> np.ndarray | None:
+        if self.evaluate and self.p["eval_goals"] == "targets":
+            targets = self.task.eval_targets
+            return np.asarray(targets[self.episodes % len(targets)], dtype=np.float64)
+        return None  # the sim samples a training goal
+
+    def reset_with_backoff(self):
+        backoff, first = 0.5, True
+        while not self.stop.is_set():
+            seed = self.p["seed"] + self.actor_id if first and self.episodes == 0 else None
+            try:
+                return self.sim.reset(self.episode_goal(), seed)
+            except SimUnavailable as err:
+                self.log.warning(f"sim unavailable ({err}); retrying in {backoff:.1f} s",
+                                 throttle_duration_sec=10.0)
+            first = False
+            deadline = time.monotonic() + backoff
+            while time.monotonic() < deadline and not self.stop.is_set():
+                self.sim_executor.spin_once(timeout_sec=0.05)  # keep discovery going
+                self.flush_outbox()
+            backoff = min(2 * backoff, self.p["max_backoff"])
+        return None
+
+    def run_episode(self) -> None:
+        if self.evaluate:
+            self.maybe_swap_weights()
+        started = self.reset_with_backoff()
+        if started is None:
+            return
+        goal, frame = started
+        nstep = NStepBuilder(self.p["n_step"], self.p["gamma"])
+        prev_action = np.zeros(self.task.act_dim, np.float32)
+        obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal, prev_action)
+        episode_return, outcome, steps, t0 = 0.0, "aborted", 0, frame.stamp_ns
+        while not self.stop.is_set():
+            if not self.evaluate:
+                self.maybe_swap_weights()
+            action = self.choose_action(obs)
+            try:
+                frame = self.sim.step(self.task.action_to_cmd(action))
+            except SimUnavailable as err:
+                self.log.warning(f"episode {self.episodes} aborted: {err}")
+                break  # the n-step tail of an aborted episode is dropped with `nstep`
+            steps += 1
+            next_obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal,
+                                         action)
+            result = self.task.outcome(frame.ranges, frame.position, frame.quaternion, goal,
+                                       frame.in_contact, frame.step)
+            episode_return += result.reward
+            if not self.evaluate:
+                for transition in nstep.add(obs, action, result.reward, next_obs,
+                                            result.terminated, result.truncated):
+                    self.queue_batch(self.packer.add(transition, self.policy_version))
+            obs = next_obs
+            if result.terminated or result.truncated:
+                outcome = result.outcome
+                break
+        self.steps += steps
+        self.publish_episode(goal, frame, episode_return, steps, outcome,
+                             (frame.stamp_ns - t0) / 1e9)
+        self.episodes += 1
+
+    def publish_episode(self, goal, frame, episode_return, steps, outcome, duration) -> None:
+        msg = EpisodeStats()
+        msg.stamp = self.learner_node.get_clock().now().to_msg()
+        msg.actor_id, msg.role = self.actor_id, self.role
+        msg.policy_version, msg.episode = self.policy_version, self.episodes
+        msg.episode_return, msg.steps = float(episode_return), steps
+        msg.outcome = OUTCOMES.get(outcome, EpisodeStats.OUTCOME_ABORTED)
+        msg.final_distance = float(np.linalg.norm(frame.position - goal))
+        msg.duration = float(duration)
+        msg.goal.x, msg.goal.y, msg.goal.z = (float(v) for v in goal)
+        self.episodes_pub.publish(msg)
+
+    def run(self) -> None:
+        self.learner_thread.start()
+        last_log, last_steps = time.monotonic(), 0
+        while not self.stop.is_set():
+            self.run_episode()
+            if 0 < self.p["max_episodes"] <= self.episodes:
+                break
+            now = time.monotonic()
+            if now - last_log >= self.p["log_every"]:
+                rate = (self.steps - last_steps) / (now - last_log)
+                self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
+                              f"policy v{self.policy_version}, outbox {len(self.outbox)}, "
+                              f"dropped {self.outbox.dropped} batches")
+                last_log, last_steps = now, self.steps
+        if not self.evaluate:  # the rows collected so far are whole transitions too
+            self.queue_batch(self.packer.flush())
+            self._drain_outbox(timeout=1.0)
+
+    def _drain_outbox(self, timeout: float) -> None:
+        deadline = time.monotonic() + timeout
+        while len(self.outbox) and time.monotonic() < deadline:
+            self.flush_outbox()
+            time.sleep(0.05)
+
+    def close(self) -> None:
+        # Executors before contexts: otherwise the process may abort at exit.
+        self.learner_executor.shutdown(timeout_sec=2.0)
+        if self.learner_thread.is_alive():
+            self.learner_thread.join(timeout=2.0)
+        self.sim_executor.shutdown(timeout_sec=2.0)
+        for node in (self.sim_node, self.learner_node):
+            node.destroy_node()
+        for context in (self.sim_context, self.learner_context):
+            context.try_shutdown()
+
+
+def check_parameters(params: dict) -> None:
+    if params["role"] not in ROLES:
+        raise ValueError(f"role must be one of {', '.join(ROLES)}, got {params['role']!r}")
+    if params["eval_goals"] not in ("targets", "training"):
+        raise ValueError(f"eval_goals must be targets or training, got {params['eval_goals']!r}")
+    if params["actor_id"] < 0:
+        raise ValueError(f"actor_id must be >= 0, got {params['actor_id']}")
+    for name in ("learner_domain", "sim_domain_base"):
+        if not 0 <= params[name] <= 232:
+            raise ValueError(f"{name} must be a ROS domain id in 0..232, got {params[name]}")
+    if not 0 <= params["sim_domain_base"] + params["actor_id"] <= 232:
+        raise ValueError("sim_domain_base + actor_id must be a ROS domain id in 0..232")
+    if params["sim_domain_base"] + params["actor_id"] == params["learner_domain"]:
+        raise ValueError("the sim domain (sim_domain_base + actor_id) equals learner_domain")
+    for name in ("step_timeout", "reset_timeout", "max_backoff"):
+        if not (params[name] > 0 and math.isfinite(params[name])):
+            raise ValueError(f"{name} must be > 0, got {params[name]}")
+    for name in ("batch_size", "outbox_batches", "torch_threads"):
+        if params[name] < 1:
+            raise ValueError(f"{name} must be >= 1, got {params[name]}")
+
+
+def main(args: list[str] | None = None) -> int:
+    args = sys.argv if args is None else args
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    try:
+        params = read_parameters(args)
+        check_parameters(params)
+        actor = Actor(params, args, stop)
+    except (ValueError, WorldError) as err:
+        print(f"actor: {err}", file=sys.stderr)
+        return 2
+    try:
+        actor.run()
+    finally:
+        actor.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,637 @@
+"""PDSAC learner node: one replay, one agent, K actors on the learner domain.
+
+`ros2 run pdsac_learner learner --ros-args -p method:=pdsac-p -p world:=env1 -p run_dir:=runs/x`
+
+- Ingestion runs on its own executor thread: every /pdsac/experience TransitionBatch is
+  validated (dimensions, lengths, finite numbers, actions in [-1, 1], n-step rewards within the
+  task's bounds, n_steps in 1..n_step, known exploring actor) and either added to the
+  (thread-safe) replay or dropped with a counter and a throttled log line.
+- The main thread trains at `replay_ratio` updates per inserted transition once the replay holds
+  `min_replay` (sac.ReplayRatio: the learner waits when the actors are behind), publishes
+  PolicyWeights every `weights_every` updates (reliable + transient local, depth 1), writes a
+  checkpoint every `checkpoint_every` updates and at exit (atomic, newest `keep_checkpoints`
+  kept), and stops at `max_updates` or SIGINT / SIGTERM.
+- After max_updates it waits for `final_eval_episodes` evaluator episodes played with the final
+  weights and writes their success rate to run_dir/final_eval.json.
+- `resume:=true` continues from the newest checkpoint in run_dir: update counter, optimizers,
+  temperature, PER beta schedule and policy version (the replay refills; see replay.py).
+- Logs: console progress, run_dir/metrics.csv, run_dir/episodes.csv (every EpisodeStats; the
+  evaluator's are the training curve), TensorBoard events in run_dir/tb.
+
+The validation and bookkeeping classes at the top are ROS-free; the node is the bottom part.
+"""
+
+from __future__ import annotations
+
+import array
+import csv
+import json
+import math
+import os
+import re
+import signal
+import sys
+import tempfile
+import threading
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+OUTCOME_ARRIVED, OUTCOME_ABORTED = 1, 4  # hydrone_msgs/EpisodeStats constants
+EPISODE_FIELDS = ("wall_time", "learner_updates", "actor_id", "role", "policy_version",
+                  "episode", "episode_return", "steps", "outcome", "success", "final_distance",
+                  "duration", "goal_x", "goal_y", "goal_z")
+CHECKPOINT_RE = re.compile(r"^ckpt_(\d{9})\.pt$")
+
+
+# --- ROS-free core -----------------------------------------------------------------------------
+
+class InvalidBatch(ValueError):
+    """A TransitionBatch that must not reach the replay (the message says why)."""
+
+
+def reward_bounds(task_cfg, sim_cfg, n_step: int, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest and highest possible n-step discounted reward sums, indexed by k = 1..n_step.
+
+    A k-step window holds at most one terminal event (arrival or collision, discounted by
+    gamma^j <= 1), and every step pays step_reward plus shaping of at most `shaping` per m of
+    progress (the drone moves at most control_period times its top speed per step)."""
+    top_speed = math.hypot(sim_cfg.max_linear, sim_cfg.max_vertical)
+    shaping = abs(task_cfg.shaping) * top_speed * sim_cfg.control_period
+    events = (task_cfg.arrival_reward, task_cfg.collision_reward, 0.0)
+    per_step_low = min(task_cfg.step_reward, 0.0) - shaping
+    per_step_high = max(task_cfg.step_reward, 0.0) + shaping
+    discount_sum = np.concatenate([[0.0], np.cumsum(gamma ** np.arange(n_step))])  # [k]
+    lows = min(events) + per_step_low * discount_sum
+    highs = max(events) + per_step_high * discount_sum
+    slack = 1e-4 * max(1.0, -lows.min(), highs.max())  # float32 rounding of the actor's sums
+    return lows - slack, highs + slack
+
+
+class BatchValidator:
+    """Turns a TransitionBatch into replay rows, or raises InvalidBatch (no per-element loops)."""
+
+    def __init__(self, obs_dim: int, act_dim: int, n_step: int, bounds, explorer_ids,
+                 max_rows: int) -> None:
+        self.obs_dim, self.act_dim, self.n_step = obs_dim, act_dim, n_step
+        self.low, self.high = bounds
+        self.explorer_ids = frozenset(explorer_ids)
+        self.max_rows = max_rows
+
+    def __call__(self, msg) -> dict[str, np.ndarray]:
+        n, d, a = int(msg.batch_size), int(msg.obs_dim), int(msg.act_dim)
+        if msg.actor_id not in self.explorer_ids:
+            raise InvalidBatch(f"unknown exploring actor id {msg.actor_id}")
+        if (d, a) != (self.obs_dim, self.act_dim):
+            raise InvalidBatch(f"dims {d}/{a}, expected obs_dim {self.obs_dim}, "
+                               f"act_dim {self.act_dim}")
+        if not 1 <= n <= self.max_rows:
+            raise InvalidBatch(f"batch_size {n} not in 1..{self.max_rows}")
+        expected = {"obs": n * d, "next_obs": n * d, "actions": n * a, "rewards": n,
+                    "n_steps": n, "terminated": n}
+        for name, size in expected.items():
+            if len(getattr(msg, name)) != size:
+                raise InvalidBatch(f"{name} has {len(getattr(msg, name))} values, expected {size}")
+        if len(msg.priorities) not in (0, n):
+            raise InvalidBatch(f"priorities has {len(msg.priorities)} values, expected 0 or {n}")
+        rows = {
+            "obs": np.frombuffer(msg.obs, np.float32).reshape(n, d),
+            "next_obs": np.frombuffer(msg.next_obs, np.float32).reshape(n, d),
+            "actions": np.frombuffer(msg.actions, np.float32).reshape(n, a),
+            "rewards": np.frombuffer(msg.rewards, np.float32),
+            "n_steps": np.frombuffer(msg.n_steps, np.uint8),
+            "terminated": np.frombuffer(msg.terminated, np.uint8),
+        }
+        for name in ("obs", "next_obs", "actions", "rewards"):
+            if not np.isfinite(rows[name]).all():
+                raise InvalidBatch(f"{name} has NaN or inf")
+        if np.abs(rows["actions"]).max() > 1.0 + 1e-6:
+            raise InvalidBatch("actions outside [-1, 1]")
+        k = rows["n_steps"]
+        if k.min() < 1 or k.max() > self.n_step:
+            raise InvalidBatch(f"n_steps outside 1..{self.n_step}")
+        if rows["terminated"].max() > 1:
+            raise InvalidBatch("terminated not 0/1")
+        r = rows["rewards"]
+        if ((r < self.low[k]) | (r > self.high[k])).any():
+            raise InvalidBatch("rewards outside the task's n-step bounds")
+        if len(msg.priorities):
+            priorities = np.frombuffer(msg.priorities, np.float32)
+            if not (np.isfinite(priorities).all() and priorities.min() >= 0):
+                raise InvalidBatch("priorities not finite and >= 0")
+            rows["priorities"] = priorities
+        return rows
+
+
+class CheckpointStore:
+    """run_dir/checkpoints/ckpt_<updates>.pt files; the newest `keep` survive."""
+
+    def __init__(self, run_dir: Path, keep: int) -> None:
+        self.dir = run_dir / "checkpoints"
+        self.keep = max(1, keep)
+
+    def paths(self) -> list[Path]:
+        if not self.dir.is_dir():
+            return []
+        found = [(int(m.group(1)), p) for p in self.dir.iterdir()
+                 if (m := CHECKPOINT_RE.match(p.name))]
+        return [p for _, p in sorted(found)]
+
+    def latest(self) -> Path | None:
+        paths = self.paths()
+        return paths[-1] if paths else None
+
+    def path_for(self, updates: int) -> Path:
+        self.dir.mkdir(parents=True, exist_ok=True)
+        return self.dir / f"ckpt_{updates:09d}.pt"
+
+    def prune(self) -> None:
+        for old in self.paths()[:-self.keep]:
+            old.unlink(missing_ok=True)
+
+
+def write_json_atomic(path: Path, data: dict) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "w") as out:
+        json.dump(data, out, indent=2)
+        out.write("\n")
+    os.replace(tmp, path)
+
+
+class CsvLog:
+    """Append-only CSV with a fixed header (written when the file is new), flushed per row."""
+
+    def __init__(self, path: Path, fields) -> None:
+        new = not path.exists() or path.stat().st_size == 0
+        self._file = path.open("a", newline="")
+        self._writer = csv.DictWriter(self._file, fieldnames=list(fields), extrasaction="ignore")
+        if new:
+            self._writer.writeheader()
+            self._file.flush()
+
+    def write(self, row: dict) -> None:
+        self._writer.writerow(row)
+        self._file.flush()
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def success_summary(returns: list[float], successes: list[bool]) -> dict:
+    n = len(returns)
+    return {
+        "episodes": n,
+        "success_rate": 100.0 * sum(successes) / n if n else float("nan"),
+        "return_mean": float(np.mean(returns)) if n else float("nan"),
+        "return_std": float(np.std(returns)) if n else float("nan"),
+    }
+
+
+# --- ROS node ----------------------------------------------------------------------------------
+
+def _yaml_params(path: Path) -> tuple[dict, dict]:
+    """(ros__parameters, trailing comments as descriptions) of a ROS parameter file."""
+    document = yaml.safe_load(path.read_text())
+    params = dict(next(iter(document.values()))["ros__parameters"])
+    comments = {}
+    for line in path.read_text().splitlines():
+        body, _, comment = line.partition("#")
+        if ":" in body and comment:
+            comments[body.split(":", 1)[0].strip()] = comment.strip()
+    return params, comments
+
+
+def _learner_yaml() -> Path:
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        installed = Path(get_package_share_directory("pdsac_learner")) / "config" / "learner.yaml"
+        if installed.is_file():
+            return installed
+    except (ImportError, LookupError):
+        pass
+    return Path(__file__).resolve().parent.parent / "config" / "learner.yaml"
+
+
+TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # pdsac.yaml keys the node does not use
+
+
+def read_parameters(node) -> tuple[dict, dict]:
+    """(learning cfg from load_config, node-only params), declared as ROS parameters with
+    descriptors; defaults from pdsac.yaml (with the method's preset) and learner.yaml."""
+    from rcl_interfaces.msg import ParameterDescriptor
+
+    from pdsac_learner.config import default_config_path, load_config
+
+    def declare(name, default, description):
+        descriptor = ParameterDescriptor(description=description, read_only=True,
+                                         dynamic_typing=True)
+        return node.declare_parameter(name, default, descriptor).value
+
+    node_defaults, node_docs = _yaml_params(_learner_yaml())
+    node_params = {k: declare(k, v, node_docs.get(k, k)) for k, v in node_defaults.items()}
+    pdsac_defaults, pdsac_docs = _yaml_params(default_config_path())
+    pdsac_defaults.pop("presets", None)
+    method = declare("method", pdsac_defaults["method"], pdsac_docs.get("method", "method"))
+    preset = load_config(method)  # ValueError (one line) for an unknown method
+    overrides = {}
+    for key, value in preset.items():
+        if key in ("method", *TRAIN_LOCAL_ONLY):
+            continue
+        overrides[key] = declare(key, value, pdsac_docs.get(key, key))
+    cfg = load_config(method, overrides=overrides)
+    for key in ("learner_domain", "weights_every", "keep_checkpoints", "n_actors",
+                "max_batch_rows", "final_eval_episodes"):
+        if not isinstance(node_params[key], int) or isinstance(node_params[key], bool):
+            raise ValueError(f"parameter '{key}' must be an integer, got {node_params[key]!r}")
+    if node_params["weights_every"] < 1 or node_params["max_batch_rows"] < 1:
+        raise ValueError("weights_every and max_batch_rows must be >= 1")
+    if not -1 <= node_params["learner_domain"] <= 232:
+        raise ValueError(f"learner_domain must be -1 or 0..232, got {node_params['learner_domain']}")
+    return cfg, node_params
+
+
+def policy_message(agent, version: int, stamp):
+    from hydrone_msgs.msg import PolicyWeights
+
+    from pdsac_learner.policy import flatten_policy
+
+    architecture, data = flatten_policy(agent.policy)
+    msg = PolicyWeights()
+    msg.stamp, msg.version, msg.learner_updates = stamp, version, agent.updates
+    msg.architecture = architecture
+    flat = array.array("f")
+    flat.frombytes(data.tobytes())
+    msg.data = flat
+    return msg
+
+
+class Learner:
+    """The node's state and its two loops (ingestion callbacks, training in the main thread)."""
+
+    def __init__(self, node, cfg: dict, params: dict, stop: threading.Event) -> None:
+        import torch
+        from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
+        from hydrone_sim.config import load_sim_params
+        from hydrone_sim.task import NavTask
+        from hydrone_sim.world import load_world
+        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+        from pdsac_learner.replay import make_replay
+        from pdsac_learner.sac import Agent, ReplayRatio
+
+        self.node, self.cfg, self.p, self.stop = node, cfg, params, stop
+        self.log = node.get_logger()
+        torch.set_num_threads(cfg["torch_threads"])
+        torch.manual_seed(cfg["seed"])
+        sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
+        task = NavTask(load_world(cfg["world"]), task_cfg)
+        self.obs_dim, self.act_dim = task.obs_dim, task.act_dim
+        n_actors = params["n_actors"] or cfg["n_explorers"] + 1
+        self.validate = BatchValidator(
+            self.obs_dim, self.act_dim, cfg["n_step"],
+            reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
+            explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"])
+        self.known_actors = frozenset(range(n_actors))
+        self.agent = Agent(cfg, self.obs_dim, self.act_dim)
+        self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
+        self.ratio = ReplayRatio(cfg["replay_ratio"], cfg["min_replay"])
+
+        self.run_dir = Path(params["run_dir"]).expanduser()
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.checkpoints = CheckpointStore(self.run_dir, params["keep_checkpoints"])
+        self.version = 0
+        self.env_steps_before = 0  # transitions ingested by earlier runs (resume)
+        self._restore_or_refuse()
+        self.start_updates = self.agent.updates
+
+        # ingestion state (written by the executor thread)
+        self.lock = threading.Lock()
+        self.data_ready = threading.Event()
+        self.inserted = 0
+        self.rejected = 0
+        self.reject_reasons: dict[str, int] = {}
+        self.last_reject_log = 0.0
+        self.lag_sum = self.lag_batches = 0
+        self.last_sequence: dict[int, int] = {}
+        self.missing_batches = 0
+        self.eval_returns: deque = deque(maxlen=100)  # the paper's moving-average window
+        self.eval_successes: deque = deque(maxlen=100)
+        self.final_eval: list[tuple[float, bool]] = []
+        self.final_version = None
+
+        reliable = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.weights_pub = node.create_publisher(PolicyWeights, "/pdsac/policy", latched)
+        node.create_subscription(TransitionBatch, "/pdsac/experience", self.on_batch, reliable)
+        node.create_subscription(EpisodeStats, "/pdsac/episodes", self.on_episode, reliable)
+
+        self._open_logs()
+        if self.version > 0:  # resumed: actors get the restored weights at once
+            self.publish_weights(bump=False)
+
+    # --- checkpoints -----------------------------------------------------------------------
+    def _restore_or_refuse(self) -> None:
+        from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
+
+        candidates = self.checkpoints.paths()
+        if not self.p["resume"]:
+            if candidates:
+                raise ValueError(f"{self.run_dir} already has checkpoints; pass resume:=true "
+                                 "or use a new run_dir")
+            return
+        if not candidates:
+            self.log.info(f"resume: no checkpoint in {self.run_dir} yet, starting fresh")
+            return
+        for latest in reversed(candidates):  # newest first; an unreadable one is skipped
+            try:
+                extra = load_checkpoint(latest, self.agent)["extra"]
+                break
+            except CheckpointError as err:
+                self.log.warning(f"resume: skipping {latest.name}: {err}")
+                failure = err
+        else:
+            raise ValueError(f"cannot resume from {self.checkpoints.dir}: {failure}")
+        self.version = int(extra.get("policy_version", 0))
+        self.env_steps_before = int(extra.get("env_steps", 0))
+        self.replay.set_progress(self.agent.updates / self.cfg["max_updates"])
+        self.log.info(f"resumed from {latest.name}: {self.agent.updates} updates, "
+                      f"policy version {self.version}")
+
+    def save_checkpoint(self) -> None:
+        from pdsac_learner.checkpoint import save_checkpoint
+
+        path = self.checkpoints.path_for(self.agent.updates)
+        save_checkpoint(path, self.agent, {"policy_version": self.version,
+                                           "env_steps": self.env_steps(),
+                                           "method": self.cfg["method"],
+                                           "world": self.cfg["world"]})
+        self.checkpoints.prune()
+
+    # --- logs ------------------------------------------------------------------------------
+    def _open_logs(self) -> None:
+        from torch.utils.tensorboard import SummaryWriter
+
+        from pdsac_learner.sac import METRIC_NAMES
+
+        self.metric_names = METRIC_NAMES
+        self.metrics_csv = CsvLog(self.run_dir / "metrics.csv", (
+            "wall_time", "updates", "env_steps", "replay_size", "updates_per_s",
+            "env_steps_per_s", "policy_version", "policy_lag", "accepted_batches",
+            "rejected_batches", "missing_batches", "eval_return_mean", "eval_success_rate",
+            *METRIC_NAMES))
+        self.episodes_csv = CsvLog(self.run_dir / "episodes.csv", EPISODE_FIELDS)
+        self.tb = SummaryWriter(log_dir=str(self.run_dir / "tb"))
+        write_json_atomic(self.run_dir / "config.json",
+                          {"learner": self.cfg, "node": self.p, "obs_dim": self.obs_dim,
+                           "act_dim": self.act_dim})
+        self.accepted_batches = 0
+
+    def env_steps(self) -> int:
+        return self.env_steps_before + self.inserted
+
+    # --- ingestion (executor thread) -------------------------------------------------------
+    def on_batch(self, msg) -> None:
+        try:
+            rows = self.validate(msg)
+        except InvalidBatch as err:
+            self._reject(str(err))
+            return
+        self.replay.add(rows["obs"], rows["actions"], rows["rewards"], rows["next_obs"],
+                        rows["n_steps"], rows["terminated"], rows.get("priorities"))
+        with self.lock:
+            self.inserted += len(rows["rewards"])
+            self.accepted_batches += 1
+            self.lag_sum += max(0, self.version - int(msg.policy_version))
+            self.lag_batches += 1
+            previous = self.last_sequence.get(msg.actor_id)
+            if previous is not None and msg.sequence > previous + 1:
+                self.missing_batches += msg.sequence - previous - 1
+            self.last_sequence[msg.actor_id] = int(msg.sequence)
+        self.data_ready.set()
+
+    def _reject(self, reason: str) -> None:
+        with self.lock:
+            self.rejected += 1
+            kind = reason.split(" ")[0]
+            self.reject_reasons[kind] = self.reject_reasons.get(kind, 0) + 1
+            now = time.monotonic()
+            if now - self.last_reject_log < 5.0:
+                return
+            self.last_reject_log = now
+            count = self.rejected
+        self.log.warning(f"rejected {count} experience batches so far (last: {reason})")
+
+    def on_episode(self, msg) -> None:
+        if msg.actor_id not in self.known_actors:
+            return
+        success = msg.outcome == OUTCOME_ARRIVED
+        row = {"wall_time": f"{time.time():.3f}", "learner_updates": self.agent.updates,
+               "actor_id": msg.actor_id, "role": msg.role, "policy_version": msg.policy_version,
+               "episode": msg.episode, "episode_return": f"{msg.episode_return:.3f}",
+               "steps": msg.steps, "outcome": msg.outcome, "success": int(success),
+               "final_distance": f"{msg.final_distance:.3f}", "duration": f"{msg.duration:.1f}",
+               "goal_x": f"{msg.goal.x:.3f}", "goal_y": f"{msg.goal.y:.3f}",
+               "goal_z": f"{msg.goal.z:.3f}"}
+        with self.lock:
+            self.episodes_csv.write(row)
+            if msg.role != "evaluate" or msg.outcome == OUTCOME_ABORTED:
+                return
+            self.eval_returns.append(float(msg.episode_return))
+            self.eval_successes.append(success)
+            self.tb.add_scalar("eval/episode_return", msg.episode_return, self.agent.updates)
+            self.tb.add_scalar("eval/success", float(success), self.agent.updates)
+            if self.final_version is not None and msg.policy_version == self.final_version:
+                self.final_eval.append((float(msg.episode_return), success))
+
+    # --- training (main thread) ------------------------------------------------------------
+    def publish_weights(self, bump: bool = True) -> None:
+        if bump:
+            self.version += 1
+        stamp = self.node.get_clock().now().to_msg()
+        self.weights_pub.publish(policy_message(self.agent, self.version, stamp))
+
+    def owed_updates(self) -> int:
+        with self.lock:
+            inserted = self.inserted
+        if len(self.replay) < self.cfg["batch_size"]:
+            return 0
+        return self.ratio.owed(self.agent.updates - self.start_updates, inserted)
+
+    def train(self) -> None:
+        cfg, p = self.cfg, self.p
+        max_updates = cfg["max_updates"]
+        last_log = time.monotonic()
+        last_updates, last_steps = self.agent.updates, self.env_steps()
+        metrics: dict[str, float] = {}
+        self.log.info(f"training {cfg['method']} on {cfg['world']}: {self.agent.updates}/"
+                      f"{max_updates} updates, replay ratio {cfg['replay_ratio']}, "
+                      f"min_replay {cfg['min_replay']}, run_dir {self.run_dir}")
+        while not self.stop.is_set() and self.agent.updates < max_updates:
+            owed = min(self.owed_updates(), max_updates - self.agent.updates, 50)
+            if owed == 0:
+                self.data_ready.wait(timeout=0.05)
+                self.data_ready.clear()
+            for _ in range(owed):
+                metrics = self.update_once()
+            now = time.monotonic()
+            if now - last_log >= p["log_every"]:
+                dt = now - last_log
+                self.log_progress(metrics, (self.agent.updates - last_updates) / dt,
+                                  (self.env_steps() - last_steps) / dt)
+                last_log, last_updates, last_steps = now, self.agent.updates, self.env_steps()
+
+    def update_once(self) -> dict[str, float]:
+        cfg, p = self.cfg, self.p
+        batch = self.replay.sample(cfg["batch_size"])
+        metrics, priorities = self.agent.update(batch)
+        if self.replay.prioritized:
+            self.replay.update_priorities(batch["indexes"], priorities)
+        updates = self.agent.updates
+        self.replay.set_progress(min(1.0, updates / cfg["max_updates"]))
+        if updates % p["weights_every"] == 0:
+            self.publish_weights()
+        if cfg["checkpoint_every"] and updates % cfg["checkpoint_every"] == 0:
+            self.save_checkpoint()
+        return metrics
+
+    def log_progress(self, metrics: dict, updates_per_s: float, steps_per_s: float) -> None:
+        with self.lock:
+            lag = self.lag_sum / self.lag_batches if self.lag_batches else float("nan")
+            self.lag_sum = self.lag_batches = 0
+            eval_mean = float(np.mean(self.eval_returns)) if self.eval_returns else float("nan")
+            success = (100.0 * float(np.mean(self.eval_successes)) if self.eval_successes
+                       else float("nan"))
+            n_eval = len(self.eval_returns)
+            row = {"wall_time": f"{time.time():.3f}", "updates": self.agent.updates,
+                   "env_steps": self.env_steps(), "replay_size": len(self.replay),
+                   "updates_per_s": f"{updates_per_s:.2f}", "env_steps_per_s": f"{steps_per_s:.1f}",
+                   "policy_version": self.version, "policy_lag": f"{lag:.2f}",
+                   "accepted_batches": self.accepted_batches, "rejected_batches": self.rejected,
+                   "missing_batches": self.missing_batches,
+                   "eval_return_mean": f"{eval_mean:.2f}", "eval_success_rate": f"{success:.1f}",
+                   **{k: f"{v:.5g}" for k, v in metrics.items()}}
+            self.metrics_csv.write(row)
+            step = self.agent.updates
+            self.tb.add_scalar("learner/updates_per_s", updates_per_s, step)
+            self.tb.add_scalar("learner/env_steps_per_s", steps_per_s, step)
+            self.tb.add_scalar("learner/replay_size", len(self.replay), step)
+            if lag == lag:
+                self.tb.add_scalar("learner/policy_lag", lag, step)
+            for key, value in metrics.items():
+                self.tb.add_scalar(f"loss/{key}", value, step)
+            rejected = self.rejected
+        self.log.info(
+            f"updates {self.agent.updates}/{self.cfg['max_updates']} ({updates_per_s:.1f}/s) | "
+            f"env steps {self.env_steps()} ({steps_per_s:.0f}/s) | replay {len(self.replay)} | "
+            f"policy v{self.version} lag {lag:.1f} | eval return {eval_mean:.1f} "
+            f"success {success:.0f}% ({n_eval} ep) | rejected {rejected}")
+
+    def final_evaluation(self) -> dict | None:
+        """Waits for final_eval_episodes evaluator episodes of the final weights."""
+        wanted = self.p["final_eval_episodes"]
+        if wanted <= 0 or self.stop.is_set():
+            return None
+        with self.lock:
+            self.final_version = self.version
+        self.log.info(f"final evaluation: waiting for {wanted} evaluator episodes with policy "
+                      f"v{self.version}")
+        deadline = time.monotonic() + self.p["final_eval_timeout"]
+        while not self.stop.is_set() and time.monotonic() < deadline:
+            with self.lock:
+                if len(self.final_eval) >= wanted:
+                    break
+            time.sleep(0.2)
+        with self.lock:
+            episodes = self.final_eval[:wanted]
+        summary = success_summary([r for r, _ in episodes], [s for _, s in episodes])
+        summary.update({"method": self.cfg["method"], "world": self.cfg["world"],
+                        "policy_version": self.version, "learner_updates": self.agent.updates,
+                        "env_steps": self.env_steps(), "requested_episodes": wanted})
+        write_json_atomic(self.run_dir / "final_eval.json", summary)
+        self.log.info(f"final evaluation: success {summary['success_rate']:.1f}% over "
+                      f"{summary['episodes']} episodes, return {summary['return_mean']:.1f} +- "
+                      f"{summary['return_std']:.1f}")
+        return summary
+
+    def close(self) -> None:
+        self.save_checkpoint()
+        with self.lock:
+            self.tb.close()
+            self.metrics_csv.close()
+            self.episodes_csv.close()
+
+
+def main(args: list[str] | None = None) -> int:
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+
+    args = sys.argv if args is None else args
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+
+    # Parameters first (the domain is one of them), on a short-lived context.
+    boot = Context()
+    rclpy.init(args=args, context=boot, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        boot_node = Node("learner", context=boot, start_parameter_services=False)
+        cfg, params = read_parameters(boot_node)
+        boot_node.destroy_node()
+    except ValueError as err:
+        print(f"learner: {err}", file=sys.stderr)
+        return 2
+    finally:
+        boot.try_shutdown()
+
+    context = Context()
+    domain = params["learner_domain"] if params["learner_domain"] >= 0 else None
+    rclpy.init(args=args, context=context, domain_id=domain,
+               signal_handler_options=SignalHandlerOptions.NO)
+    node = Node("learner", context=context)
+    try:
+        read_parameters(node)  # the same declarations, visible to `ros2 param` on this node
+        learner = Learner(node, cfg, params, stop)
+    except ValueError as err:
+        print(f"learner: {err}", file=sys.stderr)
+        node.destroy_node()
+        context.try_shutdown()
+        return 2
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+
+    def spin() -> None:
+        try:
+            executor.spin()
+        except ExternalShutdownException:
+            pass
+
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
+    try:
+        learner.train()
+        if learner.agent.updates >= cfg["max_updates"]:
+            learner.publish_weights()
+            learner.final_evaluation()
+    finally:
+        learner.close()
+        node.get_logger().info(f"stopped at {learner.agent.updates} updates; "
+                               f"{learner.rejected} batches rejected")
+        executor.shutdown(timeout_sec=2.0)
+        spinner.join(timeout=2.0)
+        node.destroy_node()
+        context.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
