@@ -1,0 +1,457 @@
+"""The hydrone_sim ROS 2 node: a thin shell that translates topics, a service and parameters
+into calls on the ROS-free core (world, physics, task).
+
+    ros2 run hydrone_sim sim --ros-args -p world:=env2 [-p stepping:=realtime] \
+        [--params-file my_sim.yaml]
+
+Topics: publishes /hydrone/scan, /hydrone/odom, /hydrone/status (one stamp per control step),
+/hydrone/goal (transient local) and /clock (simulated time); subscribes /hydrone/cmd_vel;
+serves /hydrone/reset (hydrone_msgs/srv/ResetSim).
+
+Stepping:
+- "lockstep" (default): each valid cmd_vel advances exactly one control period and publishes
+  that step's scan, odom and status; nothing moves without a command. A reset publishes the
+  step-0 triple before it answers (its stamp is in the response). Simulated time advances by
+  one control period per step and per reset, so stamps are unique and /clock never goes back.
+  Scan, odom and status are reliable, depth 10, transient local: a late subscriber (say,
+  `ros2 topic echo --once`) still gets the latest step of an idle sim.
+- "realtime": a timer steps the sim every control_period / real_time_factor s of wall time,
+  holding the last command; the drone stops when no command came for cmd_timeout s.
+  Scan, odom and status use the sensor-data profile (best effort).
+
+Commands with NaN or inf are ignored (no step, a throttled warning); commands beyond the speed
+limits are clipped to them. Ranges travel as float32 and poses as float64 exactly as the core
+computes them, so a client running hydrone_sim.task sees the in-process observation bit for bit.
+"""
+
+from __future__ import annotations
+
+import array
+import dataclasses
+import math
+import os
+import signal
+import sys
+import time
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PointStamped, Twist
+from hydrone_msgs.msg import SimStatus
+from hydrone_msgs.srv import ResetSim
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidParameterTypeException, ParameterException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import LaserScan
+
+from hydrone_sim.config import (
+    SIM_FIELDS,
+    TASK_FIELDS,
+    SimConfig,
+    TaskConfig,
+    default_params_path,
+    load_sim_params,
+    read_param_file,
+)
+from hydrone_sim.task import NavTask
+from hydrone_sim.world import WorldError, available_worlds, load_world
+
+
+def _import_drone_sim():
+    """Imports DroneSim with pybullet's C-level "build time" banner kept off stderr, so that a
+    failing start prints its one error line only."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        from hydrone_sim.physics import DroneSim
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+    return DroneSim
+
+
+DroneSim = _import_drone_sim()
+
+PACKAGE = "hydrone_sim"
+STEPPING_MODES = ("lockstep", "realtime")
+
+# The node's own parameters (the core's SimConfig / TaskConfig fields are declared besides).
+# config/sim.yaml may set them too; these are the fallbacks when it does not.
+NODE_PARAMS: dict[str, tuple[object, str]] = {
+    "stepping": ("lockstep", "lockstep: one control step per cmd_vel; realtime: a timer steps"),
+    "real_time_factor": (1.0, "realtime stepping: simulated seconds per wall-clock second"),
+    "cmd_timeout": (
+        0.5,
+        "realtime stepping: s of wall time without cmd_vel before the drone stops",
+    ),
+    "odom_frame": ("odom", "frame of odometry, goal and status (REP-105)"),
+    "base_frame": ("base_link", "frame of the drone's body and its lidar (REP-105)"),
+    "seed": (0, "seed of the sim's random generator (goal sampling, noise); reset can reseed"),
+}
+
+# Ranges for the parameters where a value outside them can only be a mistake.
+_POSITIVE = (1e-9, 1e9)
+_NON_NEGATIVE = (0.0, 1e9)
+FLOAT_RANGES: dict[str, tuple[float, float]] = {
+    "control_period": _POSITIVE,
+    "max_linear": _NON_NEGATIVE,
+    "max_angular": _NON_NEGATIVE,
+    "max_vertical": _NON_NEGATIVE,
+    "response_lag": _NON_NEGATIVE,
+    "cmd_noise": _NON_NEGATIVE,
+    "fov": (1e-6, 2.0 * math.pi),
+    "range_min": _NON_NEGATIVE,
+    "range_max": _POSITIVE,
+    "lidar_noise": _NON_NEGATIVE,
+    "real_time_factor": _POSITIVE,
+    "cmd_timeout": _POSITIVE,
+}
+INT_RANGES: dict[str, tuple[int, int]] = {
+    "n_beams": (1, 4096),
+    "max_steps": (1, 10**9),
+    "seed": (0, 2**63 - 1),
+}
+
+
+STOP = (0.0, 0.0, 0.0)
+
+
+def goal_generator(seed: int) -> np.random.Generator:
+    """The goal sampler's generator: its own stream, apart from the core's noise generator."""
+    return np.random.default_rng([seed, 1])
+
+
+class StartupError(Exception):
+    """A problem with the node's configuration, reported as one line before exiting."""
+
+
+def _descriptor(name: str, description: str) -> ParameterDescriptor:
+    descriptor = ParameterDescriptor(name=name, description=description, read_only=True)
+    if name in FLOAT_RANGES:
+        low, high = FLOAT_RANGES[name]
+        descriptor.floating_point_range = [FloatingPointRange(from_value=low, to_value=high)]
+    if name in INT_RANGES:
+        low, high = INT_RANGES[name]
+        descriptor.integer_range = [IntegerRange(from_value=low, to_value=high, step=1)]
+    return descriptor
+
+
+def _stamp(nanoseconds: int) -> Time:
+    sec, nanosec = divmod(nanoseconds, 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+class SimNode(Node):
+    """Owns one DroneSim and its NavTask (for goal sampling) and serves them over ROS."""
+
+    def __init__(self) -> None:
+        super().__init__("hydrone_sim")
+        self.params_file = str(default_params_path())
+        sim_cfg, task_cfg, node_cfg = self._declare_parameters()
+        self.sim_cfg, self.task_cfg = sim_cfg, task_cfg
+        self.stepping = node_cfg["stepping"]
+        self.cmd_timeout = node_cfg["cmd_timeout"]
+        self.real_time_factor = node_cfg["real_time_factor"]
+
+        self.world = load_world(sim_cfg.world)
+        self.sim = DroneSim(self.world, sim_cfg, seed=node_cfg["seed"])
+        self.task = NavTask(self.world, task_cfg)
+        self.goal_rng = goal_generator(node_cfg["seed"])
+        self.period_ns = round(sim_cfg.control_period * 1e9)
+
+        self.sim_time_ns = 0
+        self.episode = -1  # the start-up reset makes it 0; each /hydrone/reset counts up
+        self.step_count = 0
+        self.goal = np.zeros(3)
+        self.cmd = STOP
+        self.last_cmd_wall = -math.inf
+
+        self._make_messages(node_cfg["odom_frame"], node_cfg["base_frame"])
+        self._make_interfaces()
+        self.reset_episode(None, self.task.sample_goal(self.goal_rng))
+        self.get_logger().info(
+            f"world {sim_cfg.world}, {self.stepping} stepping, control period "
+            f"{sim_cfg.control_period} s, {sim_cfg.n_beams} beams"
+        )
+
+    # --- configuration ------------------------------------------------------------------
+    def _declare_parameters(self) -> tuple[SimConfig, TaskConfig, dict]:
+        """Declares one read-only ROS parameter per config field with sim.yaml's defaults;
+        --params-file and -p override them. Returns the configs built from the final values."""
+        try:
+            file_params = read_param_file(self.params_file)
+            sim_defaults, task_defaults = load_sim_params(self.params_file)
+        except ValueError as exc:
+            raise StartupError(_one_line(exc)) from exc
+        defaults = {**dataclasses.asdict(sim_defaults), **dataclasses.asdict(task_defaults)}
+        docs = {name: doc for name, (_, doc) in {**SIM_FIELDS, **TASK_FIELDS}.items()}
+        values = {name: self._declare(name, defaults[name], docs[name]) for name in docs}
+        node_cfg = {
+            name: self._declare(name, file_params.get(name, fallback), description)
+            for name, (fallback, description) in NODE_PARAMS.items()
+        }
+        if node_cfg["stepping"] not in STEPPING_MODES:
+            raise StartupError(
+                f"parameter stepping: {node_cfg['stepping']!r} is not one of "
+                f"{', '.join(STEPPING_MODES)}"
+            )
+        try:
+            sim_cfg, task_cfg = load_sim_params(self.params_file, values)
+        except ValueError as exc:
+            raise StartupError(f"bad parameter: {_one_line(exc)}") from exc
+        return sim_cfg, task_cfg, node_cfg
+
+    def _declare(self, name: str, default, description: str):
+        try:
+            return self.declare_parameter(name, default, _descriptor(name, description)).value
+        except ParameterException as exc:
+            message = _one_line(exc).removesuffix(f": {name}")
+            if isinstance(exc, InvalidParameterTypeException) and "'DOUBLE'" in message:
+                message += " (write a decimal point, e.g. 2.0)"
+            raise StartupError(f"parameter {name}: {message}") from exc
+
+    # --- ROS interfaces -----------------------------------------------------------------
+    def _make_messages(self, odom_frame: str, base_frame: str) -> None:
+        """Preallocates the per-step messages and fills their constant fields once."""
+        cfg = self.sim_cfg
+        scan = LaserScan()
+        scan.header.frame_id = base_frame
+        scan.angle_min = self.sim.angle_min
+        scan.angle_increment = self.sim.angle_increment
+        scan.angle_max = self.sim.angle_max
+        scan.time_increment = 0.0
+        scan.scan_time = float(cfg.control_period)
+        scan.range_min = float(cfg.range_min)
+        scan.range_max = float(cfg.range_max)
+        self.scan_msg = scan
+
+        odom = Odometry()
+        odom.header.frame_id = odom_frame
+        odom.child_frame_id = base_frame
+        self.odom_msg = odom
+        self.status_msg = SimStatus()
+        self.status_msg.header.frame_id = odom_frame
+        self.goal_msg = PointStamped()
+        self.goal_msg.header.frame_id = odom_frame
+        self.clock_msg = ClockMsg()
+
+    def _make_interfaces(self) -> None:
+        if self.stepping == "lockstep":
+            # A lost message would stall a lockstep client; transient local serves late joiners.
+            step_qos = QoSProfile(
+                depth=10,
+                reliability=ReliabilityPolicy.RELIABLE,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL,
+            )
+        else:
+            step_qos = qos_profile_sensor_data
+        self.scan_pub = self.create_publisher(LaserScan, "/hydrone/scan", step_qos)
+        self.odom_pub = self.create_publisher(Odometry, "/hydrone/odom", step_qos)
+        self.status_pub = self.create_publisher(SimStatus, "/hydrone/status", step_qos)
+        goal_qos = QoSProfile(
+            depth=1,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        self.goal_pub = self.create_publisher(PointStamped, "/hydrone/goal", goal_qos)
+        clock_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", clock_qos)
+        self.create_subscription(Twist, "/hydrone/cmd_vel", self.on_cmd_vel, 10)
+        self.create_service(ResetSim, "/hydrone/reset", self.on_reset)
+        if self.stepping == "realtime":
+            # A steady clock, so the timer runs even if someone sets use_sim_time on this node.
+            period = self.sim_cfg.control_period / self.real_time_factor
+            self.create_timer(period, self.on_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    # --- callbacks ----------------------------------------------------------------------
+    def on_cmd_vel(self, msg: Twist) -> None:
+        cmd = (msg.linear.x, msg.angular.z, msg.linear.z)
+        if not all(math.isfinite(v) for v in cmd):
+            self.get_logger().warning(
+                f"ignoring a cmd_vel with NaN or inf: {cmd}", throttle_duration_sec=2.0
+            )
+            return
+        self.cmd = cmd  # DroneSim.step clips it to the speed limits
+        if self.stepping == "lockstep":
+            self.advance(self.cmd)
+        else:
+            self.last_cmd_wall = time.monotonic()
+
+    def on_timer(self) -> None:
+        if time.monotonic() - self.last_cmd_wall > self.cmd_timeout:
+            self.cmd = STOP
+        self.advance(self.cmd)
+
+    def on_reset(self, request: ResetSim.Request, response: ResetSim.Response):
+        try:
+            start = _pose_from_msg(request.start) if request.use_start else None
+            goal = _finite_xyz(request.goal, "goal") if request.use_goal else None
+            if request.use_seed and request.seed < 0:
+                raise ValueError(f"seed must be >= 0, got {request.seed}")
+        except ValueError as exc:
+            response.success = False
+            response.message = str(exc)
+            return response
+        if request.use_seed:
+            self.sim.reseed(request.seed)
+            self.goal_rng = goal_generator(request.seed)
+        if goal is None:
+            goal = self.task.sample_goal(self.goal_rng)
+        stamp = self.reset_episode(start, goal)
+        position, quaternion = self.sim.pose
+        response.success = True
+        p, o = response.start.position, response.start.orientation
+        p.x, p.y, p.z = position.tolist()
+        o.x, o.y, o.z, o.w = quaternion.tolist()
+        response.goal.x, response.goal.y, response.goal.z = self.goal.tolist()
+        response.episode = self.episode
+        response.stamp = stamp
+        return response
+
+    # --- stepping -----------------------------------------------------------------------
+    def reset_episode(self, start: tuple | None, goal: np.ndarray) -> Time:
+        """Puts the drone at start (None: the world's), sets the goal, publishes step 0."""
+        self.sim.reset(start)
+        self.goal = np.asarray(goal, dtype=np.float64)
+        self.episode += 1
+        self.step_count = 0
+        self.cmd = STOP
+        self.last_cmd_wall = -math.inf
+        self.status_msg.episode = self.episode
+        g = self.status_msg.goal
+        g.x, g.y, g.z = self.goal.tolist()
+        stamp = self._tick()
+        self.goal_msg.header.stamp = stamp
+        self.goal_msg.point = g
+        self.goal_pub.publish(self.goal_msg)
+        self.publish_step(stamp)
+        return stamp
+
+    def advance(self, cmd: tuple[float, float, float]) -> None:
+        self.sim.step(cmd)
+        self.step_count += 1
+        self.publish_step(self._tick())
+
+    def _tick(self) -> Time:
+        self.sim_time_ns += self.period_ns
+        return _stamp(self.sim_time_ns)
+
+    def publish_step(self, stamp: Time) -> None:
+        """Publishes scan, odom and status of the current state with one stamp, then /clock."""
+        position, quaternion = self.sim.pose
+        linear, angular = self.sim.velocity
+
+        scan = self.scan_msg
+        scan.header.stamp = stamp
+        scan.ranges = array.array("f", self.sim.scan().tobytes())  # float32, as the core
+
+        odom = self.odom_msg
+        odom.header.stamp = stamp
+        pose = odom.pose.pose
+        pose.position.x, pose.position.y, pose.position.z = position.tolist()
+        o = pose.orientation
+        o.x, o.y, o.z, o.w = quaternion.tolist()
+        twist = odom.twist.twist
+        twist.linear.x, twist.linear.y, twist.linear.z = linear.tolist()
+        twist.angular.x, twist.angular.y, twist.angular.z = angular.tolist()
+
+        status = self.status_msg
+        status.header.stamp = stamp
+        status.step = self.step_count
+        status.in_contact = bool(self.sim.in_contact())
+
+        self.scan_pub.publish(scan)
+        self.odom_pub.publish(odom)
+        self.status_pub.publish(status)
+        self.clock_msg.clock = stamp
+        self.clock_pub.publish(self.clock_msg)
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+def _finite_xyz(point, what: str) -> np.ndarray:
+    xyz = np.array([point.x, point.y, point.z], dtype=np.float64)
+    if not np.all(np.isfinite(xyz)):
+        raise ValueError(f"{what} has NaN or inf: {xyz.tolist()}")
+    return xyz
+
+
+def _pose_from_msg(pose) -> tuple[np.ndarray, np.ndarray]:
+    position = _finite_xyz(pose.position, "start position")
+    o = pose.orientation
+    quaternion = np.array([o.x, o.y, o.z, o.w], dtype=np.float64)
+    norm = float(np.linalg.norm(quaternion))
+    if not math.isfinite(norm) or norm < 1e-6:
+        raise ValueError(f"start orientation is not a quaternion: {quaternion.tolist()}")
+    return position, quaternion / norm
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    try:
+        extra = remove_ros_args(argv)[1:]
+    except Exception as exc:  # rclpy's RCLInvalidROSArgsError lives in a private module
+        print(
+            f"hydrone_sim: bad ROS arguments: {_one_line(exc).split(', at /')[0]}", file=sys.stderr
+        )
+        return 2
+    if extra:
+        print(
+            f"hydrone_sim: unexpected arguments {extra}; use --ros-args -p name:=value",
+            file=sys.stderr,
+        )
+        return 2
+    # Our own SIGINT/SIGTERM handlers: rclpy's shut the context down under the running
+    # executor, which can surface as an RCLError traceback instead of a clean exit.
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, frame: stop.append(signum))
+    node = None
+    try:
+        node = SimNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop:
+            executor.spin_once(timeout_sec=0.1)  # the timeout bounds the exit latency only
+        executor.shutdown()
+    except WorldError as exc:
+        message = _one_line(exc)
+        if "available" not in message:
+            message += f" (available worlds: {', '.join(available_worlds())})"
+        print(f"hydrone_sim: {message}", file=sys.stderr)
+        return 2
+    except StartupError as exc:
+        print(f"hydrone_sim: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

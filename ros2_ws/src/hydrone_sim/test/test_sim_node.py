@@ -1,0 +1,252 @@
+"""The sim node in a subprocess on the test's own ROS domain, driven like an actor would."""
+
+from __future__ import annotations
+
+import math
+import signal
+import sys
+import time
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import PointStamped
+from hydrone_msgs.srv import ResetSim
+from hydrone_sim.bench import LockstepClient, stamp_ns
+from nav_msgs.msg import Odometry
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+
+pytestmark = pytest.mark.ros
+
+PERIOD_NS = 200_000_000  # the default control period, 0.2 s
+INNER_WALL = 4.9  # m, inner faces of env1's walls (hydrone_sim/worlds/env1.yaml)
+
+
+def sim_command(*ros_args: str) -> list[str]:
+    return [sys.executable, "-m", "hydrone_sim.sim_node", "--ros-args", *ros_args]
+
+
+@pytest.fixture
+def client(ros_domain_env):
+    created = []
+
+    def make(qos=None) -> LockstepClient:
+        c = LockstepClient(ros_domain_env, name="test_client", **({"qos": qos} if qos else {}))
+        created.append(c)
+        return c
+
+    yield make
+    for c in created:
+        c.close()
+
+
+def start_sim(procs, ros_env, *ros_args: str):
+    return procs.start(sim_command("-p", "world:=env1", *ros_args), env=ros_env)
+
+
+def stop_cleanly(procs, proc, sig=signal.SIGINT) -> str:
+    rc = procs.stop(proc, sig)
+    output = proc.stdout.read()
+    assert rc == 0, output
+    assert "Traceback" not in output and "terminate called" not in output, output
+    return output
+
+
+def xyz(point) -> np.ndarray:
+    return np.array([point.x, point.y, point.z])
+
+
+def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
+    proc = start_sim(procs, ros_env)
+    sim = client()
+    clocks: list[int] = []
+    sim.node.create_subscription(
+        Clock, "/clock", lambda m: clocks.append(stamp_ns(m.clock)),
+        QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
+    )
+    sim.wait_connected()
+    request = ResetSim.Request(use_goal=True)
+    request.goal.x, request.goal.y, request.goal.z = 3.0, -3.0, 1.5
+    response, (scan, odom, status) = sim.reset(request)
+    assert response.success
+    assert xyz(response.start.position).tolist() == [0.0, 0.0, 2.5]
+
+    # The scan: 23 beams over 360 deg, consistent angles, float32 ranges matching the room.
+    assert len(scan.ranges) == 23
+    assert scan.header.frame_id == "base_link"
+    assert scan.angle_increment == pytest.approx(2 * math.pi / 23)
+    assert scan.angle_max == pytest.approx(scan.angle_min + 22 * scan.angle_increment)
+    assert scan.time_increment == 0.0
+    assert scan.scan_time == pytest.approx(0.2)
+    assert (scan.range_min, scan.range_max) == (pytest.approx(0.5), pytest.approx(10.0))
+    angles = scan.angle_min + scan.angle_increment * np.arange(23)
+    expected = INNER_WALL / np.maximum(np.abs(np.cos(angles)), np.abs(np.sin(angles)))
+    np.testing.assert_allclose(np.array(scan.ranges), expected, atol=0.01)
+
+    # The step-0 triple shares one stamp; odom carries the start pose and frames.
+    assert stamp_ns(scan.header.stamp) == stamp_ns(odom.header.stamp) == stamp_ns(
+        status.header.stamp) == stamp_ns(response.stamp)
+    assert (odom.header.frame_id, odom.child_frame_id) == ("odom", "base_link")
+    assert (status.step, status.episode, status.in_contact) == (0, response.episode, False)
+    assert xyz(status.goal).tolist() == [3.0, -3.0, 1.5]
+
+    # Full forward for 5 steps: 0.25 m/s * 0.2 s = 0.05 m per step, along +x (yaw 0).
+    # An over-limit command (1 m/s) is clipped to 0.25 m/s.
+    stamps = []
+    for k in range(1, 6):
+        scan, odom, status = sim.step(0.25 if k % 2 else 1.0)
+        assert status.step == k
+        assert stamp_ns(scan.header.stamp) == stamp_ns(odom.header.stamp) == stamp_ns(
+            status.header.stamp)
+        stamps.append(stamp_ns(status.header.stamp))
+        p = odom.pose.pose.position
+        assert (p.x, p.y, p.z) == pytest.approx((0.05 * k, 0.0, 2.5), abs=1e-4)
+        assert odom.twist.twist.linear.x == pytest.approx(0.25, abs=1e-4)
+    assert np.diff(stamps).tolist() == [PERIOD_NS] * 4
+    assert stamps[0] - stamp_ns(response.stamp) == PERIOD_NS
+    sim.spin_until(lambda: clocks and clocks[-1] == stamps[-1], 2.0)
+    assert clocks[-1] == stamps[-1]  # /clock follows the simulated time
+
+    # Nothing moves without a command.
+    sim.spin_until(lambda: False, 0.5)
+    assert not sim.triples
+
+    stop_cleanly(procs, proc)
+
+
+def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
+    proc = start_sim(procs, ros_env)
+    sim = client()
+    goals: list[PointStamped] = []
+    goal_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    sim.node.create_subscription(PointStamped, "/hydrone/goal", goals.append, goal_qos)
+    sim.wait_connected()
+    sim.spin_until(lambda: goals, 5.0)
+    assert goals, "the start-up goal is latched (transient local)"
+
+    first, _ = sim.reset()
+    for _ in range(3):
+        sim.step(0.25, 0.1, 0.25)
+
+    # A given start and goal.
+    request = ResetSim.Request(use_start=True, use_goal=True)
+    request.start.position.x, request.start.position.y, request.start.position.z = 1.0, -2.0, 1.0
+    request.start.orientation.z, request.start.orientation.w = math.sin(0.5), math.cos(0.5)
+    request.goal.x, request.goal.y, request.goal.z = -3.0, 3.0, 2.0
+    response, (scan, odom, status) = sim.reset(request)
+    assert response.success and response.episode == first.episode + 1
+    p, q = odom.pose.pose.position, odom.pose.pose.orientation
+    assert (p.x, p.y, p.z) == pytest.approx((1.0, -2.0, 1.0), abs=1e-9)
+    assert (q.z, q.w) == pytest.approx((math.sin(0.5), math.cos(0.5)), abs=1e-9)
+    assert status.step == 0 and xyz(status.goal).tolist() == [-3.0, 3.0, 2.0]
+    sim.spin_until(lambda: xyz(goals[-1].point).tolist() == [-3.0, 3.0, 2.0], 2.0)
+    assert goals[-1].header.frame_id == "odom"
+    assert xyz(goals[-1].point).tolist() == [-3.0, 3.0, 2.0]
+    assert stamp_ns(goals[-1].header.stamp) == stamp_ns(response.stamp)
+
+    # Heading yaw = 1 rad: forward moves along (cos 1, sin 1); twist stays in the body frame.
+    _, odom, _ = sim.step(0.25)
+    p = odom.pose.pose.position
+    assert (p.x, p.y) == pytest.approx((1.0 + 0.05 * math.cos(1), -2.0 + 0.05 * math.sin(1)),
+                                       abs=1e-4)
+    assert odom.twist.twist.linear.x == pytest.approx(0.25, abs=1e-4)
+    assert odom.twist.twist.linear.y == pytest.approx(0.0, abs=1e-4)
+
+    # No start, no goal: the world's start and a sampled training goal; a seed repeats it.
+    seeded = ResetSim.Request(use_seed=True, seed=7)
+    response_a, (_, odom, _) = sim.reset(seeded)
+    p = odom.pose.pose.position
+    assert (p.x, p.y, p.z) == (0.0, 0.0, 2.5)
+    goal_a = xyz(response_a.goal)
+    assert np.all(np.abs(goal_a[:2]) <= 3.5) and 0.5 <= goal_a[2] <= 3.5
+    response_b, _ = sim.reset()
+    response_c, _ = sim.reset(seeded)
+    assert xyz(response_c.goal).tolist() == goal_a.tolist()
+    assert xyz(response_b.goal).tolist() != goal_a.tolist()
+
+    # A bad request is refused with a reason, and the sim carries on.
+    bad = ResetSim.Request(use_goal=True)
+    bad.goal.x = math.nan
+    refused, triple = sim.reset(bad)
+    assert not refused.success and "goal" in refused.message and triple is None
+
+    stop_cleanly(procs, proc, signal.SIGTERM)
+
+
+def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
+    params = tmp_path / "sim.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    n_beams: 12\n    range_max: 4.0\n")
+    proc = start_sim(procs, ros_env, "--params-file", str(params))
+    sim = client()
+    sim.wait_connected()
+    _, (scan, _, _) = sim.reset()
+    assert len(scan.ranges) == 12 and scan.range_max == pytest.approx(4.0)
+    assert all(math.isinf(r) for r in scan.ranges)  # the walls are beyond 4 m
+
+    sim.send(math.nan)
+    sim.send(0.1, math.inf)
+    sim.spin_until(lambda: False, 0.5)
+    assert not sim.triples, "a NaN/inf command must not advance the sim"
+    _, odom, status = sim.step(0.25)
+    assert status.step == 1
+    assert odom.pose.pose.position.x == pytest.approx(0.05, abs=1e-4)
+    output = stop_cleanly(procs, proc)
+    assert "ignoring a cmd_vel with NaN or inf" in output
+    assert output.count("ignoring a cmd_vel") == 1, "the warning is throttled"
+
+
+def test_realtime_holds_command_then_stops(procs, ros_env, client):
+    # 5x real time: a step every 0.04 s of wall time.
+    proc = start_sim(procs, ros_env, "-p", "stepping:=realtime", "-p", "real_time_factor:=5.0")
+    sim = client(qos=qos_profile_sensor_data)
+    sim.wait_connected()
+    positions: list[tuple[float, float]] = []  # (wall time, x)
+    sim.subscriptions.append(sim.node.create_subscription(
+        Odometry, "/hydrone/odom",
+        lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
+        qos_profile_sensor_data,
+    ))
+    response, _ = sim.reset()
+    assert response.success
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 1.0:  # command for 1 s wall = 5 s simulated
+        sim.send(0.25)
+        sim.spin_until(lambda: False, 0.1)
+    t_last_cmd = time.monotonic()
+    sim.spin_until(lambda: False, 1.5)  # cmd_timeout 0.5 s, then standing still
+    moved = [x for t, x in positions if t <= t_last_cmd]
+    still = [x for t, x in positions if t >= t_last_cmd + 0.7]
+    assert moved[-1] > 0.5, f"5 simulated s at 0.25 m/s should move > 0.5 m, got {moved[-1]}"
+    assert len(still) > 10, "the timer keeps stepping without commands"
+    assert max(still) - min(still) < 1e-9, "the drone stops after cmd_timeout"
+    # It held the last command for about cmd_timeout = 0.5 s wall = 2.5 s simulated (0.625 m).
+    assert 0.3 < still[0] - moved[-1] < 0.7
+    stop_cleanly(procs, proc)
+
+
+@pytest.mark.parametrize(
+    "args, expect",
+    [
+        (["-p", "world:=nowhere"], ["unknown world 'nowhere'", "env1", "env3"]),
+        (["-p", "stepping:=sometimes"], ["stepping", "lockstep", "realtime"]),
+        (["-p", "control_period:=-1.0"], ["control_period"]),
+    ],
+)
+def test_bad_configuration_is_one_line(procs, ros_env, args, expect):
+    proc = procs.start(sim_command(*args), env=ros_env)
+    proc.wait(timeout=30)
+    lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
+    assert proc.returncode != 0
+    assert len(lines) == 1, lines
+    assert all(text in lines[0] for text in expect), lines[0]
+
+
+def test_malformed_world_file_is_one_line(procs, ros_env, tmp_path):
+    world = tmp_path / "broken.yaml"
+    world.write_text("start: {position: [0, 0]}\nwalls: []\n")
+    proc = procs.start(sim_command("-p", f"world:={world}"), env=ros_env)
+    proc.wait(timeout=30)
+    lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
+    assert proc.returncode != 0
+    assert len(lines) == 1 and str(world) in lines[0] and "env2" in lines[0], lines
