@@ -1,0 +1,132 @@
+"""rosbag2 export of evaluation episodes, written with the `rosbags` library (no ROS needed).
+
+One bag holds every trajectory given, stamped with simulated time, on the topics a user of the
+real robot sees: /hydrone/scan (sensor_msgs/LaserScan), /hydrone/odom (nav_msgs/Odometry),
+/hydrone/cmd_vel (geometry_msgs/Twist) and /hydrone/goal (geometry_msgs/PointStamped, once per
+episode). Episodes follow each other on one time line: each starts `EPISODE_GAP_NS` after the
+previous one ended, since every episode's simulated clock restarts near zero.
+The bag directory is built next to the target and moved into place (atomic for readers).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore
+
+if TYPE_CHECKING:
+    from pdsac_learner.evaluate import Trajectory
+
+TOPICS = {
+    "/hydrone/scan": "sensor_msgs/msg/LaserScan",
+    "/hydrone/odom": "nav_msgs/msg/Odometry",
+    "/hydrone/cmd_vel": "geometry_msgs/msg/Twist",
+    "/hydrone/goal": "geometry_msgs/msg/PointStamped",
+}
+EPISODE_GAP_NS = 1_000_000_000
+STORAGES = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}
+
+_TS = get_typestore(Stores.ROS2_JAZZY)
+_T = _TS.types
+_COV0 = np.zeros(36, dtype=np.float64)
+
+
+def _time(ns: int):
+    return _T["builtin_interfaces/msg/Time"](sec=int(ns // 1_000_000_000),
+                                             nanosec=int(ns % 1_000_000_000))
+
+
+def _header(ns: int, frame_id: str):
+    return _T["std_msgs/msg/Header"](stamp=_time(ns), frame_id=frame_id)
+
+
+def _vec3(v) -> object:
+    return _T["geometry_msgs/msg/Vector3"](x=float(v[0]), y=float(v[1]), z=float(v[2]))
+
+
+def _scan(traj: Trajectory, i: int, ns: int):
+    g = traj.scan_geometry
+    return _T["sensor_msgs/msg/LaserScan"](
+        header=_header(ns, "base_link"),
+        angle_min=g["angle_min"], angle_max=g["angle_max"],
+        angle_increment=g["angle_increment"], time_increment=0.0,
+        scan_time=g.get("scan_time", 0.0), range_min=g["range_min"], range_max=g["range_max"],
+        ranges=np.asarray(traj.ranges[i], dtype=np.float32),
+        intensities=np.zeros(0, dtype=np.float32))
+
+
+def _odom(traj: Trajectory, i: int, ns: int):
+    p, q = traj.positions[i], traj.quaternions[i]
+    pose = _T["geometry_msgs/msg/Pose"](
+        position=_T["geometry_msgs/msg/Point"](x=float(p[0]), y=float(p[1]), z=float(p[2])),
+        orientation=_T["geometry_msgs/msg/Quaternion"](x=float(q[0]), y=float(q[1]),
+                                                       z=float(q[2]), w=float(q[3])))
+    twist = _T["geometry_msgs/msg/Twist"](linear=_vec3(traj.linear_velocity[i]),
+                                          angular=_vec3(traj.angular_velocity[i]))
+    return _T["nav_msgs/msg/Odometry"](
+        header=_header(ns, "odom"), child_frame_id="base_link",
+        pose=_T["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=_COV0),
+        twist=_T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=_COV0))
+
+
+def _cmd(cmd) -> object:
+    # cmd is (linear_x, angular_z, linear_z), the task's action order (docs/DESIGN.md).
+    return _T["geometry_msgs/msg/Twist"](linear=_vec3((cmd[0], 0.0, cmd[2])),
+                                         angular=_vec3((0.0, 0.0, cmd[1])))
+
+
+def _goal(goal, ns: int):
+    return _T["geometry_msgs/msg/PointStamped"](
+        header=_header(ns, "odom"),
+        point=_T["geometry_msgs/msg/Point"](x=float(goal[0]), y=float(goal[1]), z=float(goal[2])))
+
+
+def write_bag(path: str | Path, trajectories: Iterable[Trajectory], storage: str = "mcap") -> Path:
+    """Writes the trajectories as one rosbag2 directory at path (replaced if it exists)."""
+    if storage not in STORAGES:
+        raise ValueError(f"unknown bag storage {storage!r}; use one of {sorted(STORAGES)}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    scratch = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    tmp = scratch / "bag"
+    try:
+        with Writer(tmp, version=9, storage_plugin=STORAGES[storage]) as writer:
+            conns = {topic: writer.add_connection(topic, msgtype, typestore=_TS)
+                     for topic, msgtype in TOPICS.items()}
+
+            def put(topic: str, msg, ns: int) -> None:
+                writer.write(conns[topic], ns, _TS.serialize_cdr(msg, TOPICS[topic]))
+
+            offset = 0
+            for traj in trajectories:
+                stamps = np.asarray(traj.stamps_ns, dtype=np.int64)
+                start = offset - int(stamps[0])
+                put("/hydrone/goal", _goal(traj.goal, offset), offset)
+                for i in range(len(stamps)):
+                    ns = int(stamps[i]) + start
+                    put("/hydrone/scan", _scan(traj, i, ns), ns)
+                    put("/hydrone/odom", _odom(traj, i, ns), ns)
+                    if i < len(traj.cmds):
+                        put("/hydrone/cmd_vel", _cmd(traj.cmds[i]), ns)
+                offset = int(stamps[-1]) + start + EPISODE_GAP_NS
+        old = None
+        if path.exists():
+            old = scratch / "old"
+            os.replace(path, old)
+        os.replace(tmp, path)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    return path
+
+
+def message_counts(path: str | Path) -> dict[str, int]:
+    """Messages per topic in a rosbag2 directory (read back with rosbags)."""
+    with Reader(Path(path)) as reader:
+        return {c.topic: c.msgcount for c in reader.connections}

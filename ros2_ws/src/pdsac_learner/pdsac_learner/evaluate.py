@@ -1,0 +1,852 @@
+"""Evaluation on the paper's protocol, in-process or through the ROS graph.
+
+    python -m pdsac_learner.evaluate --checkpoint runs/NAME/checkpoint.pt --world env2 \
+        [--backend inprocess|ros] [--trials-per-target 25] [--targets FILE] [--seed S] \
+        [--out DIR] [--bag] [--no-plot] [--label NAME]
+    ros2 run pdsac_learner evaluate --ros-args -p checkpoint:=runs/NAME/checkpoint.pt \
+        -p world:=env2 [-p backend:=ros] ...       (the parameters of config/evaluate.yaml)
+
+Protocol (the paper's): the world's four fixed targets (or a targets file), trials_per_target
+trials each (25: 100 in all), the deterministic policy (tanh of the Gaussian mean), the task's
+reward with shaping forced off (200 arrival / -20 collision / 0), success = arrival. Every trial
+starts at the world's start pose; trial i gets its own seed derived from --seed (reseeding the
+sim's noise), so both back ends see the same noise and give the same results.
+
+Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask code):
+- inprocess: a hydrone_sim.physics.DroneSim in this process (fast). It is the very object the
+  gym env and the sim node wrap, driven directly so that both back ends share this loop.
+- ros: a hydrone_sim sim node started as a subprocess on a free ROS_DOMAIN_ID, driven in
+  lockstep over /hydrone/reset, /hydrone/cmd_vel and /hydrone/{scan,odom,status}: what is
+  evaluated is what runs on a robot.
+
+Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary + trials),
+eval_<world>.csv (one row per trial), trajectories_<world>.npz, trajectories_<world>.png/.pdf
+and, with --bag, bag_<world>/ (rosbag2, mcap). All written atomically.
+
+Library API: Policy (protocol: obs -> action), CheckpointPolicy, make_trials, InProcessSim,
+RosSim, run_trial, evaluate, summarize, format_row, write_results, save_trajectories,
+load_trajectories, EvaluationError.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+import yaml
+
+OUTCOMES = ("arrived", "collision", "timeout")
+
+
+class EvaluationError(Exception):
+    """Bad input or a failed back end; the message is the one line the user sees."""
+
+
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split()) or type(err).__name__
+
+
+# --- policies -------------------------------------------------------------------------------
+
+
+@runtime_checkable
+class Policy(Protocol):
+    """Anything that maps one observation float32[obs_dim] to one action in [-1, 1]^act_dim."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray: ...
+
+
+class CheckpointPolicy:
+    """The deterministic policy (tanh of the mean) of a learner checkpoint."""
+
+    def __init__(self, path: str | Path, obs_dim: int | None = None, act_dim: int = 3):
+        import torch
+
+        from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
+        from pdsac_learner.policy import GaussianPolicy
+
+        self.path = Path(path)
+        try:
+            payload = load_checkpoint(self.path)
+        except CheckpointError as err:
+            raise EvaluationError(_one_line(err)) from None
+        try:
+            arch = payload["architecture"]["policy"]
+            self.policy = GaussianPolicy(arch["obs_dim"], arch["act_dim"], arch["hidden"],
+                                         arch["log_std_min"], arch["log_std_max"])
+        except (KeyError, TypeError, ValueError) as err:
+            raise EvaluationError(
+                f"checkpoint {self.path} has no usable policy architecture ({_one_line(err)})"
+            ) from None
+        if obs_dim is not None and (self.policy.obs_dim, self.policy.act_dim) != (obs_dim, act_dim):
+            raise EvaluationError(
+                f"checkpoint {self.path} has a policy for obs_dim {self.policy.obs_dim}, "
+                f"act_dim {self.policy.act_dim}; this world's task needs obs_dim {obs_dim}, "
+                f"act_dim {act_dim}"
+            )
+        try:
+            self.policy.load_state_dict(payload["agent"]["policy"])
+        except (KeyError, TypeError, RuntimeError) as err:
+            raise EvaluationError(
+                f"checkpoint {self.path} policy weights do not fit its architecture "
+                f"({_one_line(err).split('. ')[0]})"
+            ) from None
+        self.policy.eval()
+        torch.set_num_threads(1)  # one observation at a time: threads only add overhead
+        self.config = payload.get("config", {})
+        self.extra = payload.get("extra", {})
+        self.updates = int(payload.get("agent", {}).get("updates", 0))
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.policy.act(obs, deterministic=True)
+
+
+# --- trials ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Trial:
+    index: int
+    target_index: int
+    target: tuple[float, float, float]
+    seed: int
+
+
+def trial_seed(seed: int, index: int) -> int:
+    """Seed of trial `index`: independent of the number of trials, the same in every back end."""
+    return int(np.random.SeedSequence([int(seed), int(index)]).generate_state(1, np.uint32)[0])
+
+
+def make_trials(targets: np.ndarray, trials_per_target: int, seed: int) -> list[Trial]:
+    """trials_per_target trials per target, target by target, each with its own seed."""
+    targets = np.asarray(targets, dtype=np.float64).reshape(-1, 3)
+    trials = []
+    for t, target in enumerate(targets):
+        for _ in range(trials_per_target):
+            i = len(trials)
+            trials.append(Trial(i, t, tuple(float(v) for v in target), trial_seed(seed, i)))
+    return trials
+
+
+def load_targets(path: str | Path) -> np.ndarray:
+    """Targets [[x, y, z], ...] from a YAML (a list, or {targets: [...]}) or CSV/text file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise EvaluationError(f"cannot read targets file {path}: {err.strerror}") from None
+    try:
+        if path.suffix.lower() in (".csv", ".txt"):
+            rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].startswith("#")]
+            if rows and not _is_number(rows[0][0]):
+                rows = rows[1:]  # a header line
+            data = [[float(v) for v in row] for row in rows]
+        else:
+            data = yaml.safe_load(text)
+            if isinstance(data, dict):
+                data = data.get("targets", data.get("eval_targets"))
+        targets = np.array(data, dtype=np.float64)
+    except (ValueError, TypeError, yaml.YAMLError) as err:
+        raise EvaluationError(f"targets file {path} is not a list of [x, y, z] "
+                              f"({_one_line(err)[:80]})") from None
+    if targets.ndim != 2 or targets.shape[1] != 3 or len(targets) == 0:
+        raise EvaluationError(f"targets file {path} must hold at least one [x, y, z] target, "
+                              f"got shape {list(targets.shape)}")
+    if not np.isfinite(targets).all():
+        raise EvaluationError(f"targets file {path} has NaN or infinite coordinates")
+    return targets
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+# --- simulators -----------------------------------------------------------------------------
+
+
+@dataclass
+class Frame:
+    """What the drone senses after a reset or a step (what scan + odom + status carry)."""
+
+    ranges: np.ndarray  # float32[n_beams]
+    position: np.ndarray  # float64[3]
+    quaternion: np.ndarray  # float64[4] xyzw
+    linear_velocity: np.ndarray  # float64[3], body frame
+    angular_velocity: np.ndarray  # float64[3], body frame
+    in_contact: bool
+    stamp_ns: int  # simulated time
+
+
+class InProcessSim:
+    """The DroneSim of this process; reset reseeds its noise like the sim node's reset does."""
+
+    def __init__(self, world, sim_config) -> None:
+        from hydrone_sim.physics import DroneSim
+
+        self.sim = DroneSim(world, sim_config)
+        self.period_ns = round(sim_config.control_period * 1e9)
+        self.stamp_ns = self.period_ns  # the sim node's clock after its start-up reset
+        self.vertical = sim_config.vertical_rangefinders
+        self.scan_geometry = {
+            "angle_min": float(self.sim.angle_min), "angle_max": float(self.sim.angle_max),
+            "angle_increment": float(self.sim.angle_increment),
+            "range_min": float(sim_config.range_min), "range_max": float(sim_config.range_max),
+            "scan_time": float(sim_config.control_period),
+        }
+
+    def _frame(self) -> Frame:
+        self.stamp_ns += self.period_ns  # the sim node's clock: one period per reset and step
+        position, quaternion = self.sim.pose
+        linear, angular = self.sim.velocity
+        ranges = self.sim.scan()
+        if self.vertical:  # the task expects (up, down) after the horizontal beams
+            ranges = np.concatenate([ranges, self.sim.vertical_scan()])
+        return Frame(ranges, position, quaternion, linear, angular,
+                     bool(self.sim.in_contact()), self.stamp_ns)
+
+    def reset(self, trial: Trial) -> Frame:
+        self.sim.reseed(trial.seed)
+        self.sim.reset(None)
+        return self._frame()
+
+    def step(self, cmd: np.ndarray) -> Frame:
+        self.sim.step(cmd)
+        return self._frame()
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+# Fast DDS (RTPS) well-known ports: 7400 + 250 * domain is the discovery multicast port and
+# + 10 the unicast discovery port of the domain's first participant. Domains 215..232 sit above
+# Linux's ephemeral port range, 0..101 below it; both are safe choices.
+_DOMAIN_CANDIDATES = (*range(215, 233), *range(60, 102))
+
+
+def domain_is_free(domain: int) -> bool:
+    """True when no DDS participant on this host holds the domain's first unicast port."""
+    port = 7400 + 250 * domain + 10
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        try:
+            sock.bind(("0.0.0.0", port))
+        except OSError:
+            return False
+    return True
+
+
+def free_domain() -> int:
+    for domain in _DOMAIN_CANDIDATES:
+        if domain_is_free(domain):
+            return domain
+    raise EvaluationError("no free ROS_DOMAIN_ID for the sim node; pass ros_domain / --ros-domain")
+
+
+class RosSim:
+    """A hydrone_sim sim node in a subprocess on its own domain, driven in lockstep."""
+
+    def __init__(self, world_arg: str, domain: int | None = None, timeout: float = 10.0,
+                 log_path: str | Path | None = None) -> None:
+        import rclpy
+        from geometry_msgs.msg import Twist
+        from hydrone_msgs.msg import SimStatus
+        from hydrone_msgs.srv import ResetSim
+        from nav_msgs.msg import Odometry
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import LaserScan
+
+        self.domain = free_domain() if domain is None or domain < 0 else int(domain)
+        self.timeout = timeout
+        self._ResetSim, self._Twist = ResetSim, Twist
+        env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), PYTHONUNBUFFERED="1")
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        self._log = open(log_path, "w+") if log_path else tempfile.TemporaryFile("w+")
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "hydrone_sim.sim_node", "--ros-args",
+             "-p", f"world:={world_arg}", "-p", "stepping:=lockstep"],
+            env=env, stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True)
+        self.context = rclpy.context.Context()
+        rclpy.init(context=self.context, domain_id=self.domain)
+        self.node = rclpy.create_node("pdsac_evaluate", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        # The sim's lockstep profile; transient local so the step-0 triple of a reset is never
+        # missed, and stale messages are told apart by (episode, step) below.
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self._scans: dict[int, Any] = {}
+        self._odoms: dict[int, Any] = {}
+        self._status: dict[int, Any] = {}
+        self.node.create_subscription(LaserScan, "/hydrone/scan",
+                                      lambda m: self._put(self._scans, m), qos)
+        self.node.create_subscription(Odometry, "/hydrone/odom",
+                                      lambda m: self._put(self._odoms, m), qos)
+        self.node.create_subscription(SimStatus, "/hydrone/status",
+                                      lambda m: self._put(self._status, m), qos)
+        self.cmd_pub = self.node.create_publisher(Twist, "/hydrone/cmd_vel", 10)
+        self.reset_client = self.node.create_client(ResetSim, "/hydrone/reset")
+        self.episode = -1
+        self.step_count = 0
+        self.scan_geometry: dict[str, float] = {}
+        self._wait(lambda: self.reset_client.service_is_ready()
+                   and self.cmd_pub.get_subscription_count() > 0, 30.0, "the sim node to start")
+
+    @staticmethod
+    def _put(store: dict, msg) -> None:
+        stamp = msg.header.stamp
+        store[stamp.sec * 1_000_000_000 + stamp.nanosec] = msg
+
+    def _wait(self, ready, timeout: float, what: str) -> None:
+        deadline = time.monotonic() + timeout
+        while not ready():
+            if self.proc.poll() is not None:
+                raise EvaluationError(f"the sim node exited (rc {self.proc.returncode}) "
+                                      f"while waiting for {what}: {self._log_tail()}")
+            if time.monotonic() > deadline:
+                raise EvaluationError(f"timed out after {timeout:.0f} s waiting for {what} "
+                                      f"(domain {self.domain})")
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def _log_tail(self) -> str:
+        try:
+            self._log.flush()
+            self._log.seek(0)
+            lines = [ln.strip() for ln in self._log.read().splitlines() if ln.strip()]
+        except (OSError, io.UnsupportedOperation):
+            return "(no log)"
+        return lines[-1] if lines else "(no output)"
+
+    def _frame_for(self, step: int) -> Frame | None:
+        for stamp, status in list(self._status.items()):
+            if (status.episode, status.step) != (self.episode, step):
+                if (status.episode, status.step) < (self.episode, step):
+                    del self._status[stamp]  # an earlier step (transient-local history)
+                continue
+            if stamp in self._scans and stamp in self._odoms:
+                scan, odom = self._scans.pop(stamp), self._odoms.pop(stamp)
+                del self._status[stamp]
+                for store in (self._scans, self._odoms):  # older leftovers
+                    for old in [s for s in store if s < stamp]:
+                        del store[old]
+                if not self.scan_geometry:
+                    self.scan_geometry = {
+                        "angle_min": scan.angle_min, "angle_max": scan.angle_max,
+                        "angle_increment": scan.angle_increment, "range_min": scan.range_min,
+                        "range_max": scan.range_max, "scan_time": scan.scan_time}
+                p, o = odom.pose.pose.position, odom.pose.pose.orientation
+                lin, ang = odom.twist.twist.linear, odom.twist.twist.angular
+                return Frame(np.frombuffer(scan.ranges, dtype=np.float32).copy()
+                             if not isinstance(scan.ranges, list)
+                             else np.array(scan.ranges, dtype=np.float32),
+                             np.array([p.x, p.y, p.z]), np.array([o.x, o.y, o.z, o.w]),
+                             np.array([lin.x, lin.y, lin.z]), np.array([ang.x, ang.y, ang.z]),
+                             bool(status.in_contact), stamp)
+        return None
+
+    def _await_step(self, step: int) -> Frame:
+        found: list[Frame] = []
+
+        def ready() -> bool:
+            frame = self._frame_for(step)
+            if frame is not None:
+                found.append(frame)
+            return bool(found)
+
+        self._wait(ready, self.timeout, f"step {step} of episode {self.episode} from the sim")
+        return found[0]
+
+    def reset(self, trial: Trial) -> Frame:
+        request = self._ResetSim.Request()
+        request.use_start = False
+        request.use_goal = True
+        request.goal.x, request.goal.y, request.goal.z = trial.target
+        request.use_seed = True
+        request.seed = int(trial.seed)
+        future = self.reset_client.call_async(request)
+        self._wait(future.done, self.timeout, "the sim's reply to /hydrone/reset")
+        response = future.result()
+        if response is None or not response.success:
+            why = response.message if response is not None else "no response"
+            raise EvaluationError(f"the sim refused the reset of trial {trial.index}: {why}")
+        self.episode, self.step_count = int(response.episode), 0
+        return self._await_step(0)
+
+    def step(self, cmd: np.ndarray) -> Frame:
+        msg = self._Twist()
+        msg.linear.x, msg.angular.z, msg.linear.z = (float(v) for v in cmd)
+        self.cmd_pub.publish(msg)
+        self.step_count += 1
+        return self._await_step(self.step_count)
+
+    def close(self) -> None:
+        try:
+            self.executor.shutdown(timeout_sec=1.0)
+            self.node.destroy_node()
+        finally:
+            self.context.try_shutdown()
+            if self.proc.poll() is None:
+                try:
+                    os.killpg(self.proc.pid, 2)  # SIGINT: the node's clean shutdown
+                    self.proc.wait(timeout=5)
+                except (ProcessLookupError, subprocess.TimeoutExpired):
+                    try:
+                        os.killpg(self.proc.pid, 9)
+                    except ProcessLookupError:
+                        pass
+                    self.proc.wait(timeout=5)
+            self._log.close()
+
+
+# --- the episode loop -----------------------------------------------------------------------
+
+
+@dataclass
+class TrialResult:
+    trial: int
+    target_index: int
+    target_x: float
+    target_y: float
+    target_z: float
+    seed: int
+    outcome: str
+    episode_return: float
+    steps: int
+    duration: float  # s of simulated time
+    final_distance: float  # m
+
+
+@dataclass
+class Trajectory:
+    """One evaluation episode, step 0 (after the reset) to the last step."""
+
+    trial: int
+    target_index: int
+    goal: np.ndarray  # float64[3]
+    outcome: str
+    episode_return: float
+    stamps_ns: np.ndarray  # int64[T + 1]
+    positions: np.ndarray  # float64[T + 1, 3]
+    quaternions: np.ndarray  # float64[T + 1, 4]
+    linear_velocity: np.ndarray  # float64[T + 1, 3]
+    angular_velocity: np.ndarray  # float64[T + 1, 3]
+    ranges: np.ndarray  # float32[T + 1, n_beams]
+    actions: np.ndarray  # float32[T, 3] in [-1, 1]
+    cmds: np.ndarray  # float64[T, 3] (linear_x, angular_z, linear_z)
+    scan_geometry: dict = field(default_factory=dict)
+
+
+def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Trajectory]:
+    """One episode: reset to the world's start with the trial's goal and seed, then act until
+    the task says the episode ended. Returns the accounting and the trajectory."""
+    goal = np.asarray(trial.target, dtype=np.float64)
+    frames = [sim.reset(trial)]
+    prev_action = np.zeros(task.act_dim, dtype=np.float32)
+    actions, cmds, total = [], [], 0.0
+    step, result = 0, None
+    while True:
+        f = frames[-1]
+        obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev_action)
+        action = np.clip(np.asarray(policy(obs), dtype=np.float32).reshape(task.act_dim), -1, 1)
+        if not np.isfinite(action).all():
+            raise EvaluationError(f"the policy returned a non-finite action in trial "
+                                  f"{trial.index}: {action.tolist()}")
+        cmd = np.asarray(task.action_to_cmd(action), dtype=np.float64)
+        frames.append(sim.step(cmd))
+        step += 1
+        f = frames[-1]
+        result = task.outcome(f.ranges, f.position, f.quaternion, goal, f.in_contact, step)
+        total += float(result.reward)
+        actions.append(action)
+        cmds.append(cmd)
+        prev_action = action
+        if result.terminated or result.truncated:
+            break
+    period = (frames[-1].stamp_ns - frames[0].stamp_ns) / 1e9 / step
+    final = float(np.linalg.norm(frames[-1].position - goal))
+    res = TrialResult(trial.index, trial.target_index, *trial.target, trial.seed,
+                      result.outcome, total, step, step * period, final)
+    traj = Trajectory(
+        trial.index, trial.target_index, goal, result.outcome, total,
+        np.array([f.stamp_ns for f in frames], dtype=np.int64),
+        np.array([f.position for f in frames]), np.array([f.quaternion for f in frames]),
+        np.array([f.linear_velocity for f in frames]),
+        np.array([f.angular_velocity for f in frames]),
+        np.array([f.ranges for f in frames], dtype=np.float32),
+        np.array(actions, dtype=np.float32), np.array(cmds),
+        dict(getattr(sim, "scan_geometry", {})))
+    return res, traj
+
+
+@dataclass
+class Evaluation:
+    world: str
+    backend: str
+    seed: int
+    trials_per_target: int
+    targets: list
+    results: list[TrialResult]
+    trajectories: list[Trajectory]
+    label: str = ""
+
+    @property
+    def summary(self) -> dict:
+        return summarize(self.results)
+
+
+def _configs(world_arg: str):
+    """(World, SimConfig, TaskConfig with shaping off) for a world name or file."""
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.world import WorldError, load_world
+
+    try:
+        world = load_world(world_arg)
+        sim_cfg, task_cfg = load_sim_params(overrides={"world": str(world_arg), "shaping": 0.0})
+    except (WorldError, ValueError) as err:
+        raise EvaluationError(_one_line(err)) from None
+    return world, sim_cfg, task_cfg
+
+
+def make_task(world_arg: str):
+    """The evaluation NavTask of a world (the paper's reward: shaping off)."""
+    from hydrone_sim.task import NavTask
+
+    world, sim_cfg, task_cfg = _configs(world_arg)
+    return NavTask(world, task_cfg, sim_cfg)
+
+
+def evaluate(policy: Policy, world: str, backend: str = "inprocess",
+             trials_per_target: int = 25, seed: int = 0, targets: np.ndarray | None = None,
+             ros_domain: int | None = None, sim_timeout: float = 10.0, label: str = "",
+             progress: bool = False, sim_log: str | Path | None = None) -> Evaluation:
+    """Runs the protocol and returns every trial's result and trajectory."""
+    from hydrone_sim.task import NavTask
+
+    if trials_per_target < 1:
+        raise EvaluationError(f"trials_per_target must be >= 1, got {trials_per_target}")
+    world_obj, sim_cfg, task_cfg = _configs(world)
+    task = NavTask(world_obj, task_cfg, sim_cfg)
+    targets = np.asarray(world_obj.eval_targets if targets is None else targets, dtype=np.float64)
+    trials = make_trials(targets, trials_per_target, seed)
+    if backend == "inprocess":
+        sim = InProcessSim(world_obj, sim_cfg)
+    elif backend == "ros":
+        sim = RosSim(world, ros_domain, sim_timeout, sim_log)
+    else:
+        raise EvaluationError(f"unknown backend {backend!r} (use inprocess or ros)")
+    results, trajectories = [], []
+    try:
+        for trial in trials:
+            res, traj = run_trial(sim, task, policy, trial)
+            results.append(res)
+            trajectories.append(traj)
+            if progress:
+                print(f"\rtrial {trial.index + 1}/{len(trials)}: {res.outcome}", end="",
+                      file=sys.stderr, flush=True)
+    finally:
+        if progress:
+            print(file=sys.stderr)
+        sim.close()
+    return Evaluation(world_obj.name, backend, seed, trials_per_target, targets.tolist(),
+                      results, trajectories, label)
+
+
+# --- accounting and output ------------------------------------------------------------------
+
+
+def summarize(results: Sequence[TrialResult]) -> dict:
+    """The paper's row: success rate %, mean and std (sample, ddof=1, like the paper's tables)
+    of the episode reward; plus collision and timeout rates and mean time to goal (s)."""
+    n = len(results)
+    returns = np.array([r.episode_return for r in results], dtype=np.float64)
+    counts = {o: sum(r.outcome == o for r in results) for o in OUTCOMES}
+    arrived = [r.duration for r in results if r.outcome == "arrived"]
+    return {
+        "trials": n,
+        "success_rate": 100.0 * counts["arrived"] / n if n else math.nan,
+        "reward_mean": float(returns.mean()) if n else math.nan,
+        "reward_std": float(returns.std(ddof=1)) if n > 1 else 0.0,
+        "collision_rate": 100.0 * counts["collision"] / n if n else math.nan,
+        "timeout_rate": 100.0 * counts["timeout"] / n if n else math.nan,
+        "mean_time_to_goal": float(np.mean(arrived)) if arrived else math.nan,
+        "arrived": counts["arrived"],
+        "collisions": counts["collision"],
+        "timeouts": counts["timeout"],
+    }
+
+
+ROW_HEADER = (f"{'method':<10} {'world':<6} {'trials':>6} {'success %':>9} "
+              f"{'reward (mean +- std)':>22} {'collision %':>11} {'timeout %':>9} "
+              f"{'time to goal s':>14}")
+
+
+def format_row(summary: dict, label: str, world: str) -> str:
+    ttg = summary["mean_time_to_goal"]
+    reward = f"{summary['reward_mean']:.2f} +- {summary['reward_std']:.2f}"
+    return (f"{label:<10} {world:<6} {summary['trials']:>6} {summary['success_rate']:>9.2f} "
+            f"{reward:>22} {summary['collision_rate']:>11.2f} {summary['timeout_rate']:>9.2f} "
+            f"{(f'{ttg:.1f}' if math.isfinite(ttg) else '-'):>14}")
+
+
+def _atomic_write(path: Path, write) -> None:
+    """Runs write(file) on a temp file in path's folder, then moves it to path."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _json_safe(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def save_trajectories(path: Path, trajectories: Sequence[Trajectory]) -> None:
+    """All trajectories in one npz: per-step arrays concatenated, `offsets` splits them."""
+    lengths = [len(t.stamps_ns) for t in trajectories]
+    arrays = {
+        "offsets": np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        "trial": np.array([t.trial for t in trajectories], dtype=np.int64),
+        "target_index": np.array([t.target_index for t in trajectories], dtype=np.int64),
+        "goal": np.array([t.goal for t in trajectories]).reshape(-1, 3),
+        "outcome": np.array([t.outcome for t in trajectories], dtype="U9"),
+        "episode_return": np.array([t.episode_return for t in trajectories]),
+        "scan_geometry": np.array(json.dumps(trajectories[0].scan_geometry if trajectories
+                                             else {})),
+    }
+    for name in ("stamps_ns", "positions", "quaternions", "linear_velocity",
+                 "angular_velocity", "ranges"):
+        arrays[name] = np.concatenate([getattr(t, name) for t in trajectories])
+    # actions/cmds have one row fewer per episode: pad each with a last row of NaN.
+    for name in ("actions", "cmds"):
+        arrays[name] = np.concatenate(
+            [np.vstack([getattr(t, name), np.full((1, 3), np.nan)]) for t in trajectories])
+    _atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+
+
+def load_trajectories(path: str | Path) -> list[Trajectory]:
+    with np.load(path) as z:
+        o = z["offsets"]
+        geometry = json.loads(str(z["scan_geometry"]))
+        out = []
+        for i in range(len(z["trial"])):
+            a, b = o[i], o[i + 1]
+            out.append(Trajectory(
+                int(z["trial"][i]), int(z["target_index"][i]), z["goal"][i],
+                str(z["outcome"][i]), float(z["episode_return"][i]), z["stamps_ns"][a:b],
+                z["positions"][a:b], z["quaternions"][a:b], z["linear_velocity"][a:b],
+                z["angular_velocity"][a:b], z["ranges"][a:b], z["actions"][a:b - 1],
+                z["cmds"][a:b - 1], geometry))
+    return out
+
+
+def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None) -> dict:
+    """eval_<world>.json / .csv and trajectories_<world>.npz in out_dir; returns the paths."""
+    out = Path(out_dir)
+    stem = ev.world
+    summary = ev.summary
+    doc = {
+        "label": ev.label, "world": ev.world, "backend": ev.backend, "seed": ev.seed,
+        "trials_per_target": ev.trials_per_target, "targets": ev.targets,
+        "summary": summary, "extra": extra or {},
+        "trials": [asdict(r) for r in ev.results],
+    }
+    paths = {"json": out / f"eval_{stem}.json", "csv": out / f"eval_{stem}.csv",
+             "trajectories": out / f"trajectories_{stem}.npz"}
+    text = json.dumps(_json_safe(doc), indent=1)
+    _atomic_write(paths["json"], lambda f: f.write(text.encode()))
+    buf = io.StringIO()
+    names = list(asdict(ev.results[0]).keys()) if ev.results else []
+    writer = csv.DictWriter(buf, fieldnames=names)
+    writer.writeheader()
+    for r in ev.results:
+        writer.writerow(asdict(r))
+    _atomic_write(paths["csv"], lambda f: f.write(buf.getvalue().encode()))
+    save_trajectories(paths["trajectories"], ev.trajectories)
+    return paths
+
+
+# --- command line ---------------------------------------------------------------------------
+
+PARAMS = {  # name -> (type, description); defaults come from config/evaluate.yaml
+    "checkpoint": (str, "learner checkpoint to evaluate"),
+    "world": (str, "env1 | env2 | env3 | path to a world YAML"),
+    "backend": (str, "inprocess | ros"),
+    "trials_per_target": (int, "trials per target (the paper: 25)"),
+    "targets": (str, "targets file (YAML or CSV); empty: the world's four"),
+    "seed": (int, "seed the per-trial seeds derive from"),
+    "out": (str, "output folder; empty: <checkpoint folder>/eval"),
+    "bag": (bool, "also write a rosbag2 (mcap) of the episodes"),
+    "plot": (bool, "also draw the trajectories (PNG + PDF)"),
+    "ros_domain": (int, "ros back end: the sim's ROS_DOMAIN_ID (-1: a free one)"),
+    "sim_timeout": (float, "s to wait for the sim node's reply"),
+}
+
+
+def default_config_path() -> Path:
+    """The installed share/pdsac_learner/config/evaluate.yaml, else the source tree's copy."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        installed = Path(get_package_share_directory("pdsac_learner")) / "config" / "evaluate.yaml"
+        if installed.is_file():
+            return installed
+    except (ImportError, LookupError):
+        pass
+    return Path(__file__).resolve().parent.parent / "config" / "evaluate.yaml"
+
+
+def load_defaults(path: str | Path | None = None) -> dict:
+    path = Path(path) if path else default_config_path()
+    try:
+        params = yaml.safe_load(path.read_text())["/**"]["ros__parameters"]
+    except OSError as err:
+        raise EvaluationError(f"cannot read config {path}: {err.strerror}") from None
+    except (yaml.YAMLError, TypeError, KeyError):
+        raise EvaluationError(f"config {path} has no '/**: ros__parameters:' section") from None
+    unknown = sorted(set(params) - set(PARAMS))
+    if unknown:
+        raise EvaluationError(f"config {path}: unknown parameter {unknown[0]!r}")
+    missing = sorted(set(PARAMS) - set(params))
+    if missing:
+        raise EvaluationError(f"config {path}: missing parameter {missing[0]!r}")
+    return dict(params)
+
+
+def params_from_ros_args(argv: list[str]) -> dict:
+    """Parameters given as `--ros-args -p name:=value` / `--params-file`, read by a ROS node
+    that declares each with a descriptor (defaults from config/evaluate.yaml)."""
+    import rclpy
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.exceptions import ParameterException
+
+    defaults = load_defaults()
+    context = rclpy.context.Context()
+    try:
+        rclpy.init(args=argv, context=context)
+    except Exception as err:  # rclpy's RCLInvalidROSArgsError is in a private module
+        raise EvaluationError(f"bad ROS arguments: {_one_line(err).split(', at /')[0]}") from None
+    try:
+        node = rclpy.create_node("evaluate", context=context)
+        params = {}
+        for name, (_, doc) in PARAMS.items():
+            try:
+                params[name] = node.declare_parameter(
+                    name, defaults[name], ParameterDescriptor(description=doc, read_only=True)
+                ).value
+            except ParameterException as err:
+                raise EvaluationError(f"parameter {name}: {_one_line(err)}") from None
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+    return params
+
+
+def params_from_cli(argv: list[str]) -> dict:
+    parser = argparse.ArgumentParser(
+        prog="evaluate", description="Evaluate a policy on the paper's protocol "
+        "(4 fixed targets x 25 trials, deterministic policy, reward 200 / -20 / 0).")
+    parser.add_argument("--config", help="parameter file (default: config/evaluate.yaml)")
+    parser.add_argument("--checkpoint")
+    parser.add_argument("--world")
+    parser.add_argument("--backend", choices=("inprocess", "ros"))
+    parser.add_argument("--trials-per-target", type=int)
+    parser.add_argument("--targets")
+    parser.add_argument("--seed", type=int)
+    parser.add_argument("--out")
+    parser.add_argument("--bag", action="store_true", default=None)
+    parser.add_argument("--no-plot", dest="plot", action="store_false", default=None)
+    parser.add_argument("--ros-domain", type=int)
+    parser.add_argument("--sim-timeout", type=float)
+    parser.add_argument("--label", default="", help="method name in the printed row")
+    args = parser.parse_args(argv)
+    params = load_defaults(args.config)
+    for name in PARAMS:
+        value = getattr(args, name)
+        if value is not None:
+            params[name] = value
+    params["label"] = args.label
+    return params
+
+
+def run(params: dict) -> int:
+    if not params["checkpoint"]:
+        raise EvaluationError("no checkpoint given (--checkpoint PATH or -p checkpoint:=PATH)")
+    checkpoint = Path(params["checkpoint"]).expanduser()
+    task = make_task(params["world"])  # checks the world first: the cheaper mistake
+    policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
+    targets = load_targets(params["targets"]) if params["targets"] else None
+    out = Path(params["out"]) if params["out"] else checkpoint.parent / "eval"
+    label = params.get("label") or policy.config.get("method", "") or checkpoint.stem
+    ev = evaluate(policy, params["world"], params["backend"], params["trials_per_target"],
+                  params["seed"], targets, params["ros_domain"], params["sim_timeout"],
+                  label=label, progress=sys.stderr.isatty())
+    paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates})
+    if params["plot"]:
+        from pdsac_learner.plots import plot_trajectories
+
+        paths["figure"] = plot_trajectories({label: ev.trajectories}, params["world"],
+                                            out / f"trajectories_{ev.world}")
+    if params["bag"]:
+        from pdsac_learner.bag import write_bag
+
+        paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories)
+    print(ROW_HEADER)
+    print(format_row(ev.summary, label, ev.world))
+    for kind, path in paths.items():
+        print(f"{kind}: {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    try:
+        if "--ros-args" in argv:
+            from rclpy.utilities import remove_ros_args
+
+            extra = remove_ros_args(argv)[1:]
+            if extra:
+                raise EvaluationError(f"unexpected arguments {extra}; use --ros-args "
+                                      "-p name:=value (or the plain --name value CLI)")
+            params = params_from_ros_args(argv)
+            params["label"] = ""
+        else:
+            params = params_from_cli(argv[1:])
+        return run(params)
+    except EvaluationError as err:
+        print(f"evaluate: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("evaluate: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
