@@ -102,7 +102,10 @@ NODE_PARAMS: dict[str, tuple[object, str]] = {
     ),
     "odom_frame": ("odom", "frame of odometry, goal and status (REP-105)"),
     "base_frame": ("base_link", "frame of the drone's body and its lidar (REP-105)"),
-    "seed": (0, "seed of the sim's random generator (goal sampling, noise); reset can reseed"),
+    "seed": (
+        0,
+        "seed of goal sampling and sim noise (as gymnasium's reset(seed)); reset can reseed",
+    ),
 }
 
 # Ranges for the parameters where a value outside them can only be a mistake.
@@ -130,11 +133,6 @@ INT_RANGES: dict[str, tuple[int, int]] = {
 
 
 STOP = (0.0, 0.0, 0.0)
-
-
-def goal_generator(seed: int) -> np.random.Generator:
-    """The goal sampler's generator: its own stream, apart from the core's noise generator."""
-    return np.random.default_rng([seed, 1])
 
 
 class StartupError(Exception):
@@ -170,9 +168,11 @@ class SimNode(Node):
         self.real_time_factor = node_cfg["real_time_factor"]
 
         self.world = load_world(sim_cfg.world)
-        self.sim = DroneSim(self.world, sim_cfg, seed=node_cfg["seed"])
-        self.task = NavTask(self.world, task_cfg)
-        self.goal_rng = goal_generator(node_cfg["seed"])
+        self.sim = DroneSim(self.world, sim_cfg)
+        self.task = NavTask(self.world, task_cfg, sim_cfg)
+        # Seeded like HydroneNavEnv.reset(seed=...) (gymnasium's np_random is default_rng), so
+        # a reset with seed s gives the env's goal and noise for seed s.
+        self.rng = np.random.default_rng(node_cfg["seed"])
         self.period_ns = round(sim_cfg.control_period * 1e9)
 
         self.sim_time_ns = 0
@@ -184,7 +184,10 @@ class SimNode(Node):
 
         self._make_messages(node_cfg["odom_frame"], node_cfg["base_frame"])
         self._make_interfaces()
-        self.reset_episode(None, self.task.sample_goal(self.goal_rng))
+        try:
+            self.reset_episode(None, None)
+        except RuntimeError as exc:  # NavTask.sample_goal found no valid goal
+            raise StartupError(_one_line(exc)) from exc
         self.get_logger().info(
             f"world {sim_cfg.world}, {self.stepping} stepping, control period "
             f"{sim_cfg.control_period} s, {sim_cfg.n_beams} beams"
@@ -309,11 +312,13 @@ class SimNode(Node):
             response.message = str(exc)
             return response
         if request.use_seed:
-            self.sim.reseed(request.seed)
-            self.goal_rng = goal_generator(request.seed)
-        if goal is None:
-            goal = self.task.sample_goal(self.goal_rng)
-        stamp = self.reset_episode(start, goal)
+            self.rng = np.random.default_rng(request.seed)
+        try:
+            stamp = self.reset_episode(start, goal)
+        except RuntimeError as exc:  # NavTask.sample_goal found no valid goal
+            response.success = False
+            response.message = _one_line(exc)
+            return response
         position, quaternion = self.sim.pose
         response.success = True
         p, o = response.start.position, response.start.orientation
@@ -325,9 +330,13 @@ class SimNode(Node):
         return response
 
     # --- stepping -----------------------------------------------------------------------
-    def reset_episode(self, start: tuple | None, goal: np.ndarray) -> Time:
-        """Puts the drone at start (None: the world's), sets the goal, publishes step 0."""
+    def reset_episode(self, start: tuple | None, goal: np.ndarray | None) -> Time:
+        """Puts the drone at start (None: the world's), sets the goal (None: a training goal
+        sampled as HydroneNavEnv.reset does), publishes step 0."""
+        self.sim.reseed(int(self.rng.integers(2**63)))
         self.sim.reset(start)
+        if goal is None:
+            goal = self.task.sample_goal(self.rng, start=self.sim.pose[0])
         self.goal = np.asarray(goal, dtype=np.float64)
         self.episode += 1
         self.step_count = 0

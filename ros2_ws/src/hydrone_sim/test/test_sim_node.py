@@ -174,6 +174,37 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     stop_cleanly(procs, proc, signal.SIGTERM)
 
 
+def test_ros_path_equals_in_process_env(procs, ros_env, client):
+    """Seeded reset and random actions: the node's messages carry exactly the env's numbers,
+    so NavTask on the ROS side computes the env's observation and reward bit for bit."""
+    from hydrone_sim.env import HydroneNavEnv
+
+    proc = procs.start(sim_command("-p", "world:=env2"), env=ros_env)
+    env = HydroneNavEnv(world="env2")
+    sim = client()
+    sim.wait_connected()
+    obs, info = env.reset(seed=11)
+    response, (scan, odom, status) = sim.reset(ResetSim.Request(use_seed=True, seed=11))
+    assert xyz(response.goal).tolist() == info["goal"].tolist()
+    rng = np.random.default_rng(5)
+    action = None  # the env's observation has no previous action at step 0
+    for k in range(40):
+        ranges = np.frombuffer(scan.ranges, dtype=np.float32)
+        p, q = odom.pose.pose.position, odom.pose.pose.orientation
+        position, quaternion = np.array([p.x, p.y, p.z]), np.array([q.x, q.y, q.z, q.w])
+        assert ranges.tobytes() == env.sim.scan().tobytes(), f"step {k}"
+        assert position.tobytes() == env.sim.pose[0].tobytes(), f"step {k}"
+        assert quaternion.tobytes() == env.sim.pose[1].tobytes(), f"step {k}"
+        assert status.in_contact == env.sim.in_contact()
+        ros_obs = env.task.observe(ranges, position, quaternion, xyz(status.goal), action)
+        assert ros_obs.tobytes() == obs.tobytes(), f"step {k}"
+        action = rng.uniform(-1, 1, 3).astype(np.float32)
+        obs, *_ = env.step(action)
+        scan, odom, status = sim.step(*env.task.action_to_cmd(action))
+    env.close()
+    stop_cleanly(procs, proc)
+
+
 def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
     params = tmp_path / "sim.yaml"
     params.write_text("/**:\n  ros__parameters:\n    n_beams: 12\n    range_max: 4.0\n")
