@@ -62,7 +62,8 @@ class CpprbPrioritizedReplay:
     def update_priorities(self, indexes, priorities) -> int:
         slots = indexes % self.capacity
         fresh = self._serial[slots] == indexes
-        self._buffer.update_priorities(slots[fresh], priorities[fresh])
+        if fresh.any():  # cpprb raises IndexError on empty arrays
+            self._buffer.update_priorities(slots[fresh], priorities[fresh])
         return int(fresh.sum())
 
 
