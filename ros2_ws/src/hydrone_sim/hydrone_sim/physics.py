@@ -37,7 +37,9 @@ The static geometry exists twice in the client: as one compound body of exact bo
 cylinders (contacts: one getClosestPoints call per substep) and as one triangle mesh (rays:
 Bullet's ray test against convex cylinders iterates GJK and is ~7x slower than against a BVH
 mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true cylinders). Collision filter
-groups keep the rays off the exact body and off the drone.
+groups keep the rays off the exact body and off the drone. Both include the ground (top face at
+z = 0, always present; world files describe only what stands on it), so the down rangefinder
+reads the altitude and the body cannot sink below the floor.
 """
 
 from __future__ import annotations
@@ -55,12 +57,13 @@ Pose = tuple[np.ndarray, np.ndarray]
 # Collision filter groups: rays see only the mesh; contacts use the exact shapes.
 _RAY_GROUP, _CONTACT_GROUP, _DRONE_GROUP = 1, 2, 4
 MESH_TOLERANCE = 0.002  # m, largest gap between a cylinder and its polygon (chord sagitta)
+FLOOR_SIZE, FLOOR_DEPTH = 100.0, 1.0  # m: the ground, top face at z = 0 (not in world files)
 
 
-def world_mesh(world: World) -> tuple[np.ndarray, np.ndarray]:
-    """All obstacles as one triangle mesh: (vertices float64[V, 3], triangles int[T, 3])."""
+def world_mesh(obstacles) -> tuple[np.ndarray, np.ndarray]:
+    """Boxes and cylinders as one triangle mesh: (vertices float64[V, 3], triangles int[T, 3])."""
     vertices, triangles, offset = [], [], 0
-    for obstacle in world.obstacles:
+    for obstacle in obstacles:
         if isinstance(obstacle, Box):
             local, faces = _box_mesh(obstacle.size / 2)
         else:
@@ -128,9 +131,10 @@ class DroneSim:
         self.angle_min = -self.angle_increment * (n - 1) / 2
         self.angle_max = self.angle_min + self.angle_increment * (n - 1)
         self.beam_angles = self.angle_min + self.angle_increment * np.arange(n)
-        n_rays = n + (2 if config.vertical_rangefinders else 0)
-        self._ray_from = np.zeros((n_rays, 3))
-        self._ray_to = np.zeros((n_rays, 3))
+        self._beam_ends = [  # body-frame (x, y) of each beam's end at range_max
+            (math.cos(a) * config.range_max, math.sin(a) * config.range_max)
+            for a in self.beam_angles.tolist()
+        ]
 
         top_speed = math.hypot(config.max_linear, config.max_vertical)
         self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
@@ -145,13 +149,12 @@ class DroneSim:
     # --- set-up -----------------------------------------------------------------------------
 
     def _build_world(self) -> tuple[int, int]:
-        """(exact compound body for contacts, triangle-mesh body for rays); -1 when empty."""
-        obstacles = self.world.obstacles
-        if not obstacles:
-            return -1, -1
+        """(exact compound body for contacts, triangle-mesh body for rays), floor included."""
         client = self._client
-        boxes = [o for o in obstacles if isinstance(o, Box)]
-        cylinders = [o for o in obstacles if not isinstance(o, Box)]
+        floor = Box(np.array([0.0, 0.0, -FLOOR_DEPTH / 2]),
+                    np.array([FLOOR_SIZE, FLOOR_SIZE, FLOOR_DEPTH]), np.array([0.0, 0.0, 0.0, 1.0]))  # fmt: skip
+        boxes = [floor] + [o for o in self.world.obstacles if isinstance(o, Box)]
+        cylinders = [o for o in self.world.obstacles if not isinstance(o, Box)]
         exact = pb.createCollisionShapeArray(
             shapeTypes=[pb.GEOM_BOX] * len(boxes) + [pb.GEOM_CYLINDER] * len(cylinders),
             halfExtents=[(b.size / 2).tolist() for b in boxes] + [[0.0] * 3] * len(cylinders),
@@ -161,7 +164,7 @@ class DroneSim:
             collisionFrameOrientations=[o.quaternion.tolist() for o in boxes + cylinders],
             physicsClientId=client,
         )
-        vertices, triangles = world_mesh(self.world)
+        vertices, triangles = world_mesh([floor, *self.world.obstacles])
         mesh = pb.createCollisionShape(
             pb.GEOM_MESH,
             vertices=vertices.tolist(),
@@ -234,8 +237,6 @@ class DroneSim:
         pb.resetBasePositionAndOrientation(
             self._drone, (x, y, z), (0.0, 0.0, 0.0, 1.0), physicsClientId=self._client
         )
-        if self._contact_body < 0:
-            return False
         return bool(
             pb.getClosestPoints(self._drone, self._contact_body, 0.0, physicsClientId=self._client)
         )
@@ -244,7 +245,7 @@ class DroneSim:
 
     def step(self, cmd) -> None:
         cfg = self.config
-        linear, angular, vertical = float(cmd[0]), float(cmd[1]), float(cmd[2])
+        linear, angular, vertical = np.asarray(cmd, dtype=np.float64).tolist()
         if not (math.isfinite(linear) and math.isfinite(angular) and math.isfinite(vertical)):
             raise ValueError(f"command must be finite, got {list(cmd)}")
         if cfg.cmd_noise > 0:
@@ -287,33 +288,28 @@ class DroneSim:
         if self._scan_cache is not None:
             return self._scan_cache
         cfg = self.config
-        n = cfg.n_beams
-        angles = self.beam_angles + self._yaw
-        self._ray_from[:] = (self._x, self._y, self._z)
-        self._ray_to[:n, 0] = np.cos(angles)
-        self._ray_to[:n, 1] = np.sin(angles)
-        self._ray_to[:n, :2] *= cfg.range_max
-        self._ray_to[:n, 0] += self._x
-        self._ray_to[:n, 1] += self._y
-        self._ray_to[:n, 2] = self._z
+        x, y, z = self._x, self._y, self._z
+        c, s = math.cos(self._yaw), math.sin(self._yaw)
+        # Plain tuples: pybullet reads Python floats faster than numpy scalars.
+        ray_to = [(x + c * bx - s * by, y + s * bx + c * by, z) for bx, by in self._beam_ends]
         if cfg.vertical_rangefinders:
-            self._ray_to[n:, :2] = (self._x, self._y)
-            self._ray_to[n:, 2] = (self._z + cfg.range_max, self._z - cfg.range_max)
+            ray_to += [(x, y, z + cfg.range_max), (x, y, z - cfg.range_max)]
         hits = pb.rayTestBatch(
-            self._ray_from,
-            self._ray_to,
+            [(x, y, z)] * len(ray_to),
+            ray_to,
             numThreads=1,
             collisionFilterMask=_RAY_GROUP,
             physicsClientId=self._client,
         )
-        inf = math.inf
-        ranges = np.array([h[2] if h[0] >= 0 else inf for h in hits]) * cfg.range_max
+        range_max, range_min, inf = cfg.range_max, cfg.range_min, math.inf
         if cfg.lidar_noise > 0:
+            ranges = np.array([h[2] * range_max if h[0] >= 0 else inf for h in hits])
             finite = np.isfinite(ranges)
             ranges[finite] += self._rng.normal(0.0, cfg.lidar_noise, int(finite.sum()))
-            ranges[finite] = np.minimum(ranges[finite], cfg.range_max)
-        np.maximum(ranges, cfg.range_min, out=ranges)
-        self._scan_cache = ranges.astype(np.float32)
+            ranges[finite] = np.clip(ranges[finite], range_min, range_max)
+        else:
+            ranges = [max(h[2] * range_max, range_min) if h[0] >= 0 else inf for h in hits]
+        self._scan_cache = np.array(ranges, dtype=np.float32)
         return self._scan_cache
 
     def scan(self) -> np.ndarray:

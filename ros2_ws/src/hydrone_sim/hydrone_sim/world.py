@@ -10,7 +10,7 @@ API:
         them), start_position float64[3], start_yaw (rad), start_quaternion float64[4] (xyzw),
         goal_low / goal_high float64[3] (training-goal region), eval_targets float64[n, 3],
         clearance(points[..., 3]) -> float64[...]: signed distance (m) from each point to the
-        nearest obstacle surface (negative inside one).
+        nearest obstacle surface (negative inside one); extent_diagonal() -> float (m).
 
 World file schema (every key is checked; unknown keys are errors; lengths in m, angles in deg):
     name: env2                       # optional, default: the file's stem
@@ -123,6 +123,20 @@ class World:
     @property
     def start_quaternion(self) -> np.ndarray:
         return quaternion_from_rpy(0.0, 0.0, self.start_yaw)
+
+    def extent_diagonal(self) -> float:
+        """Diagonal (m) of a box holding every obstacle, the goal region, targets and start."""
+        corners = [self.goal_low, self.goal_high, self.start_position, *self.eval_targets]
+        for o in self.obstacles:
+            rotation = rotation_from_quaternion(o.quaternion)
+            if isinstance(o, Box):
+                reach = np.abs(rotation) @ (o.size / 2)
+            else:  # exact bounding box of a finite cylinder along its local z axis
+                axis = rotation[:, 2]
+                reach = np.abs(axis) * o.length / 2 + o.radius * np.sqrt(1.0 - axis**2)
+            corners += [o.center - reach, o.center + reach]
+        corners = np.array(corners)
+        return float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
 
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance (m) from each point [..., 3] to the nearest obstacle surface."""

@@ -1,0 +1,181 @@
+"""The paper's navigation task: observation, reward, termination, goals (shared by the gym env
+and the ROS actor node, so both compute the very same numbers).
+
+API:
+    NavTask(world, config=TaskConfig(), sim_config=SimConfig())
+      obs_dim, act_dim = 3, n_ranges (n_beams, + 2 with vertical_rangefinders)
+      eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
+      action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,
+          linear_z] (clipped), scaled by the limits to (m/s, rad/s, m/s).
+      observe(ranges, position, quaternion, goal, prev_action=None) -> float32[obs_dim]
+      outcome(ranges, position, quaternion, goal, in_contact, step, prev_distance=None)
+          -> StepResult(reward, terminated, truncated, outcome)
+      distance(position, goal) -> float: 3-D distance (m).
+      sample_goal(rng: np.random.Generator, start=None) -> float64[3]
+      observation_bounds() -> (low float32[obs_dim], high float32[obs_dim]); the distance's
+          bound is the diagonal of the world's bounding box (World.extent_diagonal).
+
+`ranges` are m, float32 as DroneSim.scan() / LaserScan give them: the n_beams horizontal beams,
+followed by (up, down) when the sim config has vertical_rangefinders. `position` float64[3],
+`quaternion` float64[4] (x, y, z, w), `goal` float64[3], all in the odom (world) frame.
+
+Observation (float32), in this order:
+    ranges / range_max, clipped to [0, 1]  (+inf, no return -> 1; NaN -> range_min / range_max)
+    distance to the goal                    m, 3-D
+    yaw error                               rad, atan2(dy, dx) - yaw, wrapped to [-pi, pi]
+    elevation error                         rad, atan2(dz, hypot(dx, dy)) - pitch, wrapped
+    previous action (3)                     only with include_prev_action (zeros at step 0)
+
+Outcome of a step (`step` = control steps since the reset, this one included):
+    collision  min horizontal range < collision_range (NaN counts as range_min), z < z_min,
+               z > z_max, or in_contact                -> collision_reward, terminated
+    arrived    distance < arrival_radius, no collision -> arrival_reward, terminated
+    timeout    step >= max_steps otherwise             -> step_reward, truncated
+    running    otherwise                               -> step_reward
+plus shaping * (prev_distance - distance) on every step when shaping != 0 and prev_distance is
+given (progress shaping for training only; every reported number uses shaping = 0).
+
+Goals: uniform in the world's goal region, rejected while closer than goal_clearance to any
+obstacle surface (World.clearance, exact signed distances) or, when `start` is given, closer
+than min_goal_distance to it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.world import World
+
+OUTCOMES = ("running", "arrived", "collision", "timeout")
+_GOAL_BATCH = 64
+_GOAL_MAX_BATCHES = 2000
+
+
+class StepResult(NamedTuple):
+    reward: float
+    terminated: bool
+    truncated: bool
+    outcome: str  # one of OUTCOMES
+
+
+def _wrap(angle: float) -> float:
+    return math.remainder(angle, 2.0 * math.pi)
+
+
+def yaw_pitch(quaternion) -> tuple[float, float]:
+    """Yaw and pitch (rad, ZYX Euler) of an xyzw quaternion."""
+    x, y, z, w = np.asarray(quaternion, dtype=np.float64).tolist()
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return yaw, pitch
+
+
+class NavTask:
+    act_dim = 3
+
+    def __init__(
+        self,
+        world: World,
+        config: TaskConfig | None = None,
+        sim_config: SimConfig | None = None,
+    ) -> None:
+        self.world = world
+        self.config = config or TaskConfig()
+        self.sim_config = sim = sim_config or SimConfig()
+        self.n_beams = sim.n_beams
+        self.n_ranges = sim.n_beams + (2 if sim.vertical_rangefinders else 0)
+        self.obs_dim = self.n_ranges + 3 + (3 if self.config.include_prev_action else 0)
+        self._limits = np.array([sim.max_linear, sim.max_angular, sim.max_vertical])
+        self._range_min, self._range_max = sim.range_min, sim.range_max
+
+    @property
+    def eval_targets(self) -> np.ndarray:
+        return self.world.eval_targets.copy()
+
+    def action_to_cmd(self, action) -> np.ndarray:
+        action = np.asarray(action, dtype=np.float64)
+        return np.minimum(np.maximum(action, -1.0), 1.0) * self._limits  # np.clip is slower
+
+    @staticmethod
+    def distance(position, goal) -> float:
+        dx, dy, dz = np.subtract(goal, position, dtype=np.float64).tolist()
+        return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+    def observe(self, ranges, position, quaternion, goal, prev_action=None) -> np.ndarray:
+        ranges = np.asarray(ranges, dtype=np.float32)
+        if ranges.shape != (self.n_ranges,):
+            raise ValueError(f"expected {self.n_ranges} ranges, got shape {ranges.shape}")
+        obs = np.empty(self.obs_dim, dtype=np.float32)
+        n = self.n_ranges
+        if np.isnan(ranges).any():
+            ranges = np.nan_to_num(ranges, nan=self._range_min)  # a copy: never edit the caller's
+        np.minimum(ranges, self._range_max, out=obs[:n])
+        obs[:n] *= 1.0 / self._range_max
+
+        dx, dy, dz = np.subtract(goal, position, dtype=np.float64).tolist()
+        yaw, pitch = yaw_pitch(quaternion)
+        obs[n] = math.sqrt(dx * dx + dy * dy + dz * dz)
+        obs[n + 1] = _wrap(math.atan2(dy, dx) - yaw)
+        obs[n + 2] = _wrap(math.atan2(dz, math.hypot(dx, dy)) - pitch)
+        if self.config.include_prev_action:
+            obs[n + 3 :] = (
+                0.0 if prev_action is None else np.minimum(np.maximum(prev_action, -1), 1)
+            )
+        return obs
+
+    def outcome(
+        self, ranges, position, quaternion, goal, in_contact, step, prev_distance=None
+    ) -> StepResult:
+        cfg = self.config
+        nearest = float(np.asarray(ranges)[: self.n_beams].min())
+        if nearest != nearest:  # NaN somewhere: a return too close to measure
+            nearest = self._range_min
+        z = float(position[2])
+        distance = self.distance(position, goal)
+        reward = 0.0
+        if cfg.shaping != 0.0 and prev_distance is not None:
+            reward = cfg.shaping * (prev_distance - distance)
+        if in_contact or nearest < cfg.collision_range or z < cfg.z_min or z > cfg.z_max:
+            return StepResult(reward + cfg.collision_reward, True, False, "collision")
+        if distance < cfg.arrival_radius:
+            return StepResult(reward + cfg.arrival_reward, True, False, "arrived")
+        if step >= cfg.max_steps:
+            return StepResult(reward + cfg.step_reward, False, True, "timeout")
+        return StepResult(reward + cfg.step_reward, False, False, "running")
+
+    def goal_is_valid(self, goal, start=None) -> bool:
+        goal = np.asarray(goal, dtype=np.float64)
+        return bool(self._valid(goal[None], start)[0])
+
+    def _valid(self, goals: np.ndarray, start) -> np.ndarray:
+        inside = np.all((goals >= self.world.goal_low) & (goals <= self.world.goal_high), axis=1)
+        ok = inside & (self.world.clearance(goals) >= self.config.goal_clearance)
+        if start is not None:
+            far = np.linalg.norm(goals - np.asarray(start, dtype=np.float64), axis=1)
+            ok &= far >= self.config.min_goal_distance
+        return ok
+
+    def sample_goal(self, rng: np.random.Generator, start=None) -> np.ndarray:
+        for _ in range(_GOAL_MAX_BATCHES):
+            goals = rng.uniform(self.world.goal_low, self.world.goal_high, (_GOAL_BATCH, 3))
+            ok = np.flatnonzero(self._valid(goals, start))
+            if ok.size:
+                return goals[ok[0]]
+        raise RuntimeError(
+            f"world {self.world.name}: no goal in the goal region keeps goal_clearance "
+            f"{self.config.goal_clearance} m from the obstacles"
+        )
+
+    def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_ranges
+        low = np.zeros(self.obs_dim, dtype=np.float32)
+        high = np.ones(self.obs_dim, dtype=np.float32)
+        high[n] = self.world.extent_diagonal()  # no position in the room is farther
+        low[n + 1 : n + 3], high[n + 1 : n + 3] = -math.pi, math.pi
+        if self.config.include_prev_action:
+            low[n + 3 :] = -1.0
+        return low, high
