@@ -31,7 +31,9 @@ def chi_square(counts, probs):
     return float(((counts - expected) ** 2 / expected).sum())
 
 
-def test_per_sampling_frequencies_follow_priority_to_the_alpha():
+@pytest.mark.parametrize("top_level", [12, 1])  # 10 slots: flat root search only / 3 levels
+def test_per_sampling_frequencies_follow_priority_to_the_alpha(monkeypatch, top_level):
+    monkeypatch.setattr(PrioritizedReplay, "TOP_LEVEL", top_level)
     replay = PrioritizedReplay(10, OBS_DIM, ACT_DIM, alpha=0.6, eps=1e-4, seed=1)
     raw = np.array([0.0, 0.1, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 13.0, 0.05])
     replay.add(*rows(10), priorities=raw)
@@ -126,17 +128,29 @@ def test_ring_buffer_wraps_around_and_indexes_are_write_serials():
     assert set(replay.sample(500)["rewards"].astype(int)) == {107, 108, 109, 110, 111}
 
 
-def test_per_wraps_around_with_consistent_trees():
-    replay = PrioritizedReplay(100, OBS_DIM, ACT_DIM, seed=3)
+@pytest.mark.parametrize("top_level", [12, 2])  # 1024 leaves: 0 or 8 tree levels walked
+def test_per_wraps_around_with_consistent_trees(monkeypatch, top_level):
+    monkeypatch.setattr(PrioritizedReplay, "TOP_LEVEL", top_level)
+    replay = PrioritizedReplay(1000, OBS_DIM, ACT_DIM, beta0=0.5, seed=3)
     rng = np.random.default_rng(0)
-    for start in range(0, 1000, 37):
-        replay.add(*rows(37, start), priorities=rng.exponential(1.0, 37))
+    replay.add(*rows(900), priorities=rng.exponential(1.0, 900))  # bulk: full rebuild
+    added = 900
+    for _ in range(30):  # small writes and updates: per-level refresh
+        replay.add(*rows(37, added), priorities=rng.exponential(1.0, 37))
+        added += 37
         batch = replay.sample(32)
         replay.update_priorities(batch["indexes"], rng.exponential(1.0, 32))
-    leaves = replay.priority_of(range(100))
+    leaves = replay.priority_of(range(1000))
     assert replay.total_priority() == pytest.approx(leaves.sum(), rel=1e-12)
-    added = 37 * len(range(0, 1000, 37))
-    assert set(replay.sample(2000)["rewards"].astype(int)) <= set(range(added - 100, added))
+    batch = replay.sample(2000)
+    assert set(batch["rewards"].astype(int)) <= set(range(added - 1000, added))
+    expected = (replay.priority_of(batch["slots"]) / leaves.min()) ** -0.5
+    np.testing.assert_allclose(batch["weights"], expected, rtol=1e-6)
+    # Frequencies over the whole buffer still follow the leaves.
+    counts = draw_counts(replay, 100_000)
+    bins = np.arange(1000) // 100  # 10 bins of 100 slots
+    assert chi_square(np.bincount(bins, counts), np.bincount(bins, leaves) / leaves.sum()) \
+        < CHI2_999[9]
 
 
 def test_uniform_sampling_covers_every_slot_evenly():
