@@ -63,12 +63,13 @@ RUN pip install --no-cache-dir --disable-pip-version-check \
         rosbags==0.11.9 \
         pyyaml==6.0.4
 
-# The workspace, built by the venv's Python (`python -m colcon`), so the executables' shebangs
-# name the venv interpreter and `ros2 run` starts them with torch and pybullet importable.
+# The workspace, built by colcon running on the venv's Python (colcon builds with
+# sys.executable), so the executables' shebangs name the venv interpreter and `ros2 run` starts
+# them with torch and pybullet importable.
 COPY ros2_ws/src /opt/hydrone/ws/src
 RUN source /opt/ros/jazzy/setup.bash \
     && cd /opt/hydrone/ws \
-    && python -m colcon build --event-handlers console_direct- \
+    && python "$(command -v colcon)" build --event-handlers console_direct- \
         --cmake-args -Wno-dev -DBUILD_TESTING=OFF \
     && rm -rf build log
 
@@ -88,9 +89,11 @@ from rclpy.serialization import deserialize_message, serialize_message; \
 from nav_msgs.msg import Odometry; import hydrone_msgs.msg; \
 msg = Odometry(); msg.pose.covariance[0] = 1.5; \
 assert deserialize_message(serialize_message(msg), Odometry).pose.covariance[0] == 1.5" \
-    && /opt/hydrone/entrypoint.sh ros2 pkg executables pdsac_learner | grep -q learner \
-    && /opt/hydrone/entrypoint.sh ros2 pkg executables pdsac_actor | grep -q actor \
-    && /opt/hydrone/entrypoint.sh ros2 pkg executables hydrone_sim | grep -q sim
+    && for executable in "pdsac_learner learner" "pdsac_actor actor" "hydrone_sim sim"; do \
+         /opt/hydrone/entrypoint.sh ros2 pkg executables "${executable% *}" \
+           | grep -x "${executable}" >/dev/null \
+         || { echo "no executable: ${executable}" >&2; exit 1; }; \
+       done
 
 # Interactive shells (`docker exec -it CONTAINER bash`) get the same environment.
 RUN echo 'source /opt/ros/jazzy/setup.bash && source /opt/hydrone/ws/install/local_setup.bash' \

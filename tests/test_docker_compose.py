@@ -407,6 +407,22 @@ def test_readme_commands_name_real_executables_and_parameters():
     assert problems == []
 
 
+def test_readme_recipe_for_a_third_pair_gives_a_valid_compose_file(tmp_path):
+    """The README's "Scale K" blocks, appended to compose.yaml with n_actors:=3, check clean."""
+    readme = README.read_text()
+    section = readme[readme.index("## Scale K") :]
+    block = section[section.index("```yaml\n") + len("```yaml\n") : section.index("\n```\n")]
+    text = COMPOSE.read_text()
+    assert "\nvolumes:\n" in text and "n_actors:=2" in text
+    text = text.replace("\nvolumes:\n", "\n" + block + "\n\nvolumes:\n")
+    scaled = tmp_path / "compose.yaml"
+    scaled.write_text(text.replace("n_actors:=2", "n_actors:=3"))
+    assert compose_problems(scaled, SRC) == []
+    assert {"sim_2", "actor_2"} <= set(yaml.safe_load(scaled.read_text())["services"])
+    scaled.write_text(text)  # the recipe says to raise n_actors: forgetting it is caught
+    assert compose_problems(scaled, SRC) == ["learner: n_actors 2, but the actor ids are [0, 1, 2]"]
+
+
 def _broken_compose(tmp_path: Path, replacements: list[tuple[str, str]]) -> list[str]:
     text = COMPOSE.read_text()
     for old, new in replacements:

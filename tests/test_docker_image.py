@@ -221,7 +221,9 @@ def test_apt_list_covers_the_workspace_dependencies():
 def test_workspace_is_built_by_the_venv_python_and_entrypoint_sources_the_overlay():
     runs = run_commands(DOCKERFILE)
     assert any("python3 -m venv --system-site-packages" in c for c in runs)
-    assert any("python -m colcon build" in c and "/opt/ros/jazzy/setup.bash" in c for c in runs)
+    # colcon started by the venv's python (its sys.executable) writes venv shebangs.
+    colcon_by_venv = 'python "$(command -v colcon)" build'
+    assert any(colcon_by_venv in c and "/opt/ros/jazzy/setup.bash" in c for c in runs)
     entrypoint = (ROOT / "docker" / "entrypoint.sh").read_text()
     assert "source /opt/ros/jazzy/setup.bash" in entrypoint
     assert "source /opt/hydrone/ws/install/local_setup.bash" in entrypoint
