@@ -5,7 +5,7 @@ API:
         Flat dict of every key in the YAML's `ros__parameters` (except `presets`), with the
         method's preset applied (critic, prioritized, n_explorers) and then `overrides` (these
         win over the preset, so `method=pdsac, critic=quantile` is a quantile DSAC). The method
-        is `method` if given, else overrides["method"], else the YAML's. Unknown keys, unknown
+        is overrides["method"] if given, else `method`, else the YAML's. Unknown keys, unknown
         methods, wrong types and out-of-range values raise ValueError with one line.
     METHODS: the method names; default_config_path() -> Path of the installed pdsac.yaml.
     parse_value(text) -> value: a `-p key:=value` string parsed the way ROS does (YAML).
@@ -123,8 +123,7 @@ def load_config(
     path = Path(path) if path is not None else default_config_path()
     defaults, presets = _read_yaml(path)
     overrides = dict(overrides or {})
-    method = method or overrides.pop("method", None) or defaults["method"]
-    overrides.pop("method", None)
+    method = overrides.pop("method", None) or method or defaults["method"]
     if method not in METHODS:
         raise ValueError(f"unknown method '{method}' (choose from {', '.join(METHODS)})")
     preset = presets.get(method.replace("-", "_"))

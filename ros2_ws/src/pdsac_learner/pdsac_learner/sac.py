@@ -5,6 +5,7 @@ API:
     metrics, priorities = agent.update(batch)     one critic, actor and temperature step + Polyak
     agent.act(obs, deterministic=False) -> np     actions in [-1, 1]
     agent.policy (GaussianPolicy), agent.critic, agent.critic_target, agent.updates
+    agent.bootstrap_target(batch) -> the critic's target for a batch (for tests, diagnostics)
     agent.architecture() -> dict; agent.state_dict() / agent.load_state_dict(state)
     ReplayRatio(updates_per_transition, min_replay).owed(updates_done, transitions_inserted)
 
@@ -135,20 +136,30 @@ class Agent:
         loss = dist.quantile_huber_loss(out, target, self.taus, self.cfg["huber_kappa"])
         return loss.sum(0), loss.detach().mean(0)
 
-    def update(self, batch: dict) -> tuple[dict[str, float], np.ndarray]:
-        obs = torch.as_tensor(batch["obs"], dtype=torch.float32)
-        actions = torch.as_tensor(batch["actions"], dtype=torch.float32)
-        rewards = torch.as_tensor(batch["rewards"], dtype=torch.float32)
-        next_obs = torch.as_tensor(batch["next_obs"], dtype=torch.float32)
+    def _tensors(self, batch: dict) -> dict[str, torch.Tensor]:
+        """Batch arrays as tensors (zero-copy) plus the bootstrap factors gamma^k (1 - term)."""
+        t = {k: torch.as_tensor(batch[k], dtype=torch.float32)
+             for k in ("obs", "actions", "rewards", "next_obs")}
         n_steps = torch.as_tensor(batch["n_steps"]).to(torch.float32)
         not_terminated = 1.0 - torch.as_tensor(batch["terminated"]).to(torch.float32)
+        t["discounts"] = torch.pow(self.gamma, n_steps) * not_terminated
         weights = batch.get("weights")
-        weights = None if weights is None else torch.as_tensor(weights, dtype=torch.float32)
-        discounts = torch.pow(self.gamma, n_steps) * not_terminated
+        t["weights"] = None if weights is None else torch.as_tensor(weights, dtype=torch.float32)
+        return t
+
+    def bootstrap_target(self, batch: dict) -> torch.Tensor:
+        """The critic's regression target for a batch: [B] (mlp), [B, n_atoms] probabilities
+        (categorical) or [B, M] target quantiles (quantile)."""
+        t = self._tensors(batch)
+        return self._target(t["next_obs"], t["rewards"], t["discounts"], self.log_alpha.exp())
+
+    def update(self, batch: dict) -> tuple[dict[str, float], np.ndarray]:
+        t = self._tensors(batch)
+        obs, actions, weights = t["obs"], t["actions"], t["weights"]
         alpha = self.log_alpha.detach().exp()
 
         # critic
-        target = self._target(next_obs, rewards, discounts, alpha)
+        target = self._target(t["next_obs"], t["rewards"], t["discounts"], alpha)
         per_sample, priorities = self._critic_losses(self.critic(obs, actions), target)
         critic_loss = (per_sample * weights).mean() if weights is not None else per_sample.mean()
         self.critic_opt.zero_grad(set_to_none=True)
