@@ -29,6 +29,8 @@ x-ros-env: &ros-env
   ROS_STATIC_PEERS: ${ROS_STATIC_PEERS:-}
 
 services:
+  # resume:=true: a restart (after a crash, or `up` again) continues from the run directory's
+  # newest checkpoint, or starts fresh when there is none; a new HYDRONE_RUN starts a new run.
   learner:
     <<: *node
     environment:
@@ -52,6 +54,8 @@ services:
       - n_actors:=2
       - -p
       - run_dir:=/runs/${HYDRONE_RUN:-compose}
+      - -p
+      - resume:=true
 
   sim_0:
     <<: *node
