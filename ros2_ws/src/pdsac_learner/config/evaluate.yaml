@@ -14,3 +14,4 @@
     plot: true                  # also draw the trajectories (PNG + PDF)
     ros_domain: -1              # ros back end: the sim's ROS_DOMAIN_ID; -1 picks a free one
     sim_timeout: 10.0           # s to wait for the sim node's reply to a reset or a command
+    sim_params: ""              # simulator settings for both back ends: "lidar_noise:=0.02 ..."

@@ -223,7 +223,9 @@ class InProcessSim:
                      bool(self.sim.in_contact()), self.stamp_ns)
 
     def reset(self, trial: Trial) -> Frame:
-        self.sim.reseed(trial.seed)
+        # The sim node's (and HydroneNavEnv's) reset(seed): a generator seeded with the seed
+        # draws the seed of the sim's noise generator.
+        self.sim.reseed(int(np.random.default_rng(trial.seed).integers(2**63)))
         self.sim.reset(None)
         return self._frame()
 
@@ -233,6 +235,13 @@ class InProcessSim:
 
     def close(self) -> None:
         self.sim.close()
+
+
+def _ros_value(value) -> str:
+    """A Python value as `-p key:=value` text (YAML: true/false, floats keep their point)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value) if isinstance(value, float) else str(value)
 
 
 # Fast DDS (RTPS) well-known ports: 7400 + 250 * domain is the discovery multicast port and
@@ -259,11 +268,20 @@ def free_domain() -> int:
     raise EvaluationError("no free ROS_DOMAIN_ID for the sim node; pass ros_domain / --ros-domain")
 
 
+def _start_process(args: list[str], env: dict, log) -> subprocess.Popen:
+    return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+
+
 class RosSim:
-    """A hydrone_sim sim node in a subprocess on its own domain, driven in lockstep."""
+    """A hydrone_sim sim node in a subprocess on its own domain, driven in lockstep.
+
+    start_process(args, env, log) -> Popen starts the node (default: its own session, output to
+    log); tests pass their process-group fixture so nothing outlives them."""
 
     def __init__(self, world_arg: str, domain: int | None = None, timeout: float = 10.0,
-                 log_path: str | Path | None = None) -> None:
+                 log_path: str | Path | None = None, sim_params: dict | None = None,
+                 start_process=_start_process) -> None:
         import rclpy
         from geometry_msgs.msg import Twist
         from hydrone_msgs.msg import SimStatus
@@ -279,10 +297,11 @@ class RosSim:
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), PYTHONUNBUFFERED="1")
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         self._log = open(log_path, "w+") if log_path else tempfile.TemporaryFile("w+")
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "hydrone_sim.sim_node", "--ros-args",
-             "-p", f"world:={world_arg}", "-p", "stepping:=lockstep"],
-            env=env, stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True)
+        args = [sys.executable, "-m", "hydrone_sim.sim_node", "--ros-args",
+                "-p", f"world:={world_arg}", "-p", "stepping:=lockstep"]
+        for key, value in (sim_params or {}).items():
+            args += ["-p", f"{key}:={_ros_value(value)}"]
+        self.proc = start_process(args, env, self._log)
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context, domain_id=self.domain)
         self.node = rclpy.create_node("pdsac_evaluate", context=self.context)
@@ -306,8 +325,13 @@ class RosSim:
         self.episode = -1
         self.step_count = 0
         self.scan_geometry: dict[str, float] = {}
-        self._wait(lambda: self.reset_client.service_is_ready()
-                   and self.cmd_pub.get_subscription_count() > 0, 30.0, "the sim node to start")
+        try:
+            self._wait(lambda: self.reset_client.service_is_ready()
+                       and self.cmd_pub.get_subscription_count() > 0, 30.0,
+                       "the sim node to start")
+        except BaseException:
+            self.close()
+            raise
 
     @staticmethod
     def _put(store: dict, msg) -> None:
@@ -511,44 +535,54 @@ class Evaluation:
         return summarize(self.results)
 
 
-def _configs(world_arg: str):
-    """(World, SimConfig, TaskConfig with shaping off) for a world name or file."""
-    from hydrone_sim.config import load_sim_params
+def _configs(world_arg: str, sim_params: dict | None = None):
+    """(World, SimConfig, TaskConfig with shaping off) for a world name or file, with
+    sim_params ({SimConfig field: value}) over config/sim.yaml."""
+    from hydrone_sim.config import SIM_FIELDS, load_sim_params
     from hydrone_sim.world import WorldError, load_world
 
+    settable = set(SIM_FIELDS) - {"world"}  # the world is the world argument
+    unknown = sorted(set(sim_params or {}) - settable)
+    if unknown:
+        raise EvaluationError(f"unknown simulator setting {unknown[0]!r} (settings: "
+                              f"{', '.join(k for k in SIM_FIELDS if k != 'world')})")
     try:
         world = load_world(world_arg)
-        sim_cfg, task_cfg = load_sim_params(overrides={"world": str(world_arg), "shaping": 0.0})
+        overrides = {**(sim_params or {}), "world": str(world_arg), "shaping": 0.0}
+        sim_cfg, task_cfg = load_sim_params(overrides=overrides)
     except (WorldError, ValueError) as err:
         raise EvaluationError(_one_line(err)) from None
     return world, sim_cfg, task_cfg
 
 
-def make_task(world_arg: str):
+def make_task(world_arg: str, sim_params: dict | None = None):
     """The evaluation NavTask of a world (the paper's reward: shaping off)."""
     from hydrone_sim.task import NavTask
 
-    world, sim_cfg, task_cfg = _configs(world_arg)
+    world, sim_cfg, task_cfg = _configs(world_arg, sim_params)
     return NavTask(world, task_cfg, sim_cfg)
 
 
 def evaluate(policy: Policy, world: str, backend: str = "inprocess",
              trials_per_target: int = 25, seed: int = 0, targets: np.ndarray | None = None,
              ros_domain: int | None = None, sim_timeout: float = 10.0, label: str = "",
-             progress: bool = False, sim_log: str | Path | None = None) -> Evaluation:
-    """Runs the protocol and returns every trial's result and trajectory."""
+             progress: bool = False, sim_log: str | Path | None = None,
+             sim_params: dict | None = None, start_process=_start_process) -> Evaluation:
+    """Runs the protocol and returns every trial's result and trajectory. sim_params
+    ({SimConfig field: value}, e.g. noise) apply to both back ends alike."""
     from hydrone_sim.task import NavTask
 
     if trials_per_target < 1:
         raise EvaluationError(f"trials_per_target must be >= 1, got {trials_per_target}")
-    world_obj, sim_cfg, task_cfg = _configs(world)
+    world_obj, sim_cfg, task_cfg = _configs(world, sim_params)
     task = NavTask(world_obj, task_cfg, sim_cfg)
     targets = np.asarray(world_obj.eval_targets if targets is None else targets, dtype=np.float64)
     trials = make_trials(targets, trials_per_target, seed)
     if backend == "inprocess":
         sim = InProcessSim(world_obj, sim_cfg)
     elif backend == "ros":
-        sim = RosSim(world, ros_domain, sim_timeout, sim_log)
+        world_arg = str(Path(world).resolve()) if world_obj.path.stem != world else world
+        sim = RosSim(world_arg, ros_domain, sim_timeout, sim_log, sim_params, start_process)
     else:
         raise EvaluationError(f"unknown backend {backend!r} (use inprocess or ros)")
     results, trajectories = [], []
@@ -707,6 +741,7 @@ PARAMS = {  # name -> (type, description); defaults come from config/evaluate.ya
     "plot": (bool, "also draw the trajectories (PNG + PDF)"),
     "ros_domain": (int, "ros back end: the sim's ROS_DOMAIN_ID (-1: a free one)"),
     "sim_timeout": (float, "s to wait for the sim node's reply"),
+    "sim_params": (str, "simulator settings for both back ends, 'key:=value key:=value'"),
 }
 
 
@@ -785,6 +820,8 @@ def params_from_cli(argv: list[str]) -> dict:
     parser.add_argument("--no-plot", dest="plot", action="store_false", default=None)
     parser.add_argument("--ros-domain", type=int)
     parser.add_argument("--sim-timeout", type=float)
+    parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
+                        help="simulator setting (repeatable), e.g. lidar_noise:=0.02")
     parser.add_argument("--label", default="", help="method name in the printed row")
     args = parser.parse_args(argv)
     params = load_defaults(args.config)
@@ -792,22 +829,39 @@ def params_from_cli(argv: list[str]) -> dict:
         value = getattr(args, name)
         if value is not None:
             params[name] = value
+    if args.sim_param:
+        params["sim_params"] = " ".join([params["sim_params"], *args.sim_param]).strip()
     params["label"] = args.label
     return params
+
+
+def parse_sim_params(text: str) -> dict:
+    """'key:=value key:=value' -> {key: value}, values parsed as YAML like `-p` does."""
+    out = {}
+    for item in text.split():
+        key, sep, value = item.partition(":=")
+        if not sep or not key:
+            raise EvaluationError(f"simulator setting {item!r} is not KEY:=VALUE")
+        try:
+            out[key] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            out[key] = value
+    return out
 
 
 def run(params: dict) -> int:
     if not params["checkpoint"]:
         raise EvaluationError("no checkpoint given (--checkpoint PATH or -p checkpoint:=PATH)")
     checkpoint = Path(params["checkpoint"]).expanduser()
-    task = make_task(params["world"])  # checks the world first: the cheaper mistake
+    sim_params = parse_sim_params(params["sim_params"])
+    task = make_task(params["world"], sim_params)  # checks the world first: the cheaper mistake
     policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
     targets = load_targets(params["targets"]) if params["targets"] else None
     out = Path(params["out"]) if params["out"] else checkpoint.parent / "eval"
     label = params.get("label") or policy.config.get("method", "") or checkpoint.stem
     ev = evaluate(policy, params["world"], params["backend"], params["trials_per_target"],
                   params["seed"], targets, params["ros_domain"], params["sim_timeout"],
-                  label=label, progress=sys.stderr.isatty())
+                  label=label, progress=sys.stderr.isatty(), sim_params=sim_params)
     paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates})
     if params["plot"]:
         from pdsac_learner.plots import plot_trajectories
