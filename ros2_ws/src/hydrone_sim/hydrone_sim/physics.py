@@ -33,11 +33,11 @@ exponential per substep) and Gaussian command noise (std cmd_noise x limit, re-c
 substep that would bring the body into contact is undone: the drone stops at the obstacle, its
 velocity drops to 0 and in_contact() reports it.
 
-The static geometry exists twice in the client: as one compound body of exact boxes and
-cylinders (contacts: one getClosestPoints call per substep) and as one triangle mesh (rays:
-Bullet's ray test against convex cylinders iterates GJK and is ~7x slower than against a BVH
-mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true cylinders). Collision filter
-groups keep the rays off the exact body and off the drone. Both include the ground (top face at
+The static geometry exists twice in the client: as compound bodies of exact boxes and
+cylinders (contacts: one getClosestPoints call per 16 shapes and substep) and as a triangle
+mesh (rays: Bullet's ray test against convex cylinders iterates GJK and is ~7x slower than
+against a BVH mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true cylinders).
+Collision filter groups keep the rays off the exact bodies and off the drone. Both include the ground (top face at
 z = 0, always present; world files describe only what stands on it), so the down rangefinder
 reads the altitude and the body cannot sink below the floor.
 """
@@ -57,6 +57,8 @@ Pose = tuple[np.ndarray, np.ndarray]
 # Collision filter groups: rays see only the mesh; contacts use the exact shapes.
 _RAY_GROUP, _CONTACT_GROUP, _DRONE_GROUP = 1, 2, 4
 MESH_TOLERANCE = 0.002  # m, largest gap between a cylinder and its polygon (chord sagitta)
+_MAX_COMPOUND = 16  # children per compound shape that pybullet keeps
+_MAX_MESH_VERTICES = 50_000  # per mesh shape (pybullet refuses somewhat above 100k)
 FLOOR_SIZE, FLOOR_DEPTH = 100.0, 1.0  # m: the ground, top face at z = 0 (not in world files)
 
 
@@ -73,6 +75,19 @@ def world_mesh(obstacles) -> tuple[np.ndarray, np.ndarray]:
         triangles.append(faces + offset)
         offset += len(local)
     return np.concatenate(vertices), np.concatenate(triangles)
+
+
+def _mesh_chunks(shapes: list) -> list[list]:
+    """Consecutive groups of shapes whose meshes stay under _MAX_MESH_VERTICES each."""
+    chunks, current, count = [], [], 0
+    for shape in shapes:
+        n = 8 if isinstance(shape, Box) else len(_cylinder_mesh(shape.radius, shape.length)[0])
+        if current and count + n > _MAX_MESH_VERTICES:
+            chunks.append(current)
+            current, count = [], 0
+        current.append(shape)
+        count += n
+    return chunks + [current]
 
 
 def _box_mesh(half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -113,7 +128,7 @@ class DroneSim:
         self.config = config = config or SimConfig()
         self._rng = np.random.default_rng(seed)
         self._client = pb.connect(pb.DIRECT)
-        self._contact_body, self._ray_body = self._build_world()
+        self._contact_bodies, self._ray_bodies = self._build_world()
         shape = pb.createCollisionShape(
             pb.GEOM_CYLINDER,
             radius=config.drone_radius,
@@ -148,34 +163,41 @@ class DroneSim:
 
     # --- set-up -----------------------------------------------------------------------------
 
-    def _build_world(self) -> tuple[int, int]:
-        """(exact compound body for contacts, triangle-mesh body for rays), floor included."""
+    def _build_world(self) -> tuple[list[int], list[int]]:
+        """(exact compound bodies for contacts, triangle-mesh bodies for rays), floor included."""
         client = self._client
         floor = Box(np.array([0.0, 0.0, -FLOOR_DEPTH / 2]),
                     np.array([FLOOR_SIZE, FLOOR_SIZE, FLOOR_DEPTH]), np.array([0.0, 0.0, 0.0, 1.0]))  # fmt: skip
-        boxes = [floor] + [o for o in self.world.obstacles if isinstance(o, Box)]
-        cylinders = [o for o in self.world.obstacles if not isinstance(o, Box)]
-        exact = pb.createCollisionShapeArray(
-            shapeTypes=[pb.GEOM_BOX] * len(boxes) + [pb.GEOM_CYLINDER] * len(cylinders),
-            halfExtents=[(b.size / 2).tolist() for b in boxes] + [[0.0] * 3] * len(cylinders),
-            radii=[0.0] * len(boxes) + [c.radius for c in cylinders],
-            lengths=[0.0] * len(boxes) + [c.length for c in cylinders],
-            collisionFramePositions=[o.center.tolist() for o in boxes + cylinders],
-            collisionFrameOrientations=[o.quaternion.tolist() for o in boxes + cylinders],
-            physicsClientId=client,
-        )
-        vertices, triangles = world_mesh([floor, *self.world.obstacles])
-        mesh = pb.createCollisionShape(
-            pb.GEOM_MESH,
-            vertices=vertices.tolist(),
-            indices=triangles.ravel().tolist(),
-            physicsClientId=client,
-        )
-        contact_body = pb.createMultiBody(0, exact, physicsClientId=client)
-        ray_body = pb.createMultiBody(0, mesh, physicsClientId=client)
-        pb.setCollisionFilterGroupMask(contact_body, -1, _CONTACT_GROUP, 0, physicsClientId=client)
-        pb.setCollisionFilterGroupMask(ray_body, -1, _RAY_GROUP, _RAY_GROUP, physicsClientId=client)
-        return contact_body, ray_body
+        shapes = [floor, *self.world.obstacles]
+        contact_bodies, ray_bodies = [], []
+        # pybullet keeps only the first 16 children of a compound shape (silently), and caps a
+        # mesh's vertex count: so both come in chunks.
+        for first in range(0, len(shapes), _MAX_COMPOUND):
+            chunk = shapes[first : first + _MAX_COMPOUND]
+            exact = pb.createCollisionShapeArray(
+                shapeTypes=[pb.GEOM_BOX if isinstance(o, Box) else pb.GEOM_CYLINDER for o in chunk],
+                halfExtents=[(o.size / 2).tolist() if isinstance(o, Box) else [0.0] * 3 for o in chunk],
+                radii=[0.0 if isinstance(o, Box) else o.radius for o in chunk],
+                lengths=[0.0 if isinstance(o, Box) else o.length for o in chunk],
+                collisionFramePositions=[o.center.tolist() for o in chunk],
+                collisionFrameOrientations=[o.quaternion.tolist() for o in chunk],
+                physicsClientId=client,
+            )  # fmt: skip
+            body = pb.createMultiBody(0, exact, physicsClientId=client)
+            pb.setCollisionFilterGroupMask(body, -1, _CONTACT_GROUP, 0, physicsClientId=client)
+            contact_bodies.append(body)
+        for chunk in _mesh_chunks(shapes):
+            vertices, triangles = world_mesh(chunk)
+            mesh = pb.createCollisionShape(
+                pb.GEOM_MESH,
+                vertices=vertices.tolist(),
+                indices=triangles.ravel().tolist(),
+                physicsClientId=client,
+            )
+            body = pb.createMultiBody(0, mesh, physicsClientId=client)
+            pb.setCollisionFilterGroupMask(body, -1, _RAY_GROUP, _RAY_GROUP, physicsClientId=client)
+            ray_bodies.append(body)
+        return contact_bodies, ray_bodies
 
     def close(self) -> None:
         if self._client is not None and pb.isConnected(physicsClientId=self._client):
@@ -237,9 +259,10 @@ class DroneSim:
         pb.resetBasePositionAndOrientation(
             self._drone, (x, y, z), (0.0, 0.0, 0.0, 1.0), physicsClientId=self._client
         )
-        return bool(
-            pb.getClosestPoints(self._drone, self._contact_body, 0.0, physicsClientId=self._client)
-        )
+        for body in self._contact_bodies:
+            if pb.getClosestPoints(self._drone, body, 0.0, physicsClientId=self._client):
+                return True
+        return False
 
     # --- motion -----------------------------------------------------------------------------
 
@@ -264,9 +287,12 @@ class DroneSim:
             vx = self._vx + (linear - self._vx) * gain
             wz = self._wz + (angular - self._wz) * gain
             vz = self._vz + (vertical - self._vz) * gain
-            heading = self._yaw + wz * dt / 2  # midpoint heading: exact for constant rates
-            x = self._x + vx * math.cos(heading) * dt
-            y = self._y + vx * math.sin(heading) * dt
+            # Exact arc for constant rates: chord along the midpoint heading, length v dt sinc.
+            half_turn = wz * dt / 2
+            chord = vx * dt * (math.sin(half_turn) / half_turn if half_turn else 1.0)
+            heading = self._yaw + half_turn
+            x = self._x + chord * math.cos(heading)
+            y = self._y + chord * math.sin(heading)
             z = self._z + vz * dt
             if self._touches(x, y, z):
                 self._touches(self._x, self._y, self._z)  # back to the last free pose

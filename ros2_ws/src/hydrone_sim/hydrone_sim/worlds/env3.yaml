@@ -32,4 +32,4 @@ cylinders:
   - {center: [-3.0, 1.5, 2.5], radius: 0.2, length: 5.0}
   - {center: [-1.5, 0.5, 2.0], radius: 0.1, length: 4.0, rpy_deg: [30.0, 0.0, 0.0]}   # tilted bar
   - {center: [1.5, -0.5, 2.0], radius: 0.1, length: 4.0, rpy_deg: [0.0, 35.0, 0.0]}   # tilted bar
-  - {center: [2.5, 0.0, 3.2], radius: 0.1, length: 3.0, rpy_deg: [90.0, 0.0, 0.0]}   # overhead bar
+  - {center: [2.8, 0.75, 3.2], radius: 0.1, length: 2.5, rpy_deg: [90.0, 0.0, 0.0]}  # overhead bar
