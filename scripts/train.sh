@@ -22,6 +22,7 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
   --actor-param K:=V   actor parameter (repeatable)
   --sim-param K:=V     sim parameter (repeatable)
+  --nice N             niceness of sims and actors, so the learner keeps its core (default 5)
   --no-final-eval      skip the final evaluation episodes
   -h, --help           this text
 
@@ -34,7 +35,7 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
-LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false
+LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=5
 # Default length of the main job: measured update rate of the whole graph on 2 cores.
 DEFAULT_UPDATES=30000
 LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
@@ -58,6 +59,7 @@ while [ $# -gt 0 ]; do
     --param) need_value "$@"; check_param "$1" "$2"; LEARNER_PARAMS+=("$2"); shift 2 ;;
     --actor-param) need_value "$@"; check_param "$1" "$2"; ACTOR_PARAMS+=("$2"); shift 2 ;;
     --sim-param) need_value "$@"; check_param "$1" "$2"; SIM_PARAMS+=("$2"); shift 2 ;;
+    --nice) need_value "$@"; NICE="$2"; shift 2 ;;
     --no-final-eval) FINAL_EVAL=false; shift ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -75,6 +77,7 @@ case "$METHOD" in
   *) die "unknown method '$METHOD' (choose from sac, sac-p, pdsac, pdsac-p)" ;;
 esac
 UPDATES="${UPDATES:-$DEFAULT_UPDATES}"
+is_uint "$NICE" && [ "$NICE" -le 19 ] || die "--nice must be an integer in 0..19, got '$NICE'"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
 is_uint "$LEARNER_DOMAIN" && [ "$LEARNER_DOMAIN" -le 232 ] || die "--learner-domain must be in 0..232"
 is_uint "$SIM_BASE" && [ $((SIM_BASE + ACTORS - 1)) -le 232 ] || die "--sim-domain-base + actors must stay in 0..232"
@@ -129,13 +132,13 @@ command_for() {
       i="${name#sim}"
       mapfile -t extra < <(ros_params "${SIM_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$((SIM_BASE + i))"
-      printf '%s\n' $SIM_EXE --ros-args -p "world:=$WORLD" "${extra[@]}" ;;
+      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args -p "world:=$WORLD" "${extra[@]}" ;;
     actor*)
       i="${name#actor}"
       local role=explore; [ "$i" = 0 ] && role=evaluate
       mapfile -t extra < <(ros_params "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
-      printf '%s\n' $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
+      printf '%s\n' nice -n "$NICE" $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
         -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
         -p "sim_domain_base:=$SIM_BASE" "${extra[@]}" ;;
   esac

@@ -102,6 +102,15 @@ def batch_message(batch: PackedBatch, actor_id: int, sequence: int, stamp) -> Tr
     return msg
 
 
+def learner_settings(method: str, pdsac_config: str | None) -> dict:
+    """The learner node's settings: pdsac.yaml with the method's preset and the graph-wide
+    overrides in pdsac_learner's learner.yaml (what the learner node itself uses)."""
+    defaults = load_config(method, pdsac_config)
+    learner_yaml = read_ros_params(package_config("pdsac_learner", "learner.yaml"))
+    graph = {k: v for k, v in learner_yaml.items() if k in defaults}
+    return load_config(method, pdsac_config, overrides=graph)
+
+
 def read_parameters(args: list[str]) -> dict:
     """All parameters (actor.yaml + the pdsac.yaml keys above, -p overrides applied).
 
@@ -115,7 +124,7 @@ def read_parameters(args: list[str]) -> dict:
     try:
         node = Node("actor_parameters", context=context, start_parameter_services=False)
         params = declare_all(node, defaults, descriptions)
-        learner_cfg = load_config(params["method"], params["pdsac_config"] or None)
+        learner_cfg = learner_settings(params["method"], params["pdsac_config"] or None)
         params.update(declare_all(node, {k: learner_cfg[k] for k in LEARNER_KEYS},
                                   {k: f"from pdsac.yaml: {k}" for k in LEARNER_KEYS}))
         node.destroy_node()
@@ -132,7 +141,7 @@ class Actor:
         self.actor_id, self.role = int(params["actor_id"]), params["role"]
         self.evaluate = self.role == "evaluate"
         sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
-        self.task = NavTask(load_world(params["world"]), task_cfg)
+        self.task = NavTask(load_world(params["world"]), task_cfg, sim_cfg)
         self.rng = np.random.default_rng(params["seed"] + self.actor_id)
         torch.manual_seed(params["seed"] + self.actor_id)
         torch.set_num_threads(params["torch_threads"])
@@ -154,7 +163,7 @@ class Actor:
                                 (self.learner_context, params["learner_domain"])):
             rclpy.init(args=args, context=context, domain_id=domain,
                        signal_handler_options=SignalHandlerOptions.NO)
-        self.sim_node = Node(name, context=self.sim_context)
+        self.sim_node = Node(f"{name}_sim", context=self.sim_context)
         self.learner_node = Node(name, context=self.learner_context)
         self.log = self.learner_node.get_logger()
         self.sim_executor = SingleThreadedExecutor(context=self.sim_context)
@@ -251,6 +260,7 @@ class Actor:
         prev_action = np.zeros(self.task.act_dim, np.float32)
         obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal, prev_action)
         episode_return, outcome, steps, t0 = 0.0, "aborted", 0, frame.stamp_ns
+        distance = self.task.distance(frame.position, goal)  # for progress shaping, if enabled
         while not self.stop.is_set():
             if not self.evaluate:
                 self.maybe_swap_weights()
@@ -264,7 +274,8 @@ class Actor:
             next_obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal,
                                          action)
             result = self.task.outcome(frame.ranges, frame.position, frame.quaternion, goal,
-                                       frame.in_contact, frame.step)
+                                       frame.in_contact, frame.step, distance)
+            distance = self.task.distance(frame.position, goal)
             episode_return += result.reward
             if not self.evaluate:
                 for transition in nstep.add(obs, action, result.reward, next_obs,

@@ -14,7 +14,7 @@ import yaml
 
 
 def package_config(package: str, filename: str) -> Path:
-    """share/<package>/config/<filename> when installed, else the source tree's config/."""
+    """share/<package>/config/<filename> when installed, else ros2_ws/src/<package>/config/."""
     try:
         from ament_index_python.packages import get_package_share_directory
 
@@ -23,7 +23,7 @@ def package_config(package: str, filename: str) -> Path:
             return installed
     except (ImportError, LookupError):
         pass
-    return Path(__file__).resolve().parent.parent / "config" / filename
+    return Path(__file__).resolve().parents[2] / package / "config" / filename
 
 
 def read_ros_params(path: Path) -> dict[str, Any]:

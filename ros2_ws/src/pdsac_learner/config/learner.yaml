@@ -14,3 +14,13 @@
     max_batch_rows: 4096        # larger TransitionBatch messages are rejected
     final_eval_episodes: 20     # after max_updates: evaluator episodes of the final policy
     final_eval_timeout: 300.0   # s to wait for them (then report what arrived)
+
+    # --- learning settings of the distributed graph: pdsac.yaml keys set here apply to every
+    # method run through this node (and the actors read them too); -p still overrides. Chosen
+    # for the 20-minute main job on 2 cores (scripts/train.sh); the method presets stay as is.
+    actor_hidden: [256, 256]    # the authors' code size; ~1.5x the update rate of 3 x 256
+    critic_hidden: [256, 256]   # the authors' code size
+    n_step: 3                   # n-step returns (gamma^k bootstrap)
+    tau: 0.005                  # Polyak factor (standard SAC; 0.001 is slow for a short run)
+    replay_ratio: 0.25          # updates per inserted transition (4 env steps per update)
+    min_replay: 2000            # transitions before the first update

@@ -219,6 +219,18 @@ def _learner_yaml() -> Path:
 TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # pdsac.yaml keys the node does not use
 
 
+PRESET_KEYS = ("method", "critic", "prioritized", "n_explorers")
+
+
+def graph_overrides(learner_yaml: dict, pdsac_defaults: dict) -> dict:
+    """The pdsac.yaml keys that learner.yaml sets for the distributed graph (every method)."""
+    graph = {k: v for k, v in learner_yaml.items() if k in pdsac_defaults}
+    for key in PRESET_KEYS:
+        if key in graph:
+            raise ValueError(f"learner.yaml must not set '{key}' (a method preset key)")
+    return graph
+
+
 def read_parameters(node) -> tuple[dict, dict]:
     """(learning cfg from load_config, node-only params), declared as ROS parameters with
     descriptors; defaults from pdsac.yaml (with the method's preset) and learner.yaml."""
@@ -231,17 +243,20 @@ def read_parameters(node) -> tuple[dict, dict]:
                                          dynamic_typing=True)
         return node.declare_parameter(name, default, descriptor).value
 
-    node_defaults, node_docs = _yaml_params(_learner_yaml())
-    node_params = {k: declare(k, v, node_docs.get(k, k)) for k, v in node_defaults.items()}
     pdsac_defaults, pdsac_docs = _yaml_params(default_config_path())
     pdsac_defaults.pop("presets", None)
+    learner_yaml, learner_docs = _yaml_params(_learner_yaml())
+    graph = graph_overrides(learner_yaml, pdsac_defaults)
+    node_params = {k: declare(k, v, learner_docs.get(k, k)) for k, v in learner_yaml.items()
+                   if k not in graph}
     method = declare("method", pdsac_defaults["method"], pdsac_docs.get("method", "method"))
-    preset = load_config(method)  # ValueError (one line) for an unknown method
+    preset = load_config(method, overrides=graph)  # ValueError (one line): unknown method ...
     overrides = {}
     for key, value in preset.items():
         if key in ("method", *TRAIN_LOCAL_ONLY):
             continue
-        overrides[key] = declare(key, value, pdsac_docs.get(key, key))
+        doc = learner_docs[key] if key in graph else pdsac_docs.get(key, key)
+        overrides[key] = declare(key, value, doc)
     cfg = load_config(method, overrides=overrides)
     for key in ("learner_domain", "weights_every", "keep_checkpoints", "n_actors",
                 "max_batch_rows", "final_eval_episodes"):
@@ -288,7 +303,7 @@ class Learner:
         torch.set_num_threads(cfg["torch_threads"])
         torch.manual_seed(cfg["seed"])
         sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
-        task = NavTask(load_world(cfg["world"]), task_cfg)
+        task = NavTask(load_world(cfg["world"]), task_cfg, sim_cfg)
         self.obs_dim, self.act_dim = task.obs_dim, task.act_dim
         n_actors = params["n_actors"] or cfg["n_explorers"] + 1
         self.validate = BatchValidator(
