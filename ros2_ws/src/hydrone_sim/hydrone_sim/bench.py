@@ -36,9 +36,12 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
+from hydrone_sim.sim_node import FastSpinner
+
 LOCKSTEP_QOS = QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE
 )
+SPIN_TIMEOUT = 0.05  # s, the longest a spin_until overshoots its deadline
 GOALS = {"in_process_env2_steps_per_s": 3000, "ros_lockstep_round_trips_per_s": 400}
 
 
@@ -76,6 +79,7 @@ class LockstepClient:
         ]
         self.cmd_pub = self.node.create_publisher(Twist, "/hydrone/cmd_vel", 10)
         self.reset_client = self.node.create_client(ResetSim, "/hydrone/reset")
+        self.spinner = FastSpinner(self.node, self.executor, hot=self.subscriptions)
         self.episode = 0
         self.step_index = 0
         self.twist = Twist()
@@ -89,10 +93,9 @@ class LockstepClient:
     def spin_until(self, done, timeout: float) -> bool:
         deadline = time.monotonic() + timeout
         while not done():
-            left = deadline - time.monotonic()
-            if left <= 0:
+            if time.monotonic() >= deadline:
                 return False
-            self.executor.spin_once(timeout_sec=min(left, 0.1))
+            self.spinner.spin_once(SPIN_TIMEOUT)
         return True
 
     def connected(self) -> bool:

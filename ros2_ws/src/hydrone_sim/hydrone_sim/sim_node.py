@@ -45,6 +45,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -54,6 +55,7 @@ from rclpy.qos import (
 )
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
+from rclpy.waitable import NumberOfEntities
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan
 
@@ -133,6 +135,96 @@ INT_RANGES: dict[str, tuple[int, int]] = {
 
 
 STOP = (0.0, 0.0, 0.0)
+
+
+class FastSpinner:
+    """Spins one node on rclpy's WaitSet directly: messages of the hot subscriptions are taken
+    and handed to their callbacks here; anything else that is ready (services, timers, clients,
+    QoS events, other subscriptions) goes to the executor.
+
+    Why hand-written: the executor rebuilds its wait set from every entity and creates a
+    timeout timer on each wake (about 0.3 ms of Python per message here); waiting like this
+    costs about 0.07 ms, which is what lets lockstep reach its rate. rclpy's own
+    wait_for_message waits the same way. Entities created later are picked up on the next spin.
+    """
+
+    def __init__(self, node: Node, executor: SingleThreadedExecutor, hot: list) -> None:
+        self.node, self.executor = node, executor
+        self.hot = [(sub.handle, sub.msg_type, sub.raw, sub.callback) for sub in hot]
+        self.signature = None
+
+    def _entities(self) -> tuple:
+        node = self.node
+        return (
+            tuple(node.subscriptions),
+            tuple(node.services),
+            tuple(node.timers),
+            tuple(node.clients),
+            tuple(node.guards),
+            tuple(node.waitables),
+        )
+
+    def _rebuild(self, entities: tuple) -> None:
+        subs, services, timers, clients, guards, waitables = entities
+        counts = NumberOfEntities(len(subs), len(guards), len(timers), len(clients), len(services))
+        for waitable in waitables:
+            counts += waitable.get_num_entities()
+        self.wait_set = _rclpy.WaitSet(
+            counts.num_subscriptions,
+            counts.num_guard_conditions,
+            counts.num_timers,
+            counts.num_clients,
+            counts.num_services,
+            counts.num_events,
+            self.node.context.handle,
+        )
+        self.handles = [
+            [e.handle for e in subs],
+            [e.handle for e in services],
+            [e.handle for e in timers],
+            [e.handle for e in clients],
+            [e.handle for e in guards],
+        ]
+        self.waitables = waitables
+        self.signature = tuple(map(len, entities))
+
+    def spin_once(self, timeout_sec: float) -> None:
+        entities = self._entities()
+        if tuple(map(len, entities)) != self.signature:
+            self._rebuild(entities)
+        ws = self.wait_set
+        ws.clear_entities()
+        subs, services, timers, clients, guards = self.handles
+        for handle in subs:
+            ws.add_subscription(handle)
+        for handle in services:
+            ws.add_service(handle)
+        for handle in timers:
+            ws.add_timer(handle)
+        for handle in clients:
+            ws.add_client(handle)
+        for handle in guards:
+            ws.add_guard_condition(handle)
+        for waitable in self.waitables:
+            waitable.add_to_wait_set(ws)
+        ws.wait(round(timeout_sec * 1e9))
+
+        ready_subs = ws.get_ready_entities("subscription")
+        others = len(ready_subs)
+        for handle, msg_type, raw, callback in self.hot:
+            if handle.pointer in ready_subs:
+                others -= 1
+                while (taken := handle.take_message(msg_type, raw)) is not None:
+                    callback(taken[0])
+        if (
+            others
+            or ws.get_ready_entities("service")
+            or ws.get_ready_entities("timer")
+            or ws.get_ready_entities("client")
+            or ws.get_ready_entities("guard_condition")
+            or any(w.is_ready(ws) for w in self.waitables)
+        ):
+            self.executor.spin_once(timeout_sec=0)
 
 
 class StartupError(Exception):
@@ -275,7 +367,7 @@ class SimNode(Node):
         self.goal_pub = self.create_publisher(PointStamped, "/hydrone/goal", goal_qos)
         clock_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", clock_qos)
-        self.create_subscription(Twist, "/hydrone/cmd_vel", self.on_cmd_vel, 10)
+        self.cmd_sub = self.create_subscription(Twist, "/hydrone/cmd_vel", self.on_cmd_vel, 10)
         self.create_service(ResetSim, "/hydrone/reset", self.on_reset)
         if self.stepping == "realtime":
             # A steady clock, so the timer runs even if someone sets use_sim_time on this node.
@@ -442,8 +534,9 @@ def main(argv: list[str] | None = None) -> int:
         node = SimNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        spinner = FastSpinner(node, executor, hot=[node.cmd_sub])
         while not stop:
-            executor.spin_once(timeout_sec=0.1)  # the timeout bounds the exit latency only
+            spinner.spin_once(timeout_sec=0.1)  # the timeout bounds the exit latency only
         executor.shutdown()
     except WorldError as exc:
         message = _one_line(exc)
