@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
+import shutil
 import signal
+import subprocess
 import sys
 import time
 
 import numpy as np
 import pytest
+import yaml
 from geometry_msgs.msg import PointStamped
 from hydrone_msgs.srv import ResetSim
 from hydrone_sim.bench import LockstepClient, stamp_ns
@@ -61,7 +64,9 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
     sim = client()
     clocks: list[int] = []
     sim.node.create_subscription(
-        Clock, "/clock", lambda m: clocks.append(stamp_ns(m.clock)),
+        Clock,
+        "/clock",
+        lambda m: clocks.append(stamp_ns(m.clock)),
         QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
     )
     sim.wait_connected()
@@ -84,8 +89,12 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
     np.testing.assert_allclose(np.array(scan.ranges), expected, atol=0.01)
 
     # The step-0 triple shares one stamp; odom carries the start pose and frames.
-    assert stamp_ns(scan.header.stamp) == stamp_ns(odom.header.stamp) == stamp_ns(
-        status.header.stamp) == stamp_ns(response.stamp)
+    assert (
+        stamp_ns(scan.header.stamp)
+        == stamp_ns(odom.header.stamp)
+        == stamp_ns(status.header.stamp)
+        == stamp_ns(response.stamp)
+    )
     assert (odom.header.frame_id, odom.child_frame_id) == ("odom", "base_link")
     assert (status.step, status.episode, status.in_contact) == (0, response.episode, False)
     assert xyz(status.goal).tolist() == [3.0, -3.0, 1.5]
@@ -96,8 +105,11 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
     for k in range(1, 6):
         scan, odom, status = sim.step(0.25 if k % 2 else 1.0)
         assert status.step == k
-        assert stamp_ns(scan.header.stamp) == stamp_ns(odom.header.stamp) == stamp_ns(
-            status.header.stamp)
+        assert (
+            stamp_ns(scan.header.stamp)
+            == stamp_ns(odom.header.stamp)
+            == stamp_ns(status.header.stamp)
+        )
         stamps.append(stamp_ns(status.header.stamp))
         p = odom.pose.pose.position
         assert (p.x, p.y, p.z) == pytest.approx((0.05 * k, 0.0, 2.5), abs=1e-4)
@@ -118,8 +130,9 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     proc = start_sim(procs, ros_env)
     sim = client()
     goals: list[PointStamped] = []
-    goal_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    goal_qos = QoSProfile(
+        depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+    )
     sim.node.create_subscription(PointStamped, "/hydrone/goal", goals.append, goal_qos)
     sim.wait_connected()
     sim.spin_until(lambda: goals, 5.0)
@@ -148,8 +161,9 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     # Heading yaw = 1 rad: forward moves along (cos 1, sin 1); twist stays in the body frame.
     _, odom, _ = sim.step(0.25)
     p = odom.pose.pose.position
-    assert (p.x, p.y) == pytest.approx((1.0 + 0.05 * math.cos(1), -2.0 + 0.05 * math.sin(1)),
-                                       abs=1e-4)
+    assert (p.x, p.y) == pytest.approx(
+        (1.0 + 0.05 * math.cos(1), -2.0 + 0.05 * math.sin(1)), abs=1e-4
+    )
     assert odom.twist.twist.linear.x == pytest.approx(0.25, abs=1e-4)
     assert odom.twist.twist.linear.y == pytest.approx(0.0, abs=1e-4)
 
@@ -233,11 +247,14 @@ def test_realtime_holds_command_then_stops(procs, ros_env, client):
     sim = client(qos=qos_profile_sensor_data)
     sim.wait_connected()
     positions: list[tuple[float, float]] = []  # (wall time, x)
-    sim.subscriptions.append(sim.node.create_subscription(
-        Odometry, "/hydrone/odom",
-        lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
-        qos_profile_sensor_data,
-    ))
+    sim.subscriptions.append(
+        sim.node.create_subscription(
+            Odometry,
+            "/hydrone/odom",
+            lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
+            qos_profile_sensor_data,
+        )
+    )
     response, _ = sim.reset()
     assert response.success
     t0 = time.monotonic()
@@ -281,3 +298,25 @@ def test_malformed_world_file_is_one_line(procs, ros_env, tmp_path):
     lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
     assert proc.returncode != 0
     assert len(lines) == 1 and str(world) in lines[0] and "env2" in lines[0], lines
+
+
+def test_ros2_run_and_topic_echo_once(procs, ros_env):
+    """`ros2 run hydrone_sim sim` starts the node; `ros2 topic echo --once /hydrone/scan` gets
+    the idle lockstep sim's latest scan (transient local)."""
+    ros2 = shutil.which("ros2", path=ros_env.get("PATH"))
+    if ros2 is None:
+        pytest.skip("no ros2 command (ros2cli or tools/ros2lite) on PATH")
+    sim = procs.start([ros2, "run", "hydrone_sim", "sim", "--ros-args", "-p", "world:=env1"],
+                      env=ros_env)
+    echo = procs.start([ros2, "topic", "echo", "--once", "/hydrone/scan"], env=ros_env,
+                       stderr=subprocess.PIPE)
+    try:
+        out, err = echo.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        pytest.fail("ros2 topic echo --once got no scan within 60 s")
+    assert echo.returncode == 0, out + err
+    message = next(doc for doc in yaml.safe_load_all(out.split("\n---")[0]) if doc)
+    assert message["header"]["frame_id"] == "base_link"
+    assert len(message["ranges"]) == 23
+    assert message["angle_increment"] == pytest.approx(2 * math.pi / 23)
+    stop_cleanly(procs, sim)
