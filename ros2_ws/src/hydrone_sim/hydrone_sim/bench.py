@@ -221,13 +221,11 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
         proc = start_sim_node(world, domain, log.name)
         client = LockstepClient(domain, name="bench_sim_client")
         try:
-            try:
-                client.spin_until(lambda: client.connected() or proc.poll() is not None, 30.0)
-                if proc.poll() is not None:
-                    raise SimUnavailable(f"sim node exited: {log.read().strip()}")
-                client.wait_connected(1.0)
-            except SimUnavailable as exc:
-                raise SimUnavailable(f"{exc} (sim log: {log.read().strip()[-300:]})") from exc
+            up = client.spin_until(lambda: client.connected() or proc.poll() is not None, 30.0)
+            if proc.poll() is not None:
+                raise SimUnavailable(f"sim node exited: {log.read().strip()[-300:]}")
+            if not up:
+                raise SimUnavailable(f"sim node not discovered within 30 s: {log.read()[-300:]}")
             client.reset()
             rng = np.random.default_rng(0)
             for _ in range(50):  # warm-up

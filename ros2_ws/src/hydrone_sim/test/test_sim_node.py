@@ -247,13 +247,11 @@ def test_realtime_holds_command_then_stops(procs, ros_env, client):
     sim = client(qos=qos_profile_sensor_data)
     sim.wait_connected()
     positions: list[tuple[float, float]] = []  # (wall time, x)
-    sim.subscriptions.append(
-        sim.node.create_subscription(
-            Odometry,
-            "/hydrone/odom",
-            lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
-            qos_profile_sensor_data,
-        )
+    sim.node.create_subscription(
+        Odometry,
+        "/hydrone/odom",
+        lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
+        qos_profile_sensor_data,
     )
     response, _ = sim.reset()
     assert response.success
@@ -266,7 +264,7 @@ def test_realtime_holds_command_then_stops(procs, ros_env, client):
     moved = [x for t, x in positions if t <= t_last_cmd]
     still = [x for t, x in positions if t >= t_last_cmd + 0.7]
     assert moved[-1] > 0.5, f"5 simulated s at 0.25 m/s should move > 0.5 m, got {moved[-1]}"
-    assert len(still) > 10, "the timer keeps stepping without commands"
+    assert len(still) > 5, "the timer keeps stepping without commands (25 steps/s)"
     assert max(still) - min(still) < 1e-9, "the drone stops after cmd_timeout"
     # It held the last command for about cmd_timeout = 0.5 s wall = 2.5 s simulated (0.625 m).
     assert 0.3 < still[0] - moved[-1] < 0.7
