@@ -826,7 +826,7 @@ def params_from_cli(argv: list[str]) -> dict:
     args = parser.parse_args(argv)
     params = load_defaults(args.config)
     for name in PARAMS:
-        value = getattr(args, name)
+        value = getattr(args, name, None)  # sim_params: merged from --sim-param below
         if value is not None:
             params[name] = value
     if args.sim_param:

@@ -1,0 +1,173 @@
+"""Evaluation outputs: the CLI on a real checkpoint, results files, figures, the rosbag2, and
+bad inputs (one line, non-zero exit)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+from pdsac_learner.bag import TOPICS, message_counts, write_bag
+from pdsac_learner.checkpoint import save_checkpoint
+from pdsac_learner.config import load_config
+from pdsac_learner.evaluate import evaluate, load_trajectories, main, make_task, write_results
+from pdsac_learner.plots import (
+    moving_average,
+    plot_training_curves,
+    plot_trajectories,
+    read_eval_curve,
+)
+from pdsac_learner.sac import Agent
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+
+
+def _checkpoint(path, obs_dim: int, hidden=(32, 32)) -> str:
+    cfg = load_config("sac", overrides={"actor_hidden": list(hidden), "critic_hidden": [32]})
+    save_checkpoint(path, Agent(cfg, obs_dim, 3), {"note": "test"})
+    return str(path)
+
+
+def climb_only(obs):
+    return np.array([0.0, 0.0, 1.0], dtype=np.float32)
+
+
+@pytest.fixture(scope="module")
+def climbs():
+    """One evaluation in env2 (1 trial per target) whose trajectories the tests reuse."""
+    return evaluate(climb_only, "env2", trials_per_target=1, seed=3)
+
+
+def _png_ok(path) -> None:
+    image = mpimg.imread(path)
+    assert image.ndim == 3 and image.shape[0] > 100 and image.shape[1] > 100
+    assert image.std() > 0.01  # not a blank canvas
+
+
+def test_cli_on_a_checkpoint_writes_results_figure_and_bag(tmp_path):
+    task = make_task("env1")
+    ckpt = _checkpoint(tmp_path / "run" / "checkpoints" / "ckpt_000000100.pt", task.obs_dim)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pdsac_learner.evaluate", "--checkpoint", ckpt, "--world", "env1",
+         "--trials-per-target", "2", "--seed", "5", "--bag", "--label", "SAC"],
+        capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / "run" / "checkpoints" / "eval"  # default: next to the checkpoint
+    row = [ln for ln in proc.stdout.splitlines() if ln.startswith("SAC ")]
+    assert len(row) == 1 and " env1 " in row[0] and " 8 " in row[0]
+    doc = json.loads((out / "eval_env1.json").read_text())
+    assert doc["summary"]["trials"] == 8 and len(doc["trials"]) == 8
+    assert doc["extra"]["checkpoint"] == ckpt and doc["seed"] == 5
+    rates = doc["summary"]["success_rate"] + doc["summary"]["collision_rate"]
+    assert rates + doc["summary"]["timeout_rate"] == pytest.approx(100.0)
+    with open(out / "eval_env1.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 8 and [int(r["target_index"]) for r in rows] == [0, 0, 1, 1, 2, 2, 3, 3]
+    assert [float(r["episode_return"]) for r in rows] == [t["episode_return"]
+                                                          for t in doc["trials"]]
+    trajectories = load_trajectories(out / "trajectories_env1.npz")
+    assert [t.trial for t in trajectories] == list(range(8))
+    assert [len(t.actions) for t in trajectories] == [int(r["steps"]) for r in rows]
+    _png_ok(out / "trajectories_env1.png")
+    assert (out / "trajectories_env1.pdf").read_bytes()[:4] == b"%PDF"
+    counts = message_counts(out / "bag_env1")
+    assert counts["/hydrone/goal"] == 8
+    assert counts["/hydrone/cmd_vel"] == sum(len(t.actions) for t in trajectories)
+    assert counts["/hydrone/scan"] == counts["/hydrone/odom"] == counts["/hydrone/cmd_vel"] + 8
+
+
+def test_results_files_round_trip(climbs, tmp_path):
+    paths = write_results(climbs, tmp_path)
+    again = load_trajectories(paths["trajectories"])
+    for a, b in zip(climbs.trajectories, again, strict=True):
+        assert np.array_equal(a.positions, b.positions) and np.array_equal(a.ranges, b.ranges)
+        assert np.array_equal(a.cmds, b.cmds) and a.outcome == b.outcome == "collision"
+    assert not list(tmp_path.glob(".*.tmp"))  # temp files of the atomic writes are gone
+
+
+def test_bag_reads_back_with_rosbags(climbs, tmp_path):
+    bag = write_bag(tmp_path / "bag", climbs.trajectories)
+    steps = [len(t.stamps_ns) for t in climbs.trajectories]
+    assert message_counts(bag) == {"/hydrone/scan": sum(steps), "/hydrone/odom": sum(steps),
+                                   "/hydrone/cmd_vel": sum(steps) - 4, "/hydrone/goal": 4}
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(bag) as reader:
+        assert {c.topic: c.msgtype for c in reader.connections} == TOPICS
+        scans = [(t, store.deserialize_cdr(raw, c.msgtype)) for c, t, raw in reader.messages()
+                 if c.topic == "/hydrone/scan"]
+        odoms = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in reader.messages()
+                 if c.topic == "/hydrone/odom"]
+    first = climbs.trajectories[0]
+    assert np.array_equal(scans[0][1].ranges, first.ranges[0])
+    assert len(scans[0][1].ranges) == 23 and scans[0][1].header.frame_id == "base_link"
+    assert odoms[5].pose.pose.position.z == first.positions[5, 2]
+    stamps = [t for t, _ in scans]
+    assert stamps == sorted(stamps) and len(set(stamps)) == len(stamps)
+    # The stamp inside each message is the bag's time (simulated time, one period apart).
+    assert scans[1][0] - scans[0][0] == 200_000_000
+    assert scans[0][1].header.stamp.sec * 10**9 + scans[0][1].header.stamp.nanosec == scans[0][0]
+    write_bag(tmp_path / "bag", climbs.trajectories[:1])  # replaces the old bag
+    assert message_counts(bag)["/hydrone/goal"] == 1
+
+
+def test_training_curves_from_episodes_csv(tmp_path):
+    assert moving_average([1, 2, 3, 4], 2).tolist() == [1.0, 1.5, 2.5, 3.5]
+    assert moving_average([0.0] * 100 + [200.0] * 100, 100)[-1] == 200.0
+    runs = {}
+    for k, name in enumerate(["SAC", "PDSAC-P"]):
+        run = tmp_path / name
+        run.mkdir()
+        with open(run / "episodes.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["wall_time", "learner_updates", "actor_id", "role", "episode_return",
+                        "outcome"])
+            for i in range(300):
+                w.writerow([i, i * 100, 0, "evaluate", 200.0 * k * (i > 150) - 20 * (i % 2), 1])
+                w.writerow([i, i * 100, 1, "explore", 999.0, 1])  # not the curve
+        runs[name] = read_eval_curve(run)
+    updates, returns = runs["PDSAC-P"]
+    assert len(updates) == 300 and returns.max() == 200.0 and 999.0 not in returns
+    paths = plot_training_curves(runs, tmp_path / "fig3", title="env1")
+    assert [p.suffix for p in paths] == [".png", ".pdf"]
+    _png_ok(paths[0])
+
+
+def test_trajectory_figure_one_panel_per_method(climbs, tmp_path):
+    paths = plot_trajectories({"PDSAC-P": climbs.trajectories, "SAC": climbs.trajectories[:2]},
+                              "env2", tmp_path / "fig4")
+    _png_ok(paths[0])
+    assert paths[1].stat().st_size > 1000
+
+
+@pytest.mark.parametrize("case", ["missing", "architecture", "world", "targets", "truncated"])
+def test_bad_input_gives_one_line_and_exit_2(case, tmp_path, capsys):
+    good = _checkpoint(tmp_path / "good.pt", make_task("env1").obs_dim)
+    args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt"), "--world", "env1"],
+            "architecture": ["--checkpoint", _checkpoint(tmp_path / "small.pt", 10),
+                             "--world", "env1"],
+            "world": ["--checkpoint", good, "--world", "env9"],
+            "targets": ["--checkpoint", good, "--world", "env1", "--targets",
+                        str(tmp_path / "none.yaml")],
+            "truncated": ["--checkpoint", str(tmp_path / "cut.pt"), "--world", "env1"]}[case]
+    (tmp_path / "cut.pt").write_bytes((tmp_path / "good.pt").read_bytes()[:500])
+    assert main(["evaluate", *args, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("evaluate: ")
+    expected = {"missing": "does not exist", "architecture": "obs_dim 10",
+                "world": "unknown world 'env9'", "targets": "cannot read targets file",
+                "truncated": "truncated or corrupt"}[case]
+    assert expected in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_input_in_a_real_process_has_no_traceback(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluate", "--checkpoint",
+                           str(tmp_path / "nope.pt"), "--world", "env1"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    lines = [ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln]
+    assert lines == [f"evaluate: checkpoint {tmp_path / 'nope.pt'} does not exist"]

@@ -1,0 +1,84 @@
+"""Both evaluation back ends agree exactly: the in-process DroneSim and a sim node driven in
+lockstep through the ROS graph, on a fixed seed with sensor and command noise switched on."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+from pdsac_learner.checkpoint import save_checkpoint
+from pdsac_learner.config import load_config
+from pdsac_learner.evaluate import evaluate, make_task
+from pdsac_learner.sac import Agent
+
+pytestmark = pytest.mark.ros
+
+# Noise on, so that agreement also proves both back ends seed each trial the same way.
+NOISE = {"lidar_noise": 0.05, "cmd_noise": 0.1}
+
+
+class FlyToTarget:
+    def __init__(self, task) -> None:
+        self.n = task.n_ranges
+
+    def __call__(self, obs):
+        distance, yaw_error, elevation = obs[self.n], obs[self.n + 1], obs[self.n + 2]
+        forward = 1.0 if abs(yaw_error) < 0.3 else 0.0
+        climb = distance * math.sin(elevation) / 0.05
+        return np.clip([forward, yaw_error / 0.02, climb], -1.0, 1.0).astype(np.float32)
+
+
+def test_ros_and_inprocess_back_ends_agree_exactly(ros_domain, procs):
+    task = make_task("env2")
+    policy, targets = FlyToTarget(task), task.eval_targets[:2]  # few trials: the graph is slow
+
+    def start_in_group(args, env, log):  # the fixture's group: no sim outlives the test
+        return procs.start(args, env=env, stdout=log, stderr=subprocess.STDOUT)
+
+    runs = {backend: evaluate(policy, "env2", backend=backend, trials_per_target=1, seed=11,
+                              targets=targets, ros_domain=ros_domain + 1, sim_params=NOISE,
+                              start_process=start_in_group)
+            for backend in ("inprocess", "ros")}
+    local, ros = runs["inprocess"], runs["ros"]
+    assert len(ros.results) == 2
+    assert [r.outcome for r in ros.results] == [r.outcome for r in local.results]
+    assert ros.results == local.results  # returns, steps, durations, distances: all equal
+    assert ros.summary == local.summary
+    for a, b in zip(local.trajectories, ros.trajectories, strict=True):
+        assert np.array_equal(a.positions, b.positions)
+        assert np.array_equal(a.quaternions, b.quaternions)
+        assert np.array_equal(a.ranges, b.ranges)
+        assert np.array_equal(a.actions, b.actions)
+        assert np.array_equal(a.stamps_ns, b.stamps_ns)
+    # The noise did something: the same trial without it flies another path.
+    quiet = evaluate(policy, "env2", trials_per_target=1, seed=11, targets=targets)
+    assert not np.array_equal(quiet.trajectories[0].ranges[1], local.trajectories[0].ranges[1])
+    assert procs.procs and all(p.poll() is not None for p in procs.procs)  # the sim was stopped
+
+
+def test_ros_args_entry_point_with_the_ros_back_end(ros_env, ros_domain, procs, tmp_path):
+    obs_dim = make_task("env1").obs_dim
+    cfg = load_config("sac", overrides={"actor_hidden": [32], "critic_hidden": [32]})
+    agent = Agent(cfg, obs_dim, 3)
+    with torch.no_grad():  # a policy that only climbs: tanh(mean) ~ (0, 0, 1), so all collide
+        agent.policy.net[-1].weight.zero_()
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+    ckpt = save_checkpoint(tmp_path / "ckpt.pt", agent)
+    targets = tmp_path / "targets.csv"
+    targets.write_text("x,y,z\n3.0,3.0,1.5\n")
+    proc = procs.start(
+        [sys.executable, "-m", "pdsac_learner.evaluate", "--ros-args",
+         "-p", f"checkpoint:={ckpt}", "-p", "world:=env1", "-p", "backend:=ros",
+         "-p", "trials_per_target:=2", "-p", f"targets:={targets}", "-p", f"ros_domain:={ros_domain + 2}",
+         "-p", f"out:={tmp_path / 'eval'}", "-p", "plot:=false"], env=ros_env)
+    output, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 0, output
+    summary = json.loads((tmp_path / "eval" / "eval_env1.json").read_text())["summary"]
+    assert summary["trials"] == 2 and summary["collision_rate"] == 100.0
+    assert summary["reward_mean"] == -20.0
+    assert any(line.startswith("sac ") and " env1 " in line for line in output.splitlines())
