@@ -81,14 +81,16 @@ ENV RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 ENV PYTHONUNBUFFERED=1
 
 # Fails the build, not the first run, if the venv's numpy 2 and the apt-built ROS messages
-# (numpy 1 headers) disagree, or an executable is missing: a message with fixed-size arrays
-# (Odometry's covariances) goes through the C type support both ways.
+# (numpy 1 headers) disagree, if ros2cli's Python (/usr/bin/python3, for `ros2 topic echo`)
+# cannot load the workspace's messages, or if an executable is missing. A message with fixed-size
+# arrays (Odometry's covariances) goes through the C type support both ways.
 RUN /opt/hydrone/entrypoint.sh python -c "\
 import numpy, torch, pybullet, gymnasium, cpprb, rclpy; \
 from rclpy.serialization import deserialize_message, serialize_message; \
 from nav_msgs.msg import Odometry; import hydrone_msgs.msg; \
 msg = Odometry(); msg.pose.covariance[0] = 1.5; \
 assert deserialize_message(serialize_message(msg), Odometry).pose.covariance[0] == 1.5" \
+    && /opt/hydrone/entrypoint.sh /usr/bin/python3 -c "import hydrone_msgs.msg, nav_msgs.msg" \
     && for executable in "pdsac_learner learner" "pdsac_actor actor" "hydrone_sim sim"; do \
          /opt/hydrone/entrypoint.sh ros2 pkg executables "${executable% *}" \
            | grep -x "${executable}" >/dev/null \
