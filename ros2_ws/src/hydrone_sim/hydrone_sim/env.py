@@ -6,7 +6,8 @@ API:
         world: a bundled world name, a path to a world file, or a World; None: sim_config's
             world (default env1). sim_config / task_config: SimConfig / TaskConfig instances or
             {field: value} dicts applied over config/sim.yaml. eval_mode: goals are the world's
-            fixed evaluation targets in turn (target i on the i-th reset) instead of samples.
+            fixed evaluation targets in turn (target i on the i-th reset since the last
+            seeded one) instead of samples.
     reset(seed=None, options=None) -> (obs, info)
         options: {"goal": xyz} sets the goal; {"start": (position, quaternion xyzw) or
         position} sets the start (default: the world's). The seed drives goal sampling and the
@@ -66,6 +67,8 @@ class HydroneNavEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        if seed is not None:
+            self._resets = 0  # a seeded reset restarts the evaluation cycle too
         options = dict(options or {})
         unknown = sorted(set(options) - {"goal", "start"})
         if unknown:

@@ -51,7 +51,7 @@ from hydrone_sim.config import SimConfig, TaskConfig
 from hydrone_sim.world import World
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
-_GOAL_BATCH = 64
+_GOAL_BATCH = 16  # candidates per try: most are valid, so keep the batch small
 _GOAL_MAX_BATCHES = 2000
 
 
@@ -91,6 +91,9 @@ class NavTask:
         self.obs_dim = self.n_ranges + 3 + (3 if self.config.include_prev_action else 0)
         self._limits = np.array([sim.max_linear, sim.max_angular, sim.max_vertical])
         self._range_min, self._range_max = sim.range_min, sim.range_max
+        # Ranges are float32 (LaserScan's type): compare them with the float32 threshold, so a
+        # return of exactly collision_range is not a collision.
+        self._collision_range = float(np.float32(self.config.collision_range))
 
     @property
     def eval_targets(self) -> np.ndarray:
@@ -139,7 +142,7 @@ class NavTask:
         reward = 0.0
         if cfg.shaping != 0.0 and prev_distance is not None:
             reward = cfg.shaping * (prev_distance - distance)
-        if in_contact or nearest < cfg.collision_range or z < cfg.z_min or z > cfg.z_max:
+        if in_contact or nearest < self._collision_range or z < cfg.z_min or z > cfg.z_max:
             return StepResult(reward + cfg.collision_reward, True, False, "collision")
         if distance < cfg.arrival_radius:
             return StepResult(reward + cfg.arrival_reward, True, False, "arrived")

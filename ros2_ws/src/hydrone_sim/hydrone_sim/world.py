@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +42,7 @@ import numpy as np
 import yaml
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
+_CLEARANCE_CHUNK = 4096  # points per vectorised batch
 
 
 class WorldError(ValueError):
@@ -141,10 +143,52 @@ class World:
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance (m) from each point [..., 3] to the nearest obstacle surface."""
         points = np.asarray(points, dtype=np.float64)
-        distances = [obstacle.signed_distance(points) for obstacle in self.obstacles]
-        if not distances:
-            return np.full(points.shape[:-1], np.inf)
-        return np.min(distances, axis=0)
+        flat = points.reshape(-1, 3)
+        best = np.full(len(flat), np.inf)
+        for first in range(0, len(flat), _CLEARANCE_CHUNK):  # bounded memory for big grids
+            chunk = flat[first : first + _CLEARANCE_CHUNK]
+            best[first : first + len(chunk)] = self._clearance(chunk)
+        return best.reshape(points.shape[:-1])
+
+    def _clearance(self, points: np.ndarray) -> np.ndarray:
+        best = np.full(len(points), np.inf)
+        boxes, cylinders = self._shape_arrays
+        if boxes is not None:
+            centers, rotations, halves = boxes
+            local = np.einsum("pbi,bij->pbj", points[:, None, :] - centers, rotations)
+            q = np.abs(local) - halves
+            d = np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
+            best = np.minimum(best, d.min(axis=1))
+        if cylinders is not None:
+            centers, rotations, radii, half_lengths = cylinders
+            local = np.einsum("pbi,bij->pbj", points[:, None, :] - centers, rotations)
+            radial = np.hypot(local[..., 0], local[..., 1]) - radii
+            axial = np.abs(local[..., 2]) - half_lengths
+            d = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0)) + np.minimum(
+                np.maximum(radial, axial), 0.0
+            )
+            best = np.minimum(best, d.min(axis=1))
+        return best
+
+    @cached_property
+    def _shape_arrays(self):
+        """Obstacles stacked per kind, so clearance() is a few vectorised numpy calls."""
+        boxes = self.walls + self.boxes
+        box_arrays = cylinder_arrays = None
+        if boxes:
+            box_arrays = (
+                np.array([b.center for b in boxes]),
+                np.array([rotation_from_quaternion(b.quaternion) for b in boxes]),
+                np.array([b.size / 2 for b in boxes]),
+            )
+        if self.cylinders:
+            cylinder_arrays = (
+                np.array([c.center for c in self.cylinders]),
+                np.array([rotation_from_quaternion(c.quaternion) for c in self.cylinders]),
+                np.array([c.radius for c in self.cylinders]),
+                np.array([c.length / 2 for c in self.cylinders]),
+            )
+        return box_arrays, cylinder_arrays
 
 
 def available_worlds() -> list[str]:

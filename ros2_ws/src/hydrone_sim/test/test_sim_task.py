@@ -1,0 +1,259 @@
+"""NavTask: observation layout, every reward case, goal sampling, evaluation targets."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as pb
+import pytest
+from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.task import NavTask
+from hydrone_sim.world import available_worlds, load_world, quaternion_from_rpy
+
+IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+FAR = np.full(23, np.inf, dtype=np.float32)  # nothing in sight
+
+
+def make_task(world="env1", sim=None, **task) -> NavTask:
+    return NavTask(load_world(world), TaskConfig(**task), sim or SimConfig())
+
+
+def outcome(task, position, goal=(3.0, 3.0, 1.5), ranges=FAR, contact=False, step=1, **kw):
+    return task.outcome(ranges, np.array(position, float), IDENTITY, np.array(goal, float),
+                        contact, step, **kw)  # fmt: skip
+
+
+# --- observation ------------------------------------------------------------------------------
+
+
+def test_observation_layout_and_normalisation():
+    task = make_task()
+    assert task.obs_dim == 26 and task.act_dim == 3
+    ranges = np.full(23, np.inf, dtype=np.float32)
+    ranges[:3] = [2.5, 0.5, 10.0]
+    position = np.array([1.0, 1.0, 2.0])
+    goal = np.array([4.0, 5.0, 7.0])  # dx 3, dy 4, dz 5: horizontal distance 5
+    yaw = 0.5
+    obs = task.observe(ranges, position, quaternion_from_rpy(0, 0, yaw), goal)
+    assert obs.dtype == np.float32 and obs.shape == (26,)
+    np.testing.assert_allclose(obs[:3], [0.25, 0.05, 1.0])
+    assert np.all(obs[3:23] == 1.0)  # +inf: no return
+    assert obs[23] == pytest.approx(math.sqrt(50), rel=1e-6)
+    assert obs[24] == pytest.approx(math.atan2(4, 3) - yaw, rel=1e-6)
+    assert obs[25] == pytest.approx(math.pi / 4, rel=1e-6)  # atan2(dz, horizontal), not dx
+
+
+def test_yaw_error_wraps_and_pitch_is_subtracted():
+    task = make_task()
+    behind_left = task.observe(FAR, np.zeros(3), quaternion_from_rpy(0, 0, -3.0), [-1.0, 0.1, 0])
+    expected = math.remainder(math.atan2(0.1, -1.0) + 3.0, 2 * math.pi)
+    assert behind_left[24] == pytest.approx(expected, rel=1e-6) and abs(expected) <= math.pi
+    pitched = task.observe(FAR, np.zeros(3), quaternion_from_rpy(0, 0.2, 0), [1.0, 0.0, 1.0])
+    assert pitched[25] == pytest.approx(math.pi / 4 - 0.2, rel=1e-6)
+
+
+def test_nan_ranges_read_range_min_without_touching_the_input():
+    task = make_task()
+    ranges = FAR.copy()
+    ranges[5] = np.nan
+    obs = task.observe(ranges, np.zeros(3), IDENTITY, [1.0, 0, 0])
+    assert obs[5] == pytest.approx(0.05) and np.isnan(ranges[5])
+    assert outcome(task, (0, 0, 2.5), ranges=ranges).outcome == "collision"
+
+
+def test_previous_action_and_vertical_ranges_extend_the_observation():
+    sim = SimConfig(vertical_rangefinders=True)
+    task = make_task(sim=sim, include_prev_action=True)
+    assert task.n_ranges == 25 and task.obs_dim == 31
+    ranges = np.concatenate([FAR, [np.inf, 2.5]]).astype(np.float32)
+    obs = task.observe(ranges, np.zeros(3), IDENTITY, [1.0, 0, 0], [0.5, -2.0, 0.0])
+    assert obs[24] == pytest.approx(0.25)  # down rangefinder
+    np.testing.assert_array_equal(obs[-3:], [0.5, -1.0, 0.0])  # clipped
+    first = task.observe(ranges, np.zeros(3), IDENTITY, [1.0, 0, 0], None)
+    np.testing.assert_array_equal(first[-3:], 0.0)
+    with pytest.raises(ValueError, match="expected 25 ranges"):
+        task.observe(FAR, np.zeros(3), IDENTITY, [1.0, 0, 0])
+    # A collision needs the horizontal beams: the down rangefinder at 0.3 m is not one.
+    low = ranges.copy()
+    low[-1] = 0.3
+    assert outcome(task, (0, 0, 0.5), ranges=low).outcome == "running"
+
+
+def test_observation_bounds_hold_the_observations():
+    task = make_task("env3", include_prev_action=True)
+    low, high = task.observation_bounds()
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        position = rng.uniform([-4.9, -4.9, 0], [4.9, 4.9, 4.5])
+        goal = task.sample_goal(rng)
+        q = quaternion_from_rpy(0, 0, rng.uniform(-4, 4))
+        obs = task.observe(FAR, position, q, goal, rng.uniform(-1, 1, 3))
+        assert np.all(obs >= low) and np.all(obs <= high)
+
+
+def test_action_to_cmd_scales_in_the_pinned_order():
+    task = make_task()
+    np.testing.assert_allclose(task.action_to_cmd([1.0, -1.0, 0.5]), [0.25, -0.1, 0.125])
+    np.testing.assert_allclose(task.action_to_cmd([3.0, 0.0, -7.0]), [0.25, 0.0, -0.25])
+
+
+# --- rewards ----------------------------------------------------------------------------------
+
+
+def test_arrival():
+    task = make_task()
+    result = outcome(task, (3.0, 3.0, 2.3))  # 0.8 m from the goal
+    assert result == (200.0, True, False, "arrived")
+    assert outcome(task, (3.0, 3.0, 2.4)).outcome == "running"  # 0.9 m
+
+
+def test_arrival_with_a_collision_is_a_collision():
+    task = make_task()
+    assert outcome(task, (3.0, 3.0, 2.0), contact=True) == (-20.0, True, False, "collision")
+
+
+@pytest.mark.parametrize(
+    ("position", "nearest", "contact"),
+    [((0, 0, 2.5), 0.64, False), ((0, 0, 0.19), 5.0, False), ((0, 0, 4.01), 5.0, False),
+     ((0, 0, 2.5), 5.0, True)],
+    ids=["min-range", "too-low", "too-high", "contact"],
+)  # fmt: skip
+def test_each_collision_rule(position, nearest, contact):
+    task = make_task()
+    ranges = FAR.copy()
+    ranges[7] = nearest
+    assert outcome(task, position, ranges=ranges, contact=contact) == (-20.0, True, False,
+                                                                       "collision")  # fmt: skip
+
+
+def test_the_edges_of_the_collision_rules_are_not_collisions():
+    task = make_task()
+    ranges = FAR.copy()
+    ranges[7] = 0.65
+    for position in [(0, 0, 0.2), (0, 0, 4.0), (0, 0, 2.5)]:
+        assert outcome(task, position, ranges=ranges).outcome == "running"
+
+
+def test_timeout_is_truncation_not_termination():
+    task = make_task()
+    assert outcome(task, (0, 0, 2.5), step=499) == (0.0, False, False, "running")
+    assert outcome(task, (0, 0, 2.5), step=500) == (0.0, False, True, "timeout")
+    assert outcome(task, (3.0, 3.0, 1.5), step=500).outcome == "arrived"
+
+
+def test_shaping_is_off_by_default_and_rewards_progress_when_on():
+    off = make_task()
+    assert outcome(off, (0, 0, 2.5), prev_distance=9.0).reward == 0.0
+    on = make_task(shaping=2.0)
+    here = math.dist((0, 0, 2.5), (3, 3, 1.5))
+    assert outcome(on, (0, 0, 2.5), prev_distance=here + 0.1).reward == pytest.approx(0.2)
+    assert outcome(on, (0, 0, 2.5)).reward == 0.0  # no previous distance: nothing to shape
+    assert outcome(on, (3, 3, 2), prev_distance=1.0).reward == pytest.approx(201.0)
+
+
+# --- goals and targets ------------------------------------------------------------------------
+
+
+def _touches_sphere(world, goals: np.ndarray, radius: float) -> np.ndarray:
+    """Independent check in pybullet: does a sphere at each goal touch any obstacle?"""
+    client = pb.connect(pb.DIRECT)
+    try:
+        bodies = []
+        for o in world.obstacles:
+            if hasattr(o, "size"):
+                shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(o.size / 2).tolist(),
+                                                physicsClientId=client)  # fmt: skip
+            else:
+                shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=o.radius,
+                                                height=o.length, physicsClientId=client)  # fmt: skip
+            bodies.append(pb.createMultiBody(0, shape, basePosition=o.center.tolist(),
+                          baseOrientation=o.quaternion.tolist(), physicsClientId=client))  # fmt: skip
+        probe = pb.createMultiBody(
+            0,
+            pb.createCollisionShape(pb.GEOM_SPHERE, radius=radius, physicsClientId=client),
+            physicsClientId=client,
+        )
+        hits = []
+        for goal in goals:
+            pb.resetBasePositionAndOrientation(probe, goal.tolist(), [0, 0, 0, 1],
+                                               physicsClientId=client)  # fmt: skip
+            hits.append(any(pb.getClosestPoints(probe, b, 0.0, physicsClientId=client)
+                            for b in bodies))  # fmt: skip
+        return np.array(hits)
+    finally:
+        pb.disconnect(client)
+
+
+@pytest.mark.parametrize("name", available_worlds())
+def test_ten_thousand_goals_keep_clear_of_every_obstacle(name):
+    task = make_task(name)
+    world = task.world
+    rng = np.random.default_rng(7)
+    start = world.start_position
+    goals = np.array([task.sample_goal(rng, start=start) for _ in range(10_000)])
+    assert np.all(goals >= world.goal_low) and np.all(goals <= world.goal_high)
+    assert world.clearance(goals).min() >= task.config.goal_clearance
+    assert np.linalg.norm(goals - start, axis=1).min() >= task.config.min_goal_distance
+    # The region is covered, not just a corner of it.
+    assert np.all(goals.min(axis=0) < world.goal_low + 0.3)
+    assert np.all(goals.max(axis=0) > world.goal_high - 0.3)
+    assert not _touches_sphere(world, goals[:2000], task.config.goal_clearance - 0.01).any()
+
+
+def test_goal_sampling_is_seeded_and_rejects_bad_goals():
+    task = make_task("env2")
+    a = [task.sample_goal(np.random.default_rng(3)) for _ in range(2)]
+    np.testing.assert_array_equal(a[0], a[1])
+    assert not task.goal_is_valid([2.0, 2.0, 1.0])  # inside a pillar
+    assert not task.goal_is_valid([2.0, 2.0 - 0.6 - 0.5, 1.0])  # too close to it
+    assert task.goal_is_valid([0.0, 0.0, 1.0]) and not task.goal_is_valid([0, 0, 2.5], [0, 0, 2])
+    blocked = make_task("env2", goal_clearance=5.0)
+    with pytest.raises(RuntimeError, match="no goal in the goal region"):
+        blocked.sample_goal(np.random.default_rng(0))
+
+
+EVAL_TARGETS = {
+    "env1": [(3, 3, 1.5), (-3, 3, 1.5), (-3, -3, 1.5), (3, -3, 1.5)],
+    "env2": [(3.75, 3.75, 2.5), (-3.75, 3.75, 2.5), (-3.75, -3.75, 2.5), (3.75, -3.75, 2.5)],
+    "env3": [(-3.5, 0, 1.5), (0, 3.5, 1.5), (0, -3.5, 1.5), (3.5, 3.0, 1.5)],
+}
+
+
+def _reachable(world, clearance: float, z_range: tuple[float, float], cell: float = 0.1):
+    """Cells reachable from the start through points at least `clearance` from obstacles."""
+    axes = [np.arange(-4.9, 4.9 + 1e-9, cell), np.arange(-4.9, 4.9 + 1e-9, cell),
+            np.arange(z_range[0], z_range[1] + 1e-9, cell)]  # fmt: skip
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    free = world.clearance(grid) >= clearance
+    index = tuple(int(round((world.start_position[i] - axes[i][0]) / cell)) for i in range(3))
+    assert free[index], "the start itself is not free"
+    reached = np.zeros_like(free)
+    reached[index] = True
+    while True:  # flood fill by 6-neighbour dilation
+        grown = reached.copy()
+        for axis in range(3):
+            grown[(slice(None),) * axis + (slice(1, None),)] |= reached[
+                (slice(None),) * axis + (slice(None, -1),)
+            ]
+            grown[(slice(None),) * axis + (slice(None, -1),)] |= reached[
+                (slice(None),) * axis + (slice(1, None),)]  # fmt: skip
+        grown &= free
+        if np.array_equal(grown, reached):
+            return axes, reached
+        reached = grown
+
+
+@pytest.mark.parametrize("name", available_worlds())
+def test_eval_targets_are_the_papers_clear_and_reachable(name):
+    task = make_task(name)
+    targets = task.eval_targets
+    np.testing.assert_array_equal(targets, EVAL_TARGETS[name])
+    assert task.world.clearance(targets).min() >= task.config.goal_clearance
+    # Reachable along a path that never comes within 0.7 m of any obstacle (so neither the
+    # 0.65 m range rule nor the body's contact can end it) between z 0.5 and 3.5.
+    axes, reached = _reachable(task.world, clearance=0.7, z_range=(0.5, 3.5))
+    for target in targets:
+        index = tuple(int(round((target[i] - axes[i][0]) / 0.1)) for i in range(3))
+        assert reached[index], f"{name}: target {target} cannot be reached"
+    assert task.world.clearance(task.world.start_position) > 0.65 + 0.25
