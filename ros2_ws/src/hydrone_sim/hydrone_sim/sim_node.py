@@ -110,20 +110,27 @@ NODE_PARAMS: dict[str, tuple[object, str]] = {
     ),
 }
 
-# Ranges for the parameters where a value outside them can only be a mistake.
+# Ranges advertised in the descriptors (hydrone_sim.config checks the same and more).
 _POSITIVE = (1e-9, 1e9)
 _NON_NEGATIVE = (0.0, 1e9)
 FLOAT_RANGES: dict[str, tuple[float, float]] = {
     "control_period": _POSITIVE,
+    "max_substep": _POSITIVE,
     "max_linear": _NON_NEGATIVE,
     "max_angular": _NON_NEGATIVE,
     "max_vertical": _NON_NEGATIVE,
     "response_lag": _NON_NEGATIVE,
     "cmd_noise": _NON_NEGATIVE,
+    "drone_radius": _POSITIVE,
+    "drone_height": _POSITIVE,
     "fov": (1e-6, 2.0 * math.pi),
     "range_min": _NON_NEGATIVE,
     "range_max": _POSITIVE,
     "lidar_noise": _NON_NEGATIVE,
+    "arrival_radius": _POSITIVE,
+    "collision_range": _NON_NEGATIVE,
+    "goal_clearance": _NON_NEGATIVE,
+    "min_goal_distance": _NON_NEGATIVE,
     "real_time_factor": _POSITIVE,
     "cmd_timeout": _POSITIVE,
 }
