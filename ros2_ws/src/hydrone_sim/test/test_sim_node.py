@@ -16,6 +16,7 @@ from geometry_msgs.msg import PointStamped
 from hydrone_msgs.srv import ResetSim
 from hydrone_sim.bench import LockstepClient, stamp_ns
 from nav_msgs.msg import Odometry
+from rcl_interfaces.srv import DescribeParameters, GetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 
@@ -53,6 +54,13 @@ def stop_cleanly(procs, proc, sig=signal.SIGINT) -> str:
     assert rc == 0, output
     assert "Traceback" not in output and "terminate called" not in output, output
     return output
+
+
+def call(sim: LockstepClient, client, request, timeout: float = 10.0):
+    assert sim.spin_until(client.service_is_ready, timeout), f"{client.srv_name} not served"
+    future = client.call_async(request)
+    assert sim.spin_until(future.done, timeout), f"{client.srv_name} not answered"
+    return future.result()
 
 
 def xyz(point) -> np.ndarray:
@@ -228,6 +236,18 @@ def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
     _, (scan, _, _) = sim.reset()
     assert len(scan.ranges) == 12 and scan.range_max == pytest.approx(4.0)
     assert all(math.isinf(r) for r in scan.ranges)  # the walls are beyond 4 m
+
+    # Every setting is a described, read-only parameter; the file's value won.
+    describe = sim.node.create_client(DescribeParameters, "/hydrone_sim/describe_parameters")
+    get = sim.node.create_client(GetParameters, "/hydrone_sim/get_parameters")
+    names = ["n_beams", "control_period", "stepping", "goal_clearance", "odom_frame"]
+    descriptors = call(sim, describe, DescribeParameters.Request(names=names)).descriptors
+    assert [d.name for d in descriptors] == names
+    assert all(d.description and d.read_only for d in descriptors)
+    assert descriptors[0].integer_range[0].from_value == 1
+    assert descriptors[1].floating_point_range[0].from_value > 0
+    values = call(sim, get, GetParameters.Request(names=["n_beams", "stepping"])).values
+    assert (values[0].integer_value, values[1].string_value) == (12, "lockstep")
 
     sim.send(math.nan)
     sim.send(0.1, math.inf)
