@@ -76,7 +76,9 @@ RUN source /opt/ros/jazzy/setup.bash \
 COPY docker/fastdds_udp.xml /opt/hydrone/fastdds_udp.xml
 COPY --chmod=755 docker/entrypoint.sh /opt/hydrone/entrypoint.sh
 # Shared memory needs a shared IPC namespace, which separate containers do not have: UDP only.
+# Discovery must reach other containers and hosts (rcl takes an unset range as localhost only).
 ENV FASTRTPS_DEFAULT_PROFILES_FILE=/opt/hydrone/fastdds_udp.xml
+ENV ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET
 ENV RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 ENV PYTHONUNBUFFERED=1
 

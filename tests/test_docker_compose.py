@@ -232,7 +232,8 @@ def compose_problems(compose_path: Path, src: Path) -> list[str]:
         if run:
             runs[name] = run
         environment = service_environment(service)
-        if environment.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET") not in (
+        # rcl takes an unset range as LOCALHOST: it must be set, and reach other containers.
+        if environment.get("ROS_AUTOMATIC_DISCOVERY_RANGE") not in (
             "SUBNET",
             "SYSTEM_DEFAULT",
         ):
@@ -444,8 +445,10 @@ def test_checks_catch_a_drifted_compose_file(tmp_path):
             ),  # two sims, one domain
             ("      - runs:/runs\n", ""),  # run directory off the volume
             ("n_actors:=2", "n_actors:=5"),
+            ("ROS_AUTOMATIC_DISCOVERY_RANGE: SUBNET", "ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST"),
         ],
     )
+    assert "sim_0: ROS_AUTOMATIC_DISCOVERY_RANGE must reach other containers" in problems
     assert "actor_0: pdsac_actor/actor has no parameter rol" in problems
     assert "sim_1 and sim_0 share domain 11" in problems
     assert "actor_1: another actor already uses the sim on domain 12" not in problems

@@ -13,8 +13,10 @@ import ast
 import functools
 import importlib.metadata
 import json
+import os
 import re
 import shutil
+import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -224,7 +226,11 @@ def test_workspace_is_built_by_the_venv_python_and_entrypoint_sources_the_overla
     # colcon started by the venv's python (its sys.executable) writes venv shebangs.
     colcon_by_venv = 'python "$(command -v colcon)" build'
     assert any(colcon_by_venv in c and "/opt/ros/jazzy/setup.bash" in c for c in runs)
-    entrypoint = (ROOT / "docker" / "entrypoint.sh").read_text()
+    entrypoint_path = ROOT / "docker" / "entrypoint.sh"
+    syntax = subprocess.run(["bash", "-n", str(entrypoint_path)], capture_output=True, text=True)
+    assert syntax.returncode == 0, syntax.stderr
+    assert os.access(entrypoint_path, os.X_OK)
+    entrypoint = entrypoint_path.read_text()
     assert "source /opt/ros/jazzy/setup.bash" in entrypoint
     assert "source /opt/hydrone/ws/install/local_setup.bash" in entrypoint
     assert entrypoint.rstrip().endswith('exec "$@"')
