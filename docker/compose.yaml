@@ -4,8 +4,9 @@
 # From the repository root:
 #   docker compose -f docker/compose.yaml up --build          (Ctrl-C stops it, final checkpoint)
 #   HYDRONE_METHOD=pdsac HYDRONE_WORLD=env2 docker compose -f docker/compose.yaml up
-# More pairs (the paper's K = 5): copy the sim_1 and actor_1 blocks with the next id, see
-# docker/README.md. tests/test_docker_compose.py checks every executable, parameter and domain here.
+# More pairs (the paper's K = 5): copy the sim_1 and actor_1 blocks with the next id and domain,
+# and raise the learner's n_actors (docker/README.md). tests/test_docker_compose.py checks every
+# executable, parameter and domain here against the packages.
 name: hydrone-pdsac
 
 x-node: &node
