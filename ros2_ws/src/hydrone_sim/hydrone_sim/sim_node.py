@@ -150,9 +150,10 @@ class FastSpinner:
     QoS events, other subscriptions) goes to the executor.
 
     Why hand-written: the executor rebuilds its wait set from every entity and creates a
-    timeout timer on each wake (about 0.3 ms of Python per message here); waiting like this
-    costs about 0.07 ms, which is what lets lockstep reach its rate. rclpy's own
-    wait_for_message waits the same way. Entities created later are picked up on the next spin.
+    timeout timer on each wake; one message through publish + spin_once cost 0.35-0.46 ms here,
+    through publish + this wait 0.09 ms, which halved the sim node's CPU per lockstep step
+    (1.17 -> 0.59 ms) and the client's (1.2 -> 0.57 ms). rclpy's own wait_for_message waits
+    the same way. Entities created later are picked up on the next spin.
     """
 
     def __init__(self, node: Node, executor: SingleThreadedExecutor, hot: list) -> None:
