@@ -25,6 +25,9 @@ from typing import Any, get_type_hints
 
 import yaml
 
+# libyaml's loader when PyYAML has it: parsing the world files in pure Python takes ~0.1 s.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def _f(default: Any, doc: str) -> Any:
     """A dataclass field whose description feeds the node's parameter descriptor."""
@@ -121,7 +124,7 @@ def read_param_file(path: str | Path) -> dict[str, Any]:
     """The flat `ros__parameters` dict of a ROS parameter file (one node entry)."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_YAML_LOADER)
     except OSError as err:
         raise ValueError(f"cannot read parameter file {path}: {err.strerror}") from None
     except yaml.YAMLError as err:

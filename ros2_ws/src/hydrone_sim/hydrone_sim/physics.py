@@ -23,15 +23,17 @@ API:
       in_contact() -> bool: the body touched an obstacle or wall during the last step (or sits
           in one after reset).
       angle_min, angle_increment, angle_max, beam_angles float64[n] (rad): lidar geometry.
-      steps (control steps since reset), sim_time (s of simulated time since construction).
+      steps (control steps since reset); sim_time (s) and sim_time_ns (int) of simulated time
+          since construction (integer step count x control_period, so no drift).
       close(); also a context manager.
 
 Motion model: roll and pitch stay 0; each control period is integrated in substeps, as many as
 needed so that no substep moves the body more than max_substep (so even fast commands cannot
 tunnel through thin obstacles). Optional first-order lag (time constant response_lag, exact
 exponential per substep) and Gaussian command noise (std cmd_noise x limit, re-clipped). A
-substep that would bring the body into contact is undone: the drone stops at the obstacle, its
-velocity drops to 0 and in_contact() reports it.
+substep that would bring the body into contact (or deeper into one it already touches) is
+undone: the drone stops at the obstacle, its velocity drops to 0 and in_contact() reports it.
+A drone that touches something (e.g. reset into it) can still move out of it.
 
 The static geometry exists twice in the client: as compound bodies of exact boxes and
 cylinders (contacts: one getClosestPoints call per 16 shapes and substep) and as a triangle
@@ -158,7 +160,7 @@ class DroneSim:
             if config.response_lag > 0
             else 1.0
         )
-        self.sim_time = 0.0
+        self._total_steps = 0  # since construction: the clock, kept exact as an integer
         self.reset()
 
     # --- set-up -----------------------------------------------------------------------------
@@ -233,7 +235,8 @@ class DroneSim:
         self._vx = self._wz = self._vz = 0.0
         self.steps = 0
         self._scan_cache = None
-        self._contact = self._touches(x, y, z)
+        self._depth = self._penetration(x, y, z)
+        self._contact = self._depth is not None
 
     @property
     def pose(self) -> Pose:
@@ -254,15 +257,31 @@ class DroneSim:
     def in_contact(self) -> bool:
         return self._contact
 
-    def _touches(self, x: float, y: float, z: float) -> bool:
-        """Moves the body to (x, y, z) and tells whether it touches any static geometry."""
+    @property
+    def sim_time(self) -> float:
+        return self._total_steps * self.config.control_period
+
+    @property
+    def sim_time_ns(self) -> int:
+        """Simulated time in integer nanoseconds (for message stamps, free of float drift)."""
+        return self._total_steps * round(self.config.control_period * 1e9)
+
+    def _place(self, x: float, y: float, z: float) -> None:
         pb.resetBasePositionAndOrientation(
             self._drone, (x, y, z), (0.0, 0.0, 0.0, 1.0), physicsClientId=self._client
         )
+
+    def _penetration(self, x: float, y: float, z: float) -> float | None:
+        """Moves the body to (x, y, z): None if it touches nothing, else the deepest contact
+        distance (m, <= 0)."""
+        self._place(x, y, z)
+        deepest = None
         for body in self._contact_bodies:
-            if pb.getClosestPoints(self._drone, body, 0.0, physicsClientId=self._client):
-                return True
-        return False
+            points = pb.getClosestPoints(self._drone, body, 0.0, physicsClientId=self._client)
+            if points:
+                depth = min(point[8] for point in points)
+                deepest = depth if deepest is None else min(deepest, depth)
+        return deepest
 
     # --- motion -----------------------------------------------------------------------------
 
@@ -294,17 +313,21 @@ class DroneSim:
             x = self._x + chord * math.cos(heading)
             y = self._y + chord * math.sin(heading)
             z = self._z + vz * dt
-            if self._touches(x, y, z):
-                self._touches(self._x, self._y, self._z)  # back to the last free pose
-                self._vx = self._wz = self._vz = 0.0
+            depth = self._penetration(x, y, z)
+            if depth is not None:
                 contact = True
-                break
+                # Blocked unless already touching and this move goes no deeper (escaping).
+                if self._depth is None or depth < self._depth - 1e-9:
+                    self._place(self._x, self._y, self._z)
+                    self._vx = self._wz = self._vz = 0.0
+                    break
+            self._depth = depth
             self._x, self._y, self._z = x, y, z
             self._yaw = math.remainder(self._yaw + wz * dt, 2 * math.pi)
             self._vx, self._wz, self._vz = vx, wz, vz
         self._contact = contact
         self.steps += 1
-        self.sim_time += cfg.control_period
+        self._total_steps += 1
         self._scan_cache = None
 
     # --- sensing ----------------------------------------------------------------------------

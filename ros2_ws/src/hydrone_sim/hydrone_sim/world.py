@@ -41,6 +41,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+# libyaml's loader when PyYAML has it: parsing the world files in pure Python takes ~0.1 s.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
 _CLEARANCE_CHUNK = 4096  # points per vectorised batch
 
@@ -214,7 +217,7 @@ def load_world(name_or_path: str | Path) -> World:
                 f"unknown world {text!r} (available: {names}; or a path to a .yaml world file)"
             )
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_YAML_LOADER)
     except OSError as err:
         raise WorldError(f"cannot read world file {path}: {err.strerror}") from None
     except yaml.YAMLError as err:

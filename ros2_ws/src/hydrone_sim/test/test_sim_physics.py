@@ -45,6 +45,7 @@ def test_full_forward_for_one_second_moves_a_quarter_metre_along_the_heading(sim
     assert abs(position[0] - 0.25 * math.cos(0.7)) < 1e-9  # exact, in fact
     np.testing.assert_allclose(quaternion, quaternion_from_rpy(0, 0, 0.7), atol=1e-12)
     assert sim.steps == 5 and sim.sim_time == pytest.approx(1.0)
+    assert sim.sim_time_ns == 1_000_000_000
 
 
 def test_full_yaw_rate_for_one_second_turns_a_tenth_of_a_radian(sim):
@@ -209,10 +210,16 @@ def test_flying_into_a_wall_stops_at_it_and_reports_contact(sim):
     assert not sim.in_contact()
 
 
-def test_reset_into_an_obstacle_is_contact():
+def test_reset_into_an_obstacle_is_contact_and_the_drone_can_back_out():
     sim = make_sim("env2")
-    sim.reset(pose(2.0, 2.0 - 0.6 - 0.2, 2.5))
+    sim.reset(pose(2.0 - 0.6 - 0.2, 2.0, 2.5))  # 0.05 m into the pillar at (2, 2)
     assert sim.in_contact()
+    sim.step(np.array([0.25, 0.0, 0.0]))  # deeper in: blocked
+    assert sim.in_contact() and sim.pose[0][0] == pytest.approx(1.2)
+    sim.step(np.array([-0.25, 0.0, 0.0]))  # out: allowed, though still touching
+    assert sim.pose[0][0] == pytest.approx(1.15)
+    sim.step(np.array([-0.25, 0.0, 0.0]))
+    assert not sim.in_contact() and sim.pose[0][0] == pytest.approx(1.1)
 
 
 @pytest.mark.parametrize(
