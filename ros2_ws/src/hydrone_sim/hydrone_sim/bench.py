@@ -5,10 +5,11 @@
 
 Prints one JSON object:
 - in_process_steps_per_s: gymnasium env steps per second for each world (random actions,
-  resets included, this one process, so one core);
+  resets included, this one process, so one core), and per CPU second of this process;
 - ros_lockstep: round trips per second of one sim node (a subprocess on its own ROS domain)
   driven from this process: cmd_vel out, then that step's scan + odom + status back, with the
-  median and 99th-percentile round-trip time.
+  median and 99th-percentile round-trip time and the CPU time per round trip of the sim node
+  and of this client (on a loaded machine the rate drops, the CPU time much less).
 
 Goals on the project's 2-core machine: >= 3,000 steps/s in env2, >= 400 round trips/s.
 LockstepClient is also what the node's tests drive the sim with.
@@ -164,8 +165,8 @@ class LockstepClient:
         rclpy.try_shutdown(context=self.context)
 
 
-def bench_in_process(world: str, seconds: float, seed: int = 0) -> float:
-    """Env steps per second with uniformly random actions (resets included)."""
+def bench_in_process(world: str, seconds: float, seed: int = 0) -> tuple[float, float]:
+    """Env steps per wall-clock second and per CPU second, random actions, resets included."""
     from hydrone_sim.env import HydroneNavEnv
 
     env = HydroneNavEnv(world=world)
@@ -173,6 +174,7 @@ def bench_in_process(world: str, seconds: float, seed: int = 0) -> float:
     actions = rng.uniform(-1.0, 1.0, size=(4096, env.action_space.shape[0])).astype(np.float32)
     env.reset(seed=seed)
     steps = 0
+    cpu = time.process_time()
     start = time.perf_counter()
     deadline = start + seconds
     while steps % 256 or time.perf_counter() < deadline:  # read the clock every 256 steps
@@ -180,9 +182,9 @@ def bench_in_process(world: str, seconds: float, seed: int = 0) -> float:
         if terminated or truncated:
             env.reset()
         steps += 1
-    rate = steps / (time.perf_counter() - start)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     env.close()
-    return rate
+    return steps / wall, steps / cpu
 
 
 def start_sim_node(world: str, domain: int, log_path: str, extra: list[str] = ()):
@@ -202,6 +204,13 @@ def start_sim_node(world: str, domain: int, log_path: str, extra: list[str] = ()
         return subprocess.Popen(
             args, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
         )
+
+
+def process_cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process, all threads (Linux /proc)."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def stop_process(proc: subprocess.Popen) -> None:
@@ -231,6 +240,7 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
             for _ in range(50):  # warm-up
                 client.step(*rng.uniform(-0.25, 0.25, 3))
             times = []
+            sim_cpu, client_cpu = process_cpu_seconds(proc.pid), time.process_time()
             start = time.perf_counter()
             deadline = start + seconds
             while True:
@@ -243,6 +253,8 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
                 if t1 >= deadline:
                     break
             elapsed = time.perf_counter() - start
+            sim_cpu = process_cpu_seconds(proc.pid) - sim_cpu
+            client_cpu = time.process_time() - client_cpu
         finally:
             client.close()
             stop_process(proc)
@@ -253,6 +265,9 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
         "round_trips_per_s": round(len(times) / elapsed, 1),
         "p50_ms": round(float(np.percentile(times_ms, 50)), 3),
         "p99_ms": round(float(np.percentile(times_ms, 99)), 3),
+        # CPU time per round trip (all threads): what a loaded machine cannot hide.
+        "sim_cpu_ms_per_step": round(1e3 * sim_cpu / len(times), 3),
+        "client_cpu_ms_per_step": round(1e3 * client_cpu / len(times), 3),
     }
 
 
@@ -287,9 +302,9 @@ def main(argv: list[str] | None = None) -> int:
         "goals": GOALS,
     }
     try:
-        result["in_process_steps_per_s"] = {
-            world: round(bench_in_process(world, args.seconds), 1) for world in args.worlds
-        }
+        rates = {world: bench_in_process(world, args.seconds) for world in args.worlds}
+        result["in_process_steps_per_s"] = {w: round(r[0], 1) for w, r in rates.items()}
+        result["in_process_steps_per_cpu_s"] = {w: round(r[1], 1) for w, r in rates.items()}
         if not args.no_ros:
             result["ros_lockstep"] = bench_ros_lockstep(args.ros_world, args.seconds, args.domain)
     except (WorldError, SimUnavailable) as exc:
