@@ -291,31 +291,27 @@ def test_realtime_holds_command_then_stops(procs, ros_env, client):
     stop_cleanly(procs, proc)
 
 
-@pytest.mark.parametrize(
-    "args, expect",
-    [
+def test_bad_configuration_is_one_line(procs, ros_env, tmp_path):
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("start: {position: [0, 0]}\nwalls: []\n")
+    cases = [  # (ROS arguments, what the one line must say)
         (["-p", "world:=nowhere"], ["unknown world 'nowhere'", "env1", "env3"]),
+        (["-p", f"world:={broken}"], [str(broken), "missing key", "env1", "env3"]),
         (["-p", "stepping:=sometimes"], ["stepping", "lockstep", "realtime"]),
         (["-p", "control_period:=-1.0"], ["control_period"]),
-    ],
-)
-def test_bad_configuration_is_one_line(procs, ros_env, args, expect):
-    proc = procs.start(sim_command(*args), env=ros_env)
-    proc.wait(timeout=30)
-    lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
-    assert proc.returncode != 0
-    assert len(lines) == 1, lines
-    assert all(text in lines[0] for text in expect), lines[0]
-
-
-def test_malformed_world_file_is_one_line(procs, ros_env, tmp_path):
-    world = tmp_path / "broken.yaml"
-    world.write_text("start: {position: [0, 0]}\nwalls: []\n")
-    proc = procs.start(sim_command("-p", f"world:={world}"), env=ros_env)
-    proc.wait(timeout=30)
-    lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
-    assert proc.returncode != 0
-    assert len(lines) == 1 and str(world) in lines[0] and "env2" in lines[0], lines
+        (["-p", "real_time_factor:=2"], ["real_time_factor", "2.0"]),
+        (["-p", "z_min:=5.0"], ["z_min", "z_max"]),
+        (["-p", "broken"], ["bad ROS arguments"]),
+    ]
+    # All at once: the start-up (imports) dominates and overlaps.
+    started = [(procs.start(sim_command(*args), env=ros_env), expect) for args, expect in cases]
+    for proc, expect in started:
+        proc.wait(timeout=60)
+        lines = [line for line in proc.stdout.read().splitlines() if line.strip()]
+        assert proc.returncode == 2, lines
+        assert len(lines) == 1, lines
+        assert lines[0].startswith("hydrone_sim: "), lines
+        assert all(text in lines[0] for text in expect), lines[0]
 
 
 def test_ros2_run_and_topic_echo_once(procs, ros_env):
