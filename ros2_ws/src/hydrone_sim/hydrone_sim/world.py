@@ -24,7 +24,8 @@ World file schema (every key is checked; unknown keys are errors; lengths in m, 
     box:      {center: [x, y, z], size: [sx, sy, sz], rpy_deg: [roll, pitch, yaw]}  # rpy optional
     cylinder: {center: [x, y, z], radius: r, length: l, rpy_deg: [...]}  # axis = local z
 
-Orientation: rpy_deg are fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as in ROS);
+The ground (z = 0) is implicit: DroneSim adds it to the physics; clearance() leaves it out, so
+goal clearance counts obstacles and walls only. Orientation: rpy_deg are fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as in ROS);
 a cylinder with rpy_deg [0, 90, 0] lies along x. Hand-written signed-distance functions (boxes,
 finite cylinders) serve goal sampling because the actor must check goals without a pybullet
 client.

@@ -145,6 +145,47 @@ def test_range_to_a_pillar_of_env2():
     assert sim.scan()[11] == pytest.approx(math.sqrt(8) - 0.6, abs=0.01)
 
 
+def sphere_trace(world, origin, directions, offset, limit=12.0):
+    """Exact distance along each ray to the surface of the obstacles grown by `offset` (m)."""
+    t = np.zeros(len(directions))
+    active = np.ones(len(directions), dtype=bool)
+    for _ in range(2000):
+        points = origin + t[active, None] * directions[active]
+        step = world.clearance(points) - offset
+        t[active] += np.maximum(step, 0.0)
+        done = (step < 1e-5) | (t[active] > limit)
+        active[np.flatnonzero(active)[done]] = False
+        if not active.any():
+            return t
+    raise AssertionError("sphere tracing did not converge")
+
+
+@pytest.mark.parametrize("name", ["env1", "env2", "env3"])
+def test_scans_match_exact_ray_casts_at_random_poses(name):
+    """Every beam's range lies between the exact distances to the obstacles grown and shrunk by
+    3 mm (the mesh's polygons stay within 2 mm of the true cylinders), up to 1 mm."""
+    world = load_world(name)
+    sim = make_sim(name)
+    rng = np.random.default_rng(1)
+    checked = 0
+    while checked < 15:
+        position = rng.uniform([-4.6, -4.6, 0.3], [4.6, 4.6, 4.5])
+        if world.clearance(position) < 0.3:
+            continue
+        yaw = rng.uniform(-math.pi, math.pi)
+        sim.reset(pose(*position, yaw=yaw))
+        angles = sim.beam_angles + yaw
+        directions = np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=1)
+        near = sphere_trace(world, position, directions, offset=0.003)
+        far = sphere_trace(world, position, directions, offset=-0.003)
+        ranges = sim.scan().astype(np.float64)
+        finite = far <= sim.config.range_max
+        assert np.all(np.isinf(ranges[near > sim.config.range_max]))
+        assert np.all(ranges[finite] >= np.maximum(near[finite], 0.5) - 1e-3)
+        assert np.all(ranges[finite] <= np.maximum(far[finite], 0.5) + 1e-3)
+        checked += 1
+
+
 def test_no_return_within_range_max_reads_inf():
     sim = make_sim(range_max=3.0)
     assert np.all(np.isinf(sim.scan()))  # every wall is more than 4.9 m away
