@@ -195,13 +195,26 @@ class Frame:
     stamp_ns: int  # simulated time
 
 
+def _import_drone_sim():
+    """hydrone_sim.physics.DroneSim, imported with pybullet's C-level "build time" banner kept
+    off stderr (as the sim node does), so the output is the results and errors only."""
+    sys.stderr.flush()
+    saved, devnull = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        from hydrone_sim.physics import DroneSim
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+    return DroneSim
+
+
 class InProcessSim:
     """The DroneSim of this process; reset reseeds its noise like the sim node's reset does."""
 
     def __init__(self, world, sim_config) -> None:
-        from hydrone_sim.physics import DroneSim
-
-        self.sim = DroneSim(world, sim_config)
+        self.sim = _import_drone_sim()(world, sim_config)
         self.period_ns = round(sim_config.control_period * 1e9)
         self.stamp_ns = self.period_ns  # the sim node's clock after its start-up reset
         self.vertical = sim_config.vertical_rangefinders
@@ -783,6 +796,12 @@ def params_from_ros_args(argv: list[str]) -> dict:
     from rclpy.exceptions import ParameterException
 
     defaults = load_defaults()
+    for i, arg in enumerate(argv[:-1]):  # rclpy ignores overrides of undeclared parameters
+        if arg in ("-p", "--param"):
+            name = argv[i + 1].partition(":=")[0]
+            if name not in PARAMS:
+                raise EvaluationError(f"unknown parameter {name!r} (parameters: "
+                                      f"{', '.join(PARAMS)})")
     context = rclpy.context.Context()
     try:
         rclpy.init(args=argv, context=context)
@@ -862,12 +881,14 @@ def run(params: dict) -> int:
     ev = evaluate(policy, params["world"], params["backend"], params["trials_per_target"],
                   params["seed"], targets, params["ros_domain"], params["sim_timeout"],
                   label=label, progress=sys.stderr.isatty(), sim_params=sim_params)
-    paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates})
+    paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates,
+                                    "world_arg": params["world"]})
     if params["plot"]:
         from pdsac_learner.plots import plot_trajectories
 
-        paths["figure"] = plot_trajectories({label: ev.trajectories}, params["world"],
-                                            out / f"trajectories_{ev.world}")
+        png, pdf = plot_trajectories({label: ev.trajectories}, params["world"],
+                                     out / f"trajectories_{ev.world}")
+        paths["figure"], paths["figure_pdf"] = png, pdf
     if params["bag"]:
         from pdsac_learner.bag import write_bag
 

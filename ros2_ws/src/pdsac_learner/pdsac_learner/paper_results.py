@@ -1,4 +1,7 @@
-"""The paper's evaluation numbers (its Tables I-III), as data, to print ours side by side.
+"""The paper's evaluation numbers (its Tables I-III), as data, and ours side by side.
+
+    python -m pdsac_learner.paper_results results/NAME     (scripts/reproduce.sh runs it)
+writes results/NAME/results.md and results.csv and the figures in results/NAME/figures.
 
 Each entry is (success rate %, mean episode reward, std of episode reward) over the paper's
 100 trials (25 per fixed target) with the deterministic policy and the 200 / -20 / 0 reward.
@@ -7,7 +10,15 @@ Source: /work/shared/REFERENCE.md section 2 (checked against the paper's tables)
 
 from __future__ import annotations
 
+import argparse
+import csv
+import io
+import json
+import os
+import sys
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 # User-facing method names (the ones scripts and configs take) and the paper's spelling.
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
@@ -52,3 +63,148 @@ def paper_name(method: str) -> str:
 def paper_row(world: str, method: str) -> PaperRow | None:
     """The paper's numbers for a world and method, or None where the paper has none."""
     return PAPER_RESULTS.get(world, {}).get(method.lower())
+
+
+# --- our results next to the paper's ------------------------------------------------------
+# A results folder (scripts/reproduce.sh) holds runs/<world>/<method>/ (train.sh run dirs) and
+# eval/<world>/<method>/eval_<world>.json (pdsac_learner.evaluate outputs).
+
+CSV_FIELDS = ("world", "method", "paper_method", "trials", "success_rate", "reward_mean",
+              "reward_std", "collision_rate", "timeout_rate", "mean_time_to_goal", "updates",
+              "paper_success_rate", "paper_reward_mean", "paper_reward_std", "checkpoint")
+
+
+def _order(world: str, method: str) -> tuple:
+    w = WORLDS.index(world) if world in WORLDS else len(WORLDS)
+    m = METHODS.index(method) if method in METHODS else len(METHODS)
+    return (w, world, m, method)
+
+
+def collect(results_dir: str | Path) -> list[dict]:
+    """One row per eval/<world>/<method>/eval_*.json, with the paper's numbers beside."""
+    rows = []
+    for path in sorted(Path(results_dir).glob("eval/*/*/eval_*.json")):
+        doc = json.loads(path.read_text())
+        world, method = path.parent.parent.name, path.parent.name
+        s = doc["summary"]
+        paper = paper_row(world, method)
+        rows.append({
+            "world": world, "method": method, "paper_method": paper_name(method),
+            **{k: s[k] for k in ("trials", "success_rate", "reward_mean", "reward_std",
+                                 "collision_rate", "timeout_rate", "mean_time_to_goal")},
+            "updates": doc.get("extra", {}).get("updates"),
+            "paper_success_rate": paper.success_rate if paper else None,
+            "paper_reward_mean": paper.reward_mean if paper else None,
+            "paper_reward_std": paper.reward_std if paper else None,
+            "checkpoint": doc.get("extra", {}).get("checkpoint", ""),
+        })
+    rows.sort(key=lambda r: _order(r["world"], r["method"]))
+    return rows
+
+
+def _num(value, fmt: str = ".2f") -> str:
+    return "-" if value is None or value != value else format(value, fmt)
+
+
+def markdown_table(rows: list[dict]) -> str:
+    """Ours and the paper's: success rate and mean +- std of the episode reward per method."""
+    lines = ["| world | method | updates | success % (ours) | success % (paper) | "
+             "reward (ours) | reward (paper) | collision % | timeout % | time to goal s |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        paper_reward = ("-" if r["paper_reward_mean"] is None else
+                        f"{r['paper_reward_mean']:.2f} +- {r['paper_reward_std']:.2f}")
+        lines.append(
+            f"| {r['world']} | {r['paper_method']} | {_num(r['updates'], 'd')} | "
+            f"{_num(r['success_rate'])} | {_num(r['paper_success_rate'])} | "
+            f"{r['reward_mean']:.2f} +- {r['reward_std']:.2f} | {paper_reward} | "
+            f"{_num(r['collision_rate'])} | {_num(r['timeout_rate'])} | "
+            f"{_num(r['mean_time_to_goal'], '.1f')} |")
+    return "\n".join(lines) + "\n"
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -> list[Path]:
+    """results.md (table + how it was made) and results.csv in results_dir."""
+    out = Path(results_dir)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=CSV_FIELDS, extrasaction="ignore")
+    writer.writeheader()
+    writer.writerows(rows)
+    md = ["# Results next to the paper's", ""]
+    if command:
+        md += [f"Made by `{command}`.", ""]
+    md += ["The paper's protocol: the world's four fixed targets, 25 trials each, deterministic "
+           "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
+           "Paper: REFERENCE.md section 2.", "", markdown_table(rows)]
+    paths = [out / "results.md", out / "results.csv"]
+    _atomic_text(paths[0], "\n".join(md))
+    _atomic_text(paths[1], buf.getvalue())
+    return paths
+
+
+def write_figures(results_dir: str | Path) -> list[Path]:
+    """Per world: training curves (Fig. 3) of every method's run, trajectories (Fig. 4) of
+    every method's evaluation, in results_dir/figures."""
+    from pdsac_learner.evaluate import load_trajectories
+    from pdsac_learner.plots import plot_training_curves, plot_trajectories, read_eval_curve
+
+    root = Path(results_dir)
+    worlds = sorted({p.name for p in root.glob("runs/*")} | {p.name for p in root.glob("eval/*")},
+                    key=lambda w: _order(w, "")[:2])
+    paths: list[Path] = []
+    for world in worlds:
+        runs = sorted(root.glob(f"runs/{world}/*/episodes.csv"),
+                      key=lambda p: _order(world, p.parent.name))
+        if runs:
+            curves = {paper_name(p.parent.name): read_eval_curve(p) for p in runs}
+            paths += plot_training_curves(curves, root / "figures" / f"curves_{world}",
+                                          title=f"{world}: evaluation agent")
+        evals = sorted(root.glob(f"eval/{world}/*/trajectories_*.npz"),
+                       key=lambda p: _order(world, p.parent.name))
+        if evals:
+            panels = {paper_name(p.parent.name): load_trajectories(p) for p in evals}
+            doc = json.loads(next(evals[0].parent.glob("eval_*.json")).read_text())
+            paths += plot_trajectories(panels, doc.get("extra", {}).get("world_arg") or world,
+                                       root / "figures" / f"trajectories_{world}")
+    return paths
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="paper_results", description="results.md / results.csv (ours next to the "
+        "paper's) and the figures of a scripts/reproduce.sh results folder")
+    parser.add_argument("results", help="results folder (runs/<world>/<method>, eval/...)")
+    parser.add_argument("--no-figures", action="store_true")
+    parser.add_argument("--command", default="", help="the command line to cite in results.md")
+    args = parser.parse_args(argv)
+    root = Path(args.results)
+    if not root.is_dir():
+        print(f"paper_results: results folder {root} does not exist", file=sys.stderr)
+        return 2
+    try:
+        rows = collect(root)
+        paths = write_report(root, rows, args.command)
+        if not args.no_figures:
+            paths += write_figures(root)
+    except (OSError, ValueError, KeyError) as err:
+        print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
+    print(markdown_table(rows), end="")
+    for path in paths:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# Reproduces the paper's comparison: trains each method on each world for the same number of
+# learner updates (scripts/train.sh), evaluates each final policy on the paper's protocol
+# (pdsac_learner.evaluate: 4 fixed targets x 25 trials), then writes results.md / results.csv
+# next to the paper's numbers and the figures (pdsac_learner.paper_results).
+# Re-running the same command continues: finished runs and evaluations are kept.
+set -euo pipefail
+
+usage() {
+  cat <<'EOF'
+usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
+
+  --budget B           small | medium | paper: learner updates per run     (default small)
+                         small   2,000   smoke test of the whole pipeline
+                         medium  30,000  the length of `make train`
+                         paper   500,000 the paper's length
+  --updates N          learner updates per run (overrides --budget)
+  --worlds LIST        comma-separated worlds                         (default env1,env2,env3)
+  --methods LIST       comma-separated methods               (default sac,sac-p,pdsac,pdsac-p)
+  --out DIR            results folder                     (default results/<budget>)
+  --trials-per-target N  evaluation trials per target                    (default 25)
+  --seed S             evaluation seed                                      (default 0)
+  --backend B          evaluation back end: inprocess | ros            (default inprocess)
+  --train-arg ARG      extra argument for scripts/train.sh (repeatable), e.g.
+                       --train-arg --param --train-arg replay_ratio:=0.5
+  -h, --help           this text
+
+Layout of the results folder: runs/<world>/<method>/ (train.sh run directories: checkpoints,
+metrics.csv, episodes.csv, logs), eval/<world>/<method>/ (eval_<world>.json/.csv, trajectories),
+figures/ (curves_<world>, trajectories_<world>: PNG + PDF), results.md, results.csv,
+timing.csv (wall-clock seconds of every training and evaluation).
+
+Time on a 2-core machine (whole graph about 25 learner updates/s; see the README):
+small about 3 min a run, medium about 25 min a run, paper about 6 h a run; times 12 runs
+for the four methods on the three worlds.
+EOF
+}
+
+die() { echo "reproduce.sh: $*" >&2; exit 2; }
+
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
+TRIALS=25 SEED=0 BACKEND=inprocess TRAIN_ARGS=()
+need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
+is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0 ;;
+    --budget) need_value "$@"; BUDGET="$2"; shift 2 ;;
+    --updates) need_value "$@"; UPDATES="$2"; shift 2 ;;
+    --worlds) need_value "$@"; WORLDS="$2"; shift 2 ;;
+    --methods) need_value "$@"; METHODS="$2"; shift 2 ;;
+    --out) need_value "$@"; OUT="$2"; shift 2 ;;
+    --trials-per-target) need_value "$@"; TRIALS="$2"; shift 2 ;;
+    --seed) need_value "$@"; SEED="$2"; shift 2 ;;
+    --backend) need_value "$@"; BACKEND="$2"; shift 2 ;;
+    --train-arg) need_value "$@"; TRAIN_ARGS+=("$2"); shift 2 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+
+case "$BUDGET" in
+  small) BUDGET_UPDATES=2000 ;;
+  medium) BUDGET_UPDATES=30000 ;;
+  paper) BUDGET_UPDATES=500000 ;;
+  *) die "unknown budget '$BUDGET' (small, medium or paper)" ;;
+esac
+UPDATES="${UPDATES:-$BUDGET_UPDATES}"
+is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
+is_uint "$TRIALS" && [ "$TRIALS" -ge 1 ] || die "--trials-per-target must be an integer >= 1"
+is_uint "$SEED" || die "--seed must be a non-negative integer, got '$SEED'"
+case "$BACKEND" in inprocess|ros) ;; *) die "unknown backend '$BACKEND' (inprocess or ros)" ;; esac
+IFS=, read -r -a WORLD_LIST <<<"$WORLDS"
+IFS=, read -r -a METHOD_LIST <<<"$METHODS"
+[ ${#WORLD_LIST[@]} -ge 1 ] || die "--worlds is empty"
+[ ${#METHOD_LIST[@]} -ge 1 ] || die "--methods is empty"
+for m in "${METHOD_LIST[@]}"; do
+  case "$m" in sac|sac-p|pdsac|pdsac-p) ;; *) die "unknown method '$m' (sac, sac-p, pdsac, pdsac-p)" ;; esac
+done
+for w in "${WORLD_LIST[@]}"; do
+  case "$w" in env1|env2|env3) ;; *) die "unknown world '$w' (env1, env2, env3)" ;; esac
+done
+[ -x "$ROOT/scripts/train.sh" ] || die "scripts/train.sh is missing"
+
+OUT="${OUT:-results/$BUDGET}"
+mkdir -p "$OUT"
+OUT="$(cd "$OUT" && pwd)"
+cd "$ROOT"
+# shellcheck disable=SC1091
+. scripts/env.sh
+TIMING="$OUT/timing.csv"
+[ -f "$TIMING" ] || echo "world,method,stage,updates,seconds" >"$TIMING"
+COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --trials-per-target $TRIALS --seed $SEED --backend $BACKEND"
+
+newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
+  local f
+  f=$(ls "$1"/checkpoints/ckpt_*.pt 2>/dev/null | sort | tail -n 1 || true)
+  [ -n "$f" ] && echo "$f"
+}
+checkpoint_updates() { local b; b=$(basename "$1" .pt); echo $((10#${b#ckpt_})); }
+
+on_signal() { trap '' INT TERM; echo "reproduce.sh: interrupted; rerun the same command to continue" >&2; exit 130; }
+trap on_signal INT TERM
+
+total=$(( ${#WORLD_LIST[@]} * ${#METHOD_LIST[@]} ))
+n=0
+echo "reproduce.sh: ${METHOD_LIST[*]} on ${WORLD_LIST[*]}, $UPDATES updates each, results in $OUT"
+for world in "${WORLD_LIST[@]}"; do
+  for method in "${METHOD_LIST[@]}"; do
+    n=$((n + 1))
+    run="$OUT/runs/$world/$method"
+    eval_dir="$OUT/eval/$world/$method"
+    ckpt=$(newest_checkpoint "$run" || true)
+    if [ -n "$ckpt" ] && [ "$(checkpoint_updates "$ckpt")" -ge "$UPDATES" ]; then
+      echo "reproduce.sh: [$n/$total] $method on $world: trained already ($(basename "$ckpt"))"
+    else
+      resume=(); [ -n "$ckpt" ] && resume=(--resume)
+      echo "reproduce.sh: [$n/$total] training $method on $world for $UPDATES updates"
+      start=$SECONDS
+      scripts/train.sh --method "$method" --world "$world" --updates "$UPDATES" --out "$run" \
+        --no-final-eval "${resume[@]}" "${TRAIN_ARGS[@]}"
+      echo "$world,$method,train,$UPDATES,$((SECONDS - start))" >>"$TIMING"
+      ckpt=$(newest_checkpoint "$run" || true)
+      [ -n "$ckpt" ] || die "$method on $world left no checkpoint in $run/checkpoints"
+    fi
+    if [ -f "$eval_dir/eval_$world.json" ] && [ "$eval_dir/eval_$world.json" -nt "$ckpt" ]; then
+      echo "reproduce.sh: [$n/$total] $method on $world: evaluated already"
+      continue
+    fi
+    echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
+    start=$SECONDS
+    python -m pdsac_learner.evaluate --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
+      --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method"
+    echo "$world,$method,evaluate,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
+  done
+done
+
+python -m pdsac_learner.paper_results "$OUT" --command "$COMMAND"
+echo "reproduce.sh: done; results in $OUT/results.md"
