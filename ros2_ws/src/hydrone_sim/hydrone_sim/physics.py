@@ -6,7 +6,8 @@ API:
       reset(pose=None): pose = (position float64[3], quaternion float64[4] xyzw); None: the
           world's start. Only the quaternion's yaw is used (roll and pitch stay 0). Velocities
           and the lag state go to zero; step count to 0; sim_time keeps running.
-      reseed(seed): reseeds the command- and lidar-noise generator.
+      reseed(seed): reseeds the command-noise and lidar-noise generators (two independent
+          streams; lidar noise is drawn when a step's scan is first read).
       step(cmd): cmd = (linear_x m/s, angular_z rad/s, linear_z m/s) in the body frame, clipped
           to the limits (ValueError if not finite). Advances control_period s of simulated time.
       pose -> (position float64[3], quaternion float64[4] xyzw), copies.
@@ -39,9 +40,9 @@ The static geometry exists twice in the client: as compound bodies of exact boxe
 cylinders (contacts: one getClosestPoints call per 16 shapes and substep) and as a triangle
 mesh (rays: Bullet's ray test against convex cylinders iterates GJK and is ~7x slower than
 against a BVH mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true cylinders).
-Collision filter groups keep the rays off the exact bodies and off the drone. Both include the ground (top face at
-z = 0, always present; world files describe only what stands on it), so the down rangefinder
-reads the altitude and the body cannot sink below the floor.
+Collision filter groups keep the rays off the exact bodies and off the drone. Both include the
+ground (top face at z = 0, always present; world files describe only what stands on it), so the
+down rangefinder reads the altitude and the body cannot sink below the floor.
 """
 
 from __future__ import annotations
@@ -128,7 +129,7 @@ class DroneSim:
     def __init__(self, world: World, config: SimConfig | None = None, seed: int | None = None):
         self.world = world
         self.config = config = config or SimConfig()
-        self._rng = np.random.default_rng(seed)
+        self.reseed(seed)
         self._client = pb.connect(pb.DIRECT)
         self._contact_bodies, self._ray_bodies = self._build_world()
         shape = pb.createCollisionShape(
@@ -221,7 +222,10 @@ class DroneSim:
     # --- state ------------------------------------------------------------------------------
 
     def reseed(self, seed: int | None) -> None:
-        self._rng = np.random.default_rng(seed)
+        # Two streams, so the command noise does not depend on how often the scan is read.
+        cmd_seed, lidar_seed = np.random.SeedSequence(seed).spawn(2)
+        self._cmd_rng = np.random.default_rng(cmd_seed)
+        self._lidar_rng = np.random.default_rng(lidar_seed)
 
     def reset(self, pose: Pose | None = None) -> None:
         if pose is None:
@@ -291,7 +295,7 @@ class DroneSim:
         if not (math.isfinite(linear) and math.isfinite(angular) and math.isfinite(vertical)):
             raise ValueError(f"command must be finite, got {list(cmd)}")
         if cfg.cmd_noise > 0:
-            noise = self._rng.normal(0.0, cfg.cmd_noise, 3)
+            noise = self._cmd_rng.normal(0.0, cfg.cmd_noise, 3)
             linear += noise[0] * cfg.max_linear
             angular += noise[1] * cfg.max_angular
             vertical += noise[2] * cfg.max_vertical
@@ -354,7 +358,7 @@ class DroneSim:
         if cfg.lidar_noise > 0:
             ranges = np.array([h[2] * range_max if h[0] >= 0 else inf for h in hits])
             finite = np.isfinite(ranges)
-            ranges[finite] += self._rng.normal(0.0, cfg.lidar_noise, int(finite.sum()))
+            ranges[finite] += self._lidar_rng.normal(0.0, cfg.lidar_noise, int(finite.sum()))
             ranges[finite] = np.clip(ranges[finite], range_min, range_max)
         else:
             ranges = [max(h[2] * range_max, range_min) if h[0] >= 0 else inf for h in hits]

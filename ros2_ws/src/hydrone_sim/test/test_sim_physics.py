@@ -90,18 +90,21 @@ def test_first_order_lag_reaches_63_percent_after_one_time_constant():
 
 
 def test_command_noise_is_seeded():
-    def trajectory(seed):
-        sim = make_sim(cmd_noise=0.2)
+    def trajectory(seed, read_scans=False):
+        sim = make_sim(cmd_noise=0.2, lidar_noise=0.05)
         sim.reseed(seed)
         points = []
         for _ in range(20):
             sim.step(np.array([0.1, 0.05, 0.0]))
             points.append(sim.pose[0])
+            if read_scans:
+                sim.scan()
         sim.close()
         return np.array(points)
 
     a, b, c = trajectory(1), trajectory(1), trajectory(2)
     np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(a, trajectory(1, read_scans=True))  # separate noise streams
     assert np.abs(a - c).max() > 1e-4
     noiseless = make_sim()
     run(noiseless, [0.1, 0.05, 0.0], 4.0)
