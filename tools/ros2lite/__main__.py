@@ -1,0 +1,5 @@
+import sys
+
+from ros2lite.cli import main
+
+sys.exit(main())
