@@ -11,7 +11,7 @@ Command line, two equivalent styles (ROS `-p key:=value` is parsed without rclpy
 Every config key of config/pdsac.yaml can be set with `--set key=value` or `-p key:=value`;
 `updates` is max_updates. Writes into DIR: checkpoint.pt (pdsac_learner.checkpoint),
 metrics.csv (one row per episode: return, length, outcome and the mean update metrics of the
-episode), config.yaml (the resolved config).
+episode), config.yaml (the resolved config); Ctrl-C stops early, still writes both, exits 130.
 
 API: train(cfg, out_dir, progress=True) -> summary dict; main(argv=None) -> exit status.
 """
@@ -140,6 +140,7 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     inserted = env_steps = episode = length = 0
     episode_return, returns = 0.0, []
     bar = _progress_bar(max_updates, progress)
+    interrupted = False
     try:
         while agent.updates < max_updates:
             if inserted < cfg["min_replay"]:
@@ -182,12 +183,15 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
                     log.write()
                 obs, _ = env.reset()
                 episode_return, length = 0.0, 0
+    except KeyboardInterrupt:  # Ctrl-C: keep what was learned, then report it
+        interrupted = True
     finally:
         bar.close()
         env.close()
     log.write()
     save_checkpoint(checkpoint_path, agent, {"env_steps": env_steps, "episodes": episode})
     return {
+        "interrupted": interrupted,
         "method": cfg["method"], "env": cfg["env"], "episodes": episode, "env_steps": env_steps,
         "updates": agent.updates, "returns": returns, "wall_s": time.perf_counter() - start,
         "checkpoint": str(checkpoint_path), "metrics_csv": str(log.path),
@@ -280,15 +284,12 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as err:
         print(f"train_local: error: {err}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("train_local: interrupted", file=sys.stderr)
-        return 130
     returns = summary.pop("returns")
     last = returns[-10:]
     summary["mean_return_last10"] = round(float(np.mean(last)), 2) if last else None
     summary["wall_s"] = round(summary["wall_s"], 1)
     print(json.dumps(summary))
-    return 0
+    return 130 if summary["interrupted"] else 0
 
 
 if __name__ == "__main__":

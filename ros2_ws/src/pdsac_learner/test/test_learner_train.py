@@ -2,6 +2,7 @@
 
 import csv
 import json
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -112,6 +113,20 @@ def test_bad_input_from_the_command_line(tmp_path):
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == [
         "train_local: error: unknown method 'ppo' (choose from sac, sac-p, pdsac, pdsac-p)"]
+
+
+def test_ctrl_c_keeps_checkpoint_and_metrics(tmp_path, procs, wait_for):
+    out = tmp_path / "stopped"
+    proc = procs.start([sys.executable, "-m", "pdsac_learner.train_local", "--method", "sac",
+                        "--env", "Pendulum-v1", "--updates", "1000000", "--out", str(out),
+                        *TINY, "--set", "checkpoint_every=20"])
+    wait_for(lambda: (out / "checkpoint.pt").exists() or proc.poll() is not None, 120,
+             what="the first checkpoint")
+    assert procs.stop(proc, signal.SIGINT, timeout=60) == 130
+    summary = json.loads(proc.stdout.read().strip().splitlines()[-1])
+    assert summary["interrupted"] is True and 20 <= summary["updates"] < 1000000
+    assert load_checkpoint(out / "checkpoint.pt")["agent"]["updates"] == summary["updates"]
+    assert (out / "metrics.csv").read_text().startswith("episode,env_steps,updates,return")
 
 
 def test_train_is_reproducible_with_a_seed(tmp_path):
