@@ -16,13 +16,14 @@ API:
         order [linear_x, angular_z, linear_z].
     info: outcome ("running" | "arrived" | "collision" | "timeout"), position float64[3], goal
         float64[3], distance (m), step.
-    Attributes: task (NavTask), sim (DroneSim), world (World), goal.
+    Attributes: task (NavTask), sim (DroneSim), world (World), sim_config, task_config, goal.
 Observation, reward and termination: hydrone_sim.task (truncation after max_steps is the
 task's, so no TimeLimit wrapper is registered).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import gymnasium as gym
@@ -49,6 +50,10 @@ class HydroneNavEnv(gym.Env):
             raise ValueError(f"render_mode {render_mode!r} is not supported (none is)")
         sim_cfg, task_cfg = make_configs(sim_config, task_config)
         self.world = world if isinstance(world, World) else load_world(world or sim_cfg.world)
+        if world is not None:  # keep the config's record of the world truthful
+            source = str(self.world.path) if isinstance(world, World) else str(world)
+            sim_cfg = dataclasses.replace(sim_cfg, world=source)
+        self.sim_config, self.task_config = sim_cfg, task_cfg
         self.sim = DroneSim(self.world, sim_cfg)
         self.task = NavTask(self.world, task_cfg, sim_cfg)
         self.eval_mode = eval_mode

@@ -157,6 +157,18 @@ def test_hovering_times_out_by_truncation():
     assert info["outcome"] == "timeout"
 
 
+def test_world_and_sensor_options_reach_the_sim():
+    env = HydroneNavEnv("env3", sim_config={"n_beams": 40, "range_max": 6.0})
+    assert env.sim_config.world == "env3" and env.sim.scan().shape == (40,)
+    assert env.observation_space.shape == (43,) and env.task.obs_dim == 43
+    obs, _ = env.reset(seed=0)
+    assert obs[:40].max() <= 1.0 and np.any(obs[:40] == 1.0)  # some beams see nothing in 6 m
+    with pytest.raises(ValueError, match="render_mode 'human' is not supported"):
+        HydroneNavEnv(render_mode="human")
+    with pytest.raises(ValueError, match="unknown SimConfig setting 'beams'"):
+        HydroneNavEnv(sim_config={"beams": 3})
+
+
 def test_bad_world_is_a_one_line_error():
     from hydrone_sim.world import WorldError
 
