@@ -1,7 +1,8 @@
 """Small live nodes for the ros2lite tests, run as subprocesses on the test's own domain.
 
-  scan_pub [--rate HZ] [--qos sensor|reliable|latched] [--node NAME]
-      LaserScan on /hydrone/scan, frame base_link, 23 ranges (beams 3 and 17 = +inf).
+  scan_pub [--rate HZ] [--qos sensor|reliable|latched] [--node NAME] [--count N]
+      LaserScan on /hydrone/scan, frame base_link, 23 ranges (beams 3 and 17 = +inf);
+      with --count, N scans only (then it stays up, so that latched ones can be fetched).
   twist_sub [--node NAME]
       Prints "received linear.x=<x> angular.z=<z>" for each Twist on /hydrone/cmd_vel.
 """
@@ -45,9 +46,15 @@ def scan_pub(args) -> None:
     msg.range_min, msg.range_max = 0.5, 10.0
     msg.ranges = scan_ranges()
 
+    sent = 0
+
     def publish() -> None:
+        nonlocal sent
+        if args.count and sent >= args.count:
+            return
         msg.header.stamp = node.get_clock().now().to_msg()
         publisher.publish(msg)
+        sent += 1
 
     node.create_timer(1.0 / args.rate, publish)
     print("publishing", flush=True)
@@ -73,6 +80,7 @@ def main() -> None:
     parser.add_argument("--rate", type=float, default=20.0)
     parser.add_argument("--qos", choices=["sensor", "reliable", "latched"], default="sensor")
     parser.add_argument("--node", default="ros2lite_test_node")
+    parser.add_argument("--count", type=int, default=0, help="0: publish forever")
     args = parser.parse_args()
     rclpy.init()
     try:
