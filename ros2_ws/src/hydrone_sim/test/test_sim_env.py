@@ -174,3 +174,16 @@ def test_bad_world_is_a_one_line_error():
 
     with pytest.raises(WorldError, match="unknown world 'nowhere'"):
         gym.make("HydroneNav-v0", world="nowhere")
+
+
+def test_the_core_never_imports_rclpy_and_the_package_import_is_light():
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys, hydrone_sim; light = 'pybullet' not in sys.modules;"
+        "import hydrone_sim.env, hydrone_sim.task, hydrone_sim.physics;"
+        "print(light, 'rclpy' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["True", "False"]
