@@ -131,7 +131,7 @@ for world in "${WORLD_LIST[@]}"; do
     echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
     start=$SECONDS
     python -m pdsac_learner.evaluate --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
-      --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method"
+      --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
     echo "$world,$method,evaluate,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
   done
 done

@@ -878,11 +878,15 @@ def run(params: dict) -> int:
     targets = load_targets(params["targets"]) if params["targets"] else None
     out = Path(params["out"]) if params["out"] else checkpoint.parent / "eval"
     label = params.get("label") or policy.config.get("method", "") or checkpoint.stem
+    started = time.monotonic()
     ev = evaluate(policy, params["world"], params["backend"], params["trials_per_target"],
                   params["seed"], targets, params["ros_domain"], params["sim_timeout"],
                   label=label, progress=sys.stderr.isatty(), sim_params=sim_params)
+    seconds = time.monotonic() - started
+    steps = sum(r.steps for r in ev.results)
     paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates,
-                                    "world_arg": params["world"]})
+                                    "world_arg": params["world"], "wall_seconds": seconds,
+                                    "steps": steps})
     if params["plot"]:
         from pdsac_learner.plots import plot_trajectories
 
@@ -895,6 +899,8 @@ def run(params: dict) -> int:
         paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories)
     print(ROW_HEADER)
     print(format_row(ev.summary, label, ev.world))
+    print(f"{len(ev.results)} trials, {steps} steps in {seconds:.1f} s "
+          f"({steps / max(seconds, 1e-9):.0f} steps/s, {ev.backend} back end)")
     for kind, path in paths.items():
         print(f"{kind}: {path}")
     return 0

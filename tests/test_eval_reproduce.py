@@ -1,0 +1,98 @@
+"""scripts/reproduce.sh and the results table next to the paper's numbers (training itself is
+exercised by the graph's tests: here the runs are fabricated checkpoints, so reproduce.sh skips
+to evaluation, the table and the figures)."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+from pathlib import Path
+
+import pytest
+import torch
+from pdsac_learner.checkpoint import save_checkpoint
+from pdsac_learner.config import load_config
+from pdsac_learner.evaluate import make_task
+from pdsac_learner.paper_results import PAPER_RESULTS, markdown_table, paper_name
+from pdsac_learner.sac import Agent
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "scripts" / "reproduce.sh"
+
+
+def _climbing_checkpoint(path: Path, method: str) -> None:
+    cfg = load_config(method, overrides={"actor_hidden": [16], "critic_hidden": [16]})
+    agent = Agent(cfg, make_task("env1").obs_dim, 3)
+    with torch.no_grad():  # tanh(mean) ~ (0, 0, 1): climbs into the ceiling in 31 steps
+        agent.policy.net[-1].weight.zero_()
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+    agent.updates = 5  # as if trained for 5 updates
+    save_checkpoint(path, agent)
+
+
+def test_paper_numbers_are_the_tables():
+    assert PAPER_RESULTS["env3"]["pdsac-p"].success_rate == 61.61
+    assert PAPER_RESULTS["env2"]["sac-p"].reward_std == 95.97
+    assert [paper_name(m) for m in ("sac", "sac-p", "pdsac", "pdsac-p")] == [
+        "SAC", "SAC-P", "PDSAC", "PDSAC-P"]
+
+
+def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
+    for method in ("sac", "pdsac-p"):
+        run = tmp_path / "runs" / "env1" / method
+        (run / "checkpoints").mkdir(parents=True)
+        _climbing_checkpoint(run / "checkpoints" / "ckpt_000000005.pt", method)
+        with open(run / "episodes.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["learner_updates", "role", "episode_return", "outcome"])
+            w.writerows([[i, "evaluate", -20.0, 2] for i in range(5)])
+    proc = subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac,pdsac-p",
+         "--trials-per-target", "1", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=150, cwd=ROOT)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert proc.stdout.count("trained already") == 2
+    with open(tmp_path / "results.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["world"], r["method"]) for r in rows] == [("env1", "sac"), ("env1", "pdsac-p")]
+    assert all(float(r["collision_rate"]) == 100.0 and r["trials"] == "4" for r in rows)
+    assert [float(r["paper_success_rate"]) for r in rows] == [50.0, 100.0]
+    assert [r["updates"] for r in rows] == ["5", "5"]
+    md = (tmp_path / "results.md").read_text()
+    assert "| env1 | PDSAC-P | 5 | 0.00 | 100.00 | -20.00 +- 0.00 | 200.00 +- 0.00 |" in md
+    assert "scripts/reproduce.sh --budget small --updates 5" in md
+    for name in ("curves_env1", "trajectories_env1"):
+        for ext in ("png", "pdf"):
+            assert (tmp_path / "figures" / f"{name}.{ext}").stat().st_size > 1000
+    timing = list(csv.DictReader(open(tmp_path / "timing.csv")))
+    assert [t["stage"] for t in timing] == ["evaluate", "evaluate"]
+    # A second run keeps what is done.
+    again = subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+         "--trials-per-target", "1", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert again.returncode == 0 and "evaluated already" in again.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--budget", "huge"], "unknown budget 'huge'"),
+    (["--methods", "sac,dqn"], "unknown method 'dqn'"),
+    (["--worlds", "env4"], "unknown world 'env4'"),
+    (["--updates", "x"], "--updates must be an integer"),
+])
+def test_reproduce_bad_arguments(args, message, tmp_path):
+    proc = subprocess.run(["bash", str(SCRIPT), *args, "--out", str(tmp_path / "r")],
+                          capture_output=True, text=True, timeout=30, cwd=ROOT)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"reproduce.sh: {message}")
+    assert not (tmp_path / "r").exists()
+
+
+def test_markdown_table_marks_missing_numbers():
+    row = {"world": "custom", "method": "pdsac", "paper_method": "PDSAC", "updates": None,
+           "success_rate": 10.0, "paper_success_rate": None, "reward_mean": 2.0,
+           "reward_std": 60.0, "paper_reward_mean": None, "paper_reward_std": None,
+           "collision_rate": 90.0, "timeout_rate": 0.0, "mean_time_to_goal": None}
+    assert "| custom | PDSAC | - | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - |" in (
+        markdown_table([row]))
