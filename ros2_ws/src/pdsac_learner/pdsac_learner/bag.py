@@ -116,10 +116,8 @@ def write_bag(path: str | Path, trajectories: Iterable[Trajectory], storage: str
                     if i < len(traj.cmds):
                         put("/hydrone/cmd_vel", _cmd(traj.cmds[i]), ns)
                 offset = int(stamps[-1]) + start + EPISODE_GAP_NS
-        old = None
-        if path.exists():
-            old = scratch / "old"
-            os.replace(path, old)
+        if path.exists():  # a directory cannot be replaced in one step: move the old one aside
+            os.replace(path, scratch / "old")
         os.replace(tmp, path)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)

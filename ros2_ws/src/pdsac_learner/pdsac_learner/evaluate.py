@@ -1,9 +1,10 @@
 """Evaluation on the paper's protocol, in-process or through the ROS graph.
 
-    python -m pdsac_learner.evaluate --checkpoint runs/NAME/checkpoint.pt --world env2 \
-        [--backend inprocess|ros] [--trials-per-target 25] [--targets FILE] [--seed S] \
-        [--out DIR] [--bag] [--no-plot] [--label NAME]
-    ros2 run pdsac_learner evaluate --ros-args -p checkpoint:=runs/NAME/checkpoint.pt \
+    python -m pdsac_learner.evaluate --checkpoint runs/NAME/checkpoints/ckpt_000030000.pt \
+        --world env2 [--backend inprocess|ros] [--trials-per-target 25] [--targets FILE] \
+        [--seed S] [--out DIR] [--bag] [--no-plot] [--label NAME] [--ros-domain D] \
+        [--sim-param lidar_noise:=0.02 ...] [--config evaluate.yaml]
+    ros2 run pdsac_learner evaluate --ros-args -p checkpoint:=runs/NAME/checkpoints/... \
         -p world:=env2 [-p backend:=ros] ...       (the parameters of config/evaluate.yaml)
 
 Protocol (the paper's): the world's four fixed targets (or a targets file), trials_per_target
@@ -390,9 +391,8 @@ class RosSim:
                         "range_max": scan.range_max, "scan_time": scan.scan_time}
                 p, o = odom.pose.pose.position, odom.pose.pose.orientation
                 lin, ang = odom.twist.twist.linear, odom.twist.twist.angular
-                return Frame(np.frombuffer(scan.ranges, dtype=np.float32).copy()
-                             if not isinstance(scan.ranges, list)
-                             else np.array(scan.ranges, dtype=np.float32),
+                # float32[] arrives as array.array('f'): the very bits the sim computed
+                return Frame(np.frombuffer(scan.ranges, dtype=np.float32).copy(),
                              np.array([p.x, p.y, p.z]), np.array([o.x, o.y, o.z, o.w]),
                              np.array([lin.x, lin.y, lin.z]), np.array([ang.x, ang.y, ang.z]),
                              bool(status.in_contact), stamp)
