@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import socket
 import subprocess
 import sys
 
@@ -13,7 +14,7 @@ import pytest
 import torch
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
-from pdsac_learner.evaluate import evaluate, make_task
+from pdsac_learner.evaluate import domain_is_free, evaluate, make_task
 from pdsac_learner.sac import Agent
 
 pytestmark = pytest.mark.ros
@@ -82,3 +83,12 @@ def test_ros_args_entry_point_with_the_ros_back_end(ros_env, ros_domain, procs, 
     assert summary["trials"] == 2 and summary["collision_rate"] == 100.0
     assert summary["reward_mean"] == -20.0
     assert any(line.startswith("sac ") and " env1 " in line for line in output.splitlines())
+
+
+def test_a_domain_whose_discovery_port_is_taken_is_not_free(ros_domain):
+    domain = ros_domain + 3
+    assert domain_is_free(domain)
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind(("0.0.0.0", 7400 + 250 * domain + 12))  # what DDS participant 1 holds
+        assert not domain_is_free(domain)
+    assert domain_is_free(domain)

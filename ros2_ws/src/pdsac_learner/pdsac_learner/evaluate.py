@@ -259,19 +259,20 @@ def _ros_value(value) -> str:
 
 
 # Fast DDS (RTPS) well-known ports: 7400 + 250 * domain is the discovery multicast port and
-# + 10 the unicast discovery port of the domain's first participant. Domains 215..232 sit above
-# Linux's ephemeral port range, 0..101 below it; both are safe choices.
-_DOMAIN_CANDIDATES = (*range(215, 233), *range(60, 102))
+# + 10 + 2 * i the unicast discovery port of the domain's participant i. Domains 216..232 sit
+# above Linux's ephemeral ports and above the test suite's blocks (120..215); 60..101 below.
+_DOMAIN_CANDIDATES = (*range(216, 233), *range(60, 102))
 
 
-def domain_is_free(domain: int) -> bool:
-    """True when no DDS participant on this host holds the domain's first unicast port."""
-    port = 7400 + 250 * domain + 10
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
-        try:
-            sock.bind(("0.0.0.0", port))
-        except OSError:
-            return False
+def domain_is_free(domain: int, participants: int = 4) -> bool:
+    """True when no DDS participant on this host holds one of the domain's first unicast
+    discovery ports (each participant binds its own, exclusively)."""
+    for i in range(participants):
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+            try:
+                sock.bind(("0.0.0.0", 7400 + 250 * domain + 10 + 2 * i))
+            except OSError:
+                return False
     return True
 
 
