@@ -128,11 +128,11 @@ def demo_prefix(tmp_path):
     script.write_text(textwrap.dedent("""\
         #!/usr/bin/env python3
         import signal, sys, time
-        print("args:", sys.argv[1:], flush=True)
         def on_sigint(signum, frame):
             print("got SIGINT", flush=True)
             sys.exit(7)
         signal.signal(signal.SIGINT, on_sigint)
+        print("args:", sys.argv[1:], flush=True)
         if "--wait" in sys.argv:
             time.sleep(60)
         sys.exit(int(sys.argv[1]) if sys.argv[1:] and sys.argv[1].isdigit() else 0)
