@@ -4,6 +4,7 @@
 # runs in its own process group with its log in OUT/logs; a process that dies is restarted with
 # backoff (the learner with resume:=true); Ctrl-C / SIGTERM stops everything, no orphans left.
 # Exits when the learner reaches --updates, after printing the evaluator's success rate.
+# OUT/logs/NAME.pid holds the current pid of each process (learner, sim<i>, actor<i>).
 set -euo pipefail
 
 usage() {
@@ -13,7 +14,7 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --method M           sac | sac-p | pdsac | pdsac-p                     (default pdsac-p)
   --world W            env1 | env2 | env3 or a world file                (default env1)
   --actors K           sim + actor pairs incl. the evaluator, pdsac*: K-1 explorers
-                       (sac and sac-p always use 1 explorer + the evaluator)  (default 5)
+                       (sac and sac-p always use 1 explorer + the evaluator)  (default 19)
   --updates N          learner updates to run (default: sized for ~20 min on 2 cores)
   --out DIR            run directory (default runs/<method>-<world>-<time>)
   --resume             continue the run in --out from its newest checkpoint
@@ -22,7 +23,7 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
   --actor-param K:=V   actor parameter (repeatable)
   --sim-param K:=V     sim parameter (repeatable)
-  --nice N             niceness of sims and actors, so the learner keeps its core (default 5)
+  --nice N             niceness of sims and actors, so the learner keeps its core (default 19)
   --no-final-eval      skip the final evaluation episodes
   -h, --help           this text
 
@@ -35,7 +36,7 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
-LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=5
+LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
 # Default length of the main job: measured update rate of the whole graph on 2 cores.
 DEFAULT_UPDATES=30000
 LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
@@ -99,6 +100,7 @@ OUT="$(cd "$OUT" && pwd)"
 # shellcheck disable=SC1091
 . "$ROOT/scripts/env.sh"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+export HYDRONE_RUN_DIR="$OUT"  # marks every process of this run (tests look for orphans by it)
 
 executable() {  # executable PKG EXE -> the command that runs it
   local installed="$ROOT/ros2_ws/install/$1/lib/$1/$2"
@@ -148,14 +150,20 @@ declare -A PID=() BACKOFF=() STARTED=() RETIRED=()
 NAMES=(learner)
 for ((i = 0; i < ACTORS; i++)); do NAMES+=("sim$i" "actor$i"); done
 
-start() {  # start NAME [resume]: its own session (process group), log appended to logs/NAME.log
+# Job control: every background process gets a process group of its own (killed as a whole),
+# yet stays in this session, so the kernel's per-session autogroup lets `nice` give the learner
+# priority over the sims and actors (with setsid each would be its own autogroup, nice void).
+set -m
+
+start() {  # start NAME [resume]: own process group, log appended to logs/NAME.log
   local name="$1" resume="${2:-false}" lines domain
   mapfile -t lines < <(command_for "$name" "$resume")
   domain="${lines[0]#ROS_DOMAIN_ID=}"
   echo "=== $(date -u +%FT%TZ) start: ${lines[*]:1}" >>"$OUT/logs/$name.log"
-  ROS_DOMAIN_ID="$domain" setsid "${lines[@]:1}" >>"$OUT/logs/$name.log" 2>&1 </dev/null &
+  ROS_DOMAIN_ID="$domain" "${lines[@]:1}" >>"$OUT/logs/$name.log" 2>&1 </dev/null &
   PID[$name]=$!
   STARTED[$name]=$SECONDS
+  echo "${PID[$name]}" >"$OUT/logs/$name.pid"
 }
 
 signal_group() { kill "-$1" -- "-$2" 2>/dev/null || true; }

@@ -322,6 +322,8 @@ class Learner:
         self.env_steps_before = 0  # transitions ingested by earlier runs (resume)
         self._restore_or_refuse()
         self.start_updates = self.agent.updates
+        self.metrics: dict[str, float] = {}
+        self._last_report = (time.monotonic(), self.agent.updates, self.env_steps_before)
 
         # ingestion state (written by the executor thread)
         self.lock = threading.Lock()
@@ -482,9 +484,7 @@ class Learner:
     def train(self) -> None:
         cfg, p = self.cfg, self.p
         max_updates = cfg["max_updates"]
-        last_log = time.monotonic()
-        last_updates, last_steps = self.agent.updates, self.env_steps()
-        metrics: dict[str, float] = {}
+        self._last_report = (time.monotonic(), self.agent.updates, self.env_steps())
         self.log.info(f"training {cfg['method']} on {cfg['world']}: {self.agent.updates}/"
                       f"{max_updates} updates, replay ratio {cfg['replay_ratio']}, "
                       f"min_replay {cfg['min_replay']}, run_dir {self.run_dir}")
@@ -494,13 +494,20 @@ class Learner:
                 self.data_ready.wait(timeout=0.05)
                 self.data_ready.clear()
             for _ in range(owed):
-                metrics = self.update_once()
-            now = time.monotonic()
-            if now - last_log >= p["log_every"]:
-                dt = now - last_log
-                self.log_progress(metrics, (self.agent.updates - last_updates) / dt,
-                                  (self.env_steps() - last_steps) / dt)
-                last_log, last_updates, last_steps = now, self.agent.updates, self.env_steps()
+                self.metrics = self.update_once()
+                if self.stop.is_set():
+                    break
+            if time.monotonic() - self._last_report[0] >= p["log_every"]:
+                self.report()
+
+    def report(self) -> None:
+        """One progress line, metrics.csv row and TensorBoard point (rates since the last)."""
+        now = time.monotonic()
+        then, updates, steps = self._last_report
+        dt = max(now - then, 1e-6)
+        self.log_progress(self.metrics, (self.agent.updates - updates) / dt,
+                          (self.env_steps() - steps) / dt)
+        self._last_report = (now, self.agent.updates, self.env_steps())
 
     def update_once(self) -> dict[str, float]:
         cfg, p = self.cfg, self.p
@@ -576,6 +583,7 @@ class Learner:
         return summary
 
     def close(self) -> None:
+        self.report()  # the final state is the last metrics.csv row
         self.save_checkpoint()
         with self.lock:
             self.tb.close()

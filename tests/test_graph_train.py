@@ -1,0 +1,117 @@
+"""The distributed graph end to end through scripts/train.sh: a short run to max_updates, and the
+fault drills (kill -9 of an actor, a sim and the learner; Ctrl-C) with no orphans left."""
+
+import os
+import signal
+import subprocess
+
+import pytest
+from test_graph_common import (
+    TRAIN_SH,
+    alive,
+    kill_run,
+    last_metric,
+    metrics,
+    pid_of,
+    read_csv,
+    run_processes,
+    starts,
+    train_args,
+    wait_until,
+)
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+@pytest.fixture
+def run_dir(tmp_path):
+    out = tmp_path / "run"
+    yield out
+    kill_run(out)  # only acts when a test failed half-way
+
+
+def test_train_sh_rejects_bad_arguments(tmp_path):
+    for args, message in ((["--method", "ppo"], "unknown method"),
+                          (["--actors", "one"], "--actors"),
+                          (["--updates", "-5"], "--updates"),
+                          (["--world", "env9"], "unknown world"),
+                          (["--bogus"], "unknown argument")):
+        done = subprocess.run(["bash", str(TRAIN_SH), *args, "--out", str(tmp_path / "x")],
+                              capture_output=True, text=True, timeout=30)
+        assert done.returncode == 2, args
+        assert message in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "usage" in subprocess.run(["bash", str(TRAIN_SH), "--help"], capture_output=True,
+                                     text=True, timeout=30).stdout
+
+
+def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
+    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=200), env=ros_env)
+    output, _ = train.communicate(timeout=170)
+    assert train.returncode == 0, output[-3000:]
+    rows = metrics(run_dir)
+    assert rows, output[-2000:]
+    # Replay filled past the warm-up, updates went to max_updates.
+    assert int(rows[-1]["replay_size"]) >= 300
+    assert [int(r["updates"]) for r in rows] == sorted(int(r["updates"]) for r in rows)
+    assert int(rows[-1]["rejected_batches"]) == 0
+    # Weights: 200 updates / weights_every 25 = 8 versions, + 1 final publication.
+    versions = [int(r["policy_version"]) for r in rows]
+    assert versions == sorted(versions) and versions[-1] >= 4
+    # Checkpoints: the final one (200) and the newest others, atomically named.
+    names = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
+    assert "ckpt_000000200.pt" in names and len(names) <= 3
+    assert not [n for n in names if not n.startswith("ckpt_")]  # no temp files left
+    # The actors ran with the learner's weights (episode stats carry their version).
+    episodes = read_csv(run_dir / "episodes.csv")  # 60-step episodes: several of each role
+    assert {r["role"] for r in episodes} == {"explore", "evaluate"}
+    assert max(int(r["policy_version"]) for r in episodes) >= 1
+    assert "stopped at 200 updates" in (run_dir / "logs" / "learner.log").read_text()
+    assert run_processes(run_dir) == []  # every sim and actor is gone too
+
+
+def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):
+    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=1_000_000),
+                        env=ros_env)
+    wait_until(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
+
+    # kill -9 of the exploring actor and of the evaluator's sim: both come back, the evaluator
+    # (whose sim vanished) keeps running in the same process, and training goes on.
+    actor1, sim0, actor0 = (pid_of(run_dir, n) for n in ("actor1", "sim0", "actor0"))
+    os.kill(actor1, signal.SIGKILL)
+    os.kill(sim0, signal.SIGKILL)
+    wait_until(lambda: starts(run_dir, "actor1") == 2 and starts(run_dir, "sim0") == 2, 30,
+               "train.sh to restart actor1 and sim0")
+    accepted = last_metric(run_dir, "accepted_batches")
+    wait_until(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 60,
+               "experience from the restarted actor")
+    eval_rows = len([r for r in read_csv(run_dir / "episodes.csv") if r["actor_id"] == "0"])
+    wait_until(lambda: len([r for r in read_csv(run_dir / "episodes.csv")
+                            if r["actor_id"] == "0"]) > eval_rows, 90,
+               "an evaluator episode on the restarted sim")
+    assert pid_of(run_dir, "actor0") == actor0 and alive(actor0)
+
+    # kill -9 of the learner: restarted with resume:=true, the update counter continues from
+    # the newest checkpoint, and the actors reconnect without being restarted.
+    wait_until(lambda: (run_dir / "checkpoints").is_dir()
+               and any((run_dir / "checkpoints").iterdir()), 60, "a checkpoint")
+    learner = pid_of(run_dir, "learner")
+    before = last_metric(run_dir, "updates")
+    os.kill(learner, signal.SIGKILL)
+    log = run_dir / "logs" / "learner.log"
+    wait_until(lambda: "resumed from ckpt_" in log.read_text(errors="replace"), 60,
+               "the learner to resume")
+    resumed_line = next(line for line in log.read_text().splitlines() if "resumed from" in line)
+    resumed_at = int(resumed_line.split(": ")[-1].split(" updates")[0])
+    assert 50 <= resumed_at <= before + 50
+    wait_until(lambda: last_metric(run_dir, "updates") > resumed_at + 50, 120,
+               "updates after the resume")
+    assert starts(run_dir, "learner") == 2
+    assert starts(run_dir, "actor1") == 2 and starts(run_dir, "actor0") == 1
+    assert int(metrics(run_dir)[-1]["replay_size"]) > 0  # refilled by the same actors
+
+    # Ctrl-C: train.sh stops everything and leaves no process behind.
+    procs.signal_group(train, signal.SIGINT)
+    train.wait(timeout=60)
+    assert train.returncode == 130
+    assert run_processes(run_dir) == []
+    assert log.read_text().count("stopped at") == 1  # the killed learner never got that far
