@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import torch
 from pdsac_learner.evaluate import (
     EvaluationError,
     Policy,
@@ -17,6 +18,7 @@ from pdsac_learner.evaluate import (
     make_trials,
     summarize,
 )
+from pdsac_learner.policy import GaussianPolicy
 
 
 class FlyToTarget:
@@ -127,3 +129,15 @@ def test_targets_file_yaml_and_csv(tmp_path):
     ev = evaluate(climb_only, "env1", trials_per_target=3,
                   targets=load_targets(tmp_path / "t.yaml"))
     assert len(ev.results) == 6 and {r.target_x for r in ev.results} == {1.0, -1.0}
+
+
+def test_a_gaussian_policy_is_evaluated_deterministically():
+    policy = GaussianPolicy(make_task("env1").obs_dim, 3, [16])
+    with torch.no_grad():  # mean (0, 0, 5): tanh gives ~(0, 0, 1), a climb; log-std is large
+        policy.net[-1].weight.zero_()
+        policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 2.0, 2.0, 2.0]))
+    ev = evaluate(policy, "env1", trials_per_target=1)
+    # Sampling with std e^2 would scatter the actions; the mean climbs straight up every time.
+    assert [r.outcome for r in ev.results] == ["collision"] * 4
+    assert all(len(t.actions) == 31 for t in ev.trajectories)
+    assert np.allclose(ev.trajectories[0].actions[:, :2], 0.0)

@@ -24,7 +24,7 @@ Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary
 eval_<world>.csv (one row per trial), trajectories_<world>.npz, trajectories_<world>.png/.pdf
 and, with --bag, bag_<world>/ (rosbag2, mcap). All written atomically.
 
-Library API: Policy (protocol: obs -> action), CheckpointPolicy, make_trials, InProcessSim,
+Library API: Policy (protocol: obs -> action), as_policy, CheckpointPolicy, make_trials, InProcessSim,
 RosSim, run_trial, evaluate, summarize, format_row, write_results, save_trajectories,
 load_trajectories, EvaluationError.
 """
@@ -114,6 +114,17 @@ class CheckpointPolicy:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.policy.act(obs, deterministic=True)
+
+
+def as_policy(obj) -> Policy:
+    """A Policy from anything with `.act(obs, deterministic)` (GaussianPolicy, sac.Agent) used
+    deterministically, or from a callable obs -> action as it is."""
+    act = getattr(obj, "act", None)
+    if callable(act):
+        return lambda obs: act(obs, deterministic=True)
+    if callable(obj):
+        return obj
+    raise EvaluationError(f"{type(obj).__name__} is neither a policy nor a callable")
 
 
 # --- trials ---------------------------------------------------------------------------------
@@ -588,6 +599,7 @@ def evaluate(policy: Policy, world: str, backend: str = "inprocess",
 
     if trials_per_target < 1:
         raise EvaluationError(f"trials_per_target must be >= 1, got {trials_per_target}")
+    policy = as_policy(policy)
     world_obj, sim_cfg, task_cfg = _configs(world, sim_params)
     task = NavTask(world_obj, task_cfg, sim_cfg)
     targets = np.asarray(world_obj.eval_targets if targets is None else targets, dtype=np.float64)
