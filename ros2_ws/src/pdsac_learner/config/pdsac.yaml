@@ -43,7 +43,7 @@
     max_updates: 500000
     replay_ratio: 1.0               # learner updates per inserted transition
     min_replay: 5000                # transitions stored before the first update
-    torch_threads: 1                # fastest on 2 cores (make bench-learner)
+    torch_threads: 1                # best on 2 shared cores: 2 threads collapse under load (bench)
     seed: 0
 
     # train_local

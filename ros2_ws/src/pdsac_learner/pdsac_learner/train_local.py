@@ -116,6 +116,8 @@ def _progress_bar(total: int, enabled: bool):
 
 
 def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
+    """Uniform random actions until min_replay transitions, then the policy; after each env
+    step as many updates as the replay ratio allows, until max_updates. Returns a summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
@@ -136,7 +138,6 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
 
     start = time.perf_counter()
     obs, _ = env.reset(seed=cfg["seed"])
-    env.action_space.seed(cfg["seed"])
     inserted = env_steps = episode = length = 0
     episode_return, returns = 0.0, []
     bar = _progress_bar(max_updates, progress)
