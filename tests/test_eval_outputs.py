@@ -143,7 +143,8 @@ def test_trajectory_figure_one_panel_per_method(climbs, tmp_path):
     assert paths[1].stat().st_size > 1000
 
 
-@pytest.mark.parametrize("case", ["missing", "architecture", "world", "targets", "truncated"])
+@pytest.mark.parametrize("case", ["missing", "architecture", "world", "targets", "truncated",
+                                  "shaping"])
 def test_bad_input_gives_one_line_and_exit_2(case, tmp_path, capsys):
     good = _checkpoint(tmp_path / "good.pt", make_task("env1").obs_dim)
     args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt"), "--world", "env1"],
@@ -152,14 +153,16 @@ def test_bad_input_gives_one_line_and_exit_2(case, tmp_path, capsys):
             "world": ["--checkpoint", good, "--world", "env9"],
             "targets": ["--checkpoint", good, "--world", "env1", "--targets",
                         str(tmp_path / "none.yaml")],
-            "truncated": ["--checkpoint", str(tmp_path / "cut.pt"), "--world", "env1"]}[case]
+            "truncated": ["--checkpoint", str(tmp_path / "cut.pt"), "--world", "env1"],
+            "shaping": ["--checkpoint", good, "--sim-param", "shaping:=1.0"]}[case]
     (tmp_path / "cut.pt").write_bytes((tmp_path / "good.pt").read_bytes()[:500])
     assert main(["evaluate", *args, "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("evaluate: ")
     expected = {"missing": "does not exist", "architecture": "obs_dim 10",
                 "world": "unknown world 'env9'", "targets": "cannot read targets file",
-                "truncated": "truncated or corrupt"}[case]
+                "truncated": "truncated or corrupt",
+                "shaping": "unknown simulator setting 'shaping'"}[case]
     assert expected in err
     assert not (tmp_path / "out").exists()
 

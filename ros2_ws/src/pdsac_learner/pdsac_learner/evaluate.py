@@ -566,11 +566,13 @@ def _configs(world_arg: str, sim_params: dict | None = None):
     from hydrone_sim.config import SIM_FIELDS, load_sim_params
     from hydrone_sim.world import WorldError, load_world
 
-    settable = set(SIM_FIELDS) - {"world"}  # the world is the world argument
-    unknown = sorted(set(sim_params or {}) - settable)
+    # The world is the world argument; of the task only what shapes the observation may change
+    # (a policy trained with the previous action in its input), never the protocol's reward.
+    settable = [k for k in SIM_FIELDS if k != "world"] + ["include_prev_action"]
+    unknown = sorted(set(sim_params or {}) - set(settable))
     if unknown:
         raise EvaluationError(f"unknown simulator setting {unknown[0]!r} (settings: "
-                              f"{', '.join(k for k in SIM_FIELDS if k != 'world')})")
+                              f"{', '.join(settable)})")
     try:
         world = load_world(world_arg)
         overrides = {**(sim_params or {}), "world": str(world_arg), "shaping": 0.0}
