@@ -42,6 +42,7 @@ from hydrone_sim.sim_node import FastSpinner
 LOCKSTEP_QOS = QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE
 )
+MAX_PENDING = 256  # stamps of incomplete or untaken triples kept
 SPIN_TIMEOUT = 0.05  # s, the longest a spin_until overshoots its deadline
 GOALS = {"in_process_env2_steps_per_s": 3000, "ros_lockstep_round_trips_per_s": 400}
 
@@ -88,6 +89,8 @@ class LockstepClient:
     def _store(self, slot: int):
         def store(msg) -> None:
             self.triples.setdefault(stamp_ns(msg.header.stamp), [None, None, None])[slot] = msg
+            if len(self.triples) > MAX_PENDING:  # a real-time sim publishes unasked
+                del self.triples[min(self.triples)]
 
         return store
 
