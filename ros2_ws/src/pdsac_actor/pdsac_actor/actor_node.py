@@ -163,7 +163,10 @@ class Actor:
                                 (self.learner_context, params["learner_domain"])):
             rclpy.init(args=args, context=context, domain_id=domain,
                        signal_handler_options=SignalHandlerOptions.NO)
-        self.sim_node = Node(f"{name}_sim", context=self.sim_context)
+        # The sim-side node is spun once per message in the lockstep loop: no parameter
+        # services there (six more entities in every wait); the learner-side node has them.
+        self.sim_node = Node(f"{name}_sim", context=self.sim_context,
+                             start_parameter_services=False)
         self.learner_node = Node(name, context=self.learner_context)
         self.log = self.learner_node.get_logger()
         self.sim_executor = SingleThreadedExecutor(context=self.sim_context)

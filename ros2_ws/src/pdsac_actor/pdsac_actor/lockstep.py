@@ -2,9 +2,10 @@
 
 Protocol (docs/DESIGN.md): `/hydrone/reset` makes the sim publish the step-0 scan, odom and
 status with one stamp (given in the response); each `/hydrone/cmd_vel` advances one control
-period and publishes the next triple. The client spins its own executor in the calling thread
-until the triple of the expected (episode, step) is complete, so no thread hand-off sits on the
-hot path. Timeouts raise SimUnavailable; the caller resets with backoff.
+period and publishes the next triple. The client spins the sim-domain node in the calling
+thread until the triple of the expected (episode, step) is complete, so no thread hand-off sits
+on the hot path. Timeouts raise SimUnavailable; the caller resets with backoff. The node should be
+created with start_parameter_services=False: every entity costs time in each wait.
 """
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ import numpy as np
 from geometry_msgs.msg import Twist
 from hydrone_msgs.msg import SimStatus
 from hydrone_msgs.srv import ResetSim
+from hydrone_sim.sim_node import FastSpinner
 from nav_msgs.msg import Odometry
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
@@ -55,16 +58,22 @@ class LockstepSim:
         self._node, self._executor = node, executor
         self.step_timeout, self.reset_timeout = step_timeout, reset_timeout
         self._pending: dict[int, list] = {}  # stamp -> [scan, odom, status]
-        self._cmd_pub = node.create_publisher(Twist, "/hydrone/cmd_vel", 10)
+        # No QoS event handlers: each would be one more entity in every wait of the hot loop.
+        self._cmd_pub = node.create_publisher(
+            Twist, "/hydrone/cmd_vel", 10,
+            event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
+        quiet = SubscriptionEventCallbacks(use_default_callbacks=False)
         self._subs = [
-            node.create_subscription(LaserScan, "/hydrone/scan",
-                                     lambda m: self._store(0, m), LOCKSTEP_QOS),
-            node.create_subscription(Odometry, "/hydrone/odom",
-                                     lambda m: self._store(1, m), LOCKSTEP_QOS),
-            node.create_subscription(SimStatus, "/hydrone/status",
-                                     lambda m: self._store(2, m), LOCKSTEP_QOS),
+            node.create_subscription(msg_type, topic, lambda m, i=i: self._store(i, m),
+                                     LOCKSTEP_QOS, event_callbacks=quiet)
+            for i, (msg_type, topic) in enumerate(((LaserScan, "/hydrone/scan"),
+                                                   (Odometry, "/hydrone/odom"),
+                                                   (SimStatus, "/hydrone/status")))
         ]
         self._reset_client = node.create_client(ResetSim, "/hydrone/reset")
+        # The sim package's direct-WaitSet spinner: about half the CPU of executor.spin_once
+        # per message (hydrone_sim.sim_node.FastSpinner); the rest still goes to the executor.
+        self._spinner = FastSpinner(node, executor, self._subs)
         self.episode = -1
         self.step_index = 0
 
@@ -80,7 +89,7 @@ class LockstepSim:
             left = deadline - time.monotonic()
             if left <= 0:
                 return False
-            self._executor.spin_once(timeout_sec=min(left, 0.1))
+            self._spinner.spin_once(timeout_sec=min(left, 0.1))
         return True
 
     def connected(self) -> bool:
