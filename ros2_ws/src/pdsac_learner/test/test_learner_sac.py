@@ -9,6 +9,15 @@ from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio
 OBS, ACT = 6, 3
 
 
+@pytest.fixture(autouse=True)
+def one_torch_thread():
+    """Two torch threads on two shared, busy cores crawl (make bench-learner): tests use one."""
+    previous = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(previous)
+
+
 def make_agent(critic="mlp", **overrides):
     torch.manual_seed(0)
     cfg = load_config("sac", overrides={"critic": critic, "actor_hidden": [32, 32],
