@@ -9,6 +9,7 @@ import pytest
 from test_graph_common import (
     TRAIN_SH,
     alive,
+    executable,
     kill_run,
     last_metric,
     metrics,
@@ -115,3 +116,19 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     assert train.returncode == 130
     assert run_processes(run_dir) == []
     assert log.read_text().count("stopped at") == 1  # the killed learner never got that far
+
+
+@pytest.mark.parametrize("node, params, message", [
+    ("learner", ["method:=ppo"], "unknown method"),
+    ("learner", ["weights_every:=0"], "weights_every"),
+    ("actor", ["role:=watch"], "role must be"),
+    ("actor", ["world:=env9"], "env9"),
+])
+def test_nodes_refuse_bad_parameters_in_one_line(ros_env, tmp_path, node, params, message):
+    package = {"learner": "pdsac_learner", "actor": "pdsac_actor"}[node]
+    args = [executable(package, node), "--ros-args", "-p", f"run_dir:={tmp_path / 'run'}"]
+    for param in params:
+        args += ["-p", param]
+    done = subprocess.run(args, env=ros_env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert message in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr

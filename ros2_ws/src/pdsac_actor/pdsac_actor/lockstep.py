@@ -135,6 +135,7 @@ class LockstepSim:
             request.goal.x, request.goal.y, request.goal.z = (float(v) for v in goal)
         if seed is not None:
             request.use_seed, request.seed = True, int(seed)
+        self._pending.clear()  # whatever came before belongs to an old episode (or old sim)
         future = self._reset_client.call_async(request)
         if not self._spin_until(future.done, self.reset_timeout):
             self._reset_client.remove_pending_request(future)

@@ -54,3 +54,14 @@ def test_bad_sizes_are_refused():
         TransitionPacker(0, 4, 3)
     with pytest.raises(ValueError):
         Outbox(0)
+
+
+def test_latest_slot_keeps_only_the_newest():
+    from pdsac_actor.actor_node import LatestSlot
+
+    slot = LatestSlot()
+    assert slot.take() is None
+    for version in (1, 2, 3):
+        slot.put(version)
+    assert slot.take() == 3  # never an older, queued one
+    assert slot.take() is None

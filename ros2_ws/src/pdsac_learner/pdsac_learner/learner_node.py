@@ -464,6 +464,9 @@ class Learner:
             self.eval_successes.append(success)
             self.tb.add_scalar("eval/episode_return", msg.episode_return, self.agent.updates)
             self.tb.add_scalar("eval/success", float(success), self.agent.updates)
+            # The paper's Fig. 3: moving average (window 100) of the evaluator's return.
+            self.tb.add_scalar("eval/return_ma100", float(np.mean(self.eval_returns)),
+                               self.agent.updates)
             if self.final_version is not None and msg.policy_version == self.final_version:
                 self.final_eval.append((float(msg.episode_return), success))
 
