@@ -30,9 +30,11 @@ metrics.csv, episodes.csv, logs), eval/<world>/<method>/ (eval_<world>.json/.csv
 figures/ (curves_<world>, trajectories_<world>: PNG + PDF), results.md, results.csv,
 timing.csv (wall-clock seconds of every training and evaluation).
 
-Time on a 2-core machine (whole graph about 25 learner updates/s; see the README):
-small about 3 min a run, medium about 25 min a run, paper about 6 h a run; times 12 runs
-for the four methods on the three worlds.
+Time on the 2-core development machine, from measured rates (the whole graph trains at 15-25
+learner updates/s, the lower figure with the machine shared; evaluating 100 trials takes
+0.5-1 min): small 4-5 min a run (measured: PDSAC-P env1 254 s training + 49 s evaluation,
+SAC env1 200 s + 26 s), medium 20-35 min a run, paper 6-9 h a run. The default (12 runs:
+four methods on three worlds) takes about 1 h (small), 4-7 h (medium), 3-4 days (paper).
 EOF
 }
 

@@ -146,7 +146,7 @@ def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -
         md += [f"Made by `{command}`.", ""]
     md += ["The paper's protocol: the world's four fixed targets, 25 trials each, deterministic "
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
-           "Paper: REFERENCE.md section 2.", "", markdown_table(rows)]
+           "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "", markdown_table(rows)]
     paths = [out / "results.md", out / "results.csv"]
     _atomic_text(paths[0], "\n".join(md))
     _atomic_text(paths[1], buf.getvalue())
