@@ -103,12 +103,24 @@ def _plain(value, field_type, truncate_length, no_arr, no_str):
     return message_to_dict(value, truncate_length=truncate_length, no_arr=no_arr, no_str=no_str)
 
 
+class _EchoDumper(yaml.Dumper):
+    """yaml.Dumper whose mappings keep field order and never take a flow style of their own:
+    the representer rosidl_runtime_py registers, so that --flow-style only flows the lists."""
+
+
+def _represent_fields(dumper, data: dict):
+    items = [(dumper.represent_data(k), dumper.represent_data(v)) for k, v in data.items()]
+    return yaml.nodes.MappingNode("tag:yaml.org,2002:map", items)
+
+
+_EchoDumper.add_representer(dict, _represent_fields)
+
+
 def message_to_yaml(msg, *, truncate_length=None, no_arr=False, no_str=False,
                     flow_style=False) -> str:
     """The YAML block `ros2 topic echo` prints (without the '---' separator)."""
     data = message_to_dict(msg, truncate_length=truncate_length, no_arr=no_arr, no_str=no_str)
-    # Same dumper settings as rosidl_runtime_py: field order kept, no line wrapping.
-    return yaml.dump(data, allow_unicode=True, width=sys.maxsize, sort_keys=False,
+    return yaml.dump(data, Dumper=_EchoDumper, allow_unicode=True, width=sys.maxsize,
                      default_flow_style=flow_style)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import signal
 import stat
+import subprocess
+import sys
 import textwrap
 
 import pytest
@@ -174,3 +176,15 @@ def test_pkg_verbs(demo_prefix):
     packages = ros2("pkg", "list", env=env).stdout.splitlines()
     assert "demo_pkg" in packages and "sensor_msgs" in packages and "hydrone_msgs" in packages
     assert packages == sorted(packages)
+
+
+def test_graph_free_verbs_do_not_load_rclpy():
+    """help, interface, pkg and run must start fast: rclpy is only imported by graph verbs."""
+    code = ("import sys\nfrom ros2lite.cli import main\n"
+            "main(['interface', 'show', 'std_msgs/msg/Header'])\n"
+            "main(['pkg', 'prefix', 'std_msgs'])\nmain(['topic'])\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy'))\n")
+    result = subprocess.run([sys.executable, "-c", code], env=tool_env(), capture_output=True,
+                            text=True, timeout=30)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines()[-1] == "[]"

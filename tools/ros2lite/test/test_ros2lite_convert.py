@@ -44,6 +44,13 @@ def test_laser_scan_yaml_is_what_ros2_topic_echo_prints():
     assert text.count("- .inf\n") == 2
 
 
+def test_flow_style_flows_only_the_sequences():
+    text = message_to_yaml(make_scan(), flow_style=True)
+    assert text.startswith("header:\n  stamp:\n    sec: 12\n")
+    assert "ranges: [1.0, 1.25, 1.5, .inf, 2.0, " in text
+    assert text.endswith("intensities: []\n")
+
+
 def test_no_arr_and_no_str_placeholders():
     text = message_to_yaml(make_scan(), no_arr=True, no_str=True)
     assert "ranges: '<sequence type: float, length: 23>'\n" in text
