@@ -75,8 +75,6 @@ class CheckpointPolicy:
     """The deterministic policy (tanh of the mean) of a learner checkpoint."""
 
     def __init__(self, path: str | Path, obs_dim: int | None = None, act_dim: int = 3):
-        import torch
-
         from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
         from pdsac_learner.policy import GaussianPolicy
 
@@ -107,7 +105,6 @@ class CheckpointPolicy:
                 f"({_one_line(err).split('. ')[0]})"
             ) from None
         self.policy.eval()
-        torch.set_num_threads(1)  # one observation at a time: threads only add overhead
         self.config = payload.get("config", {})
         self.extra = payload.get("extra", {})
         self.updates = int(payload.get("agent", {}).get("updates", 0))
