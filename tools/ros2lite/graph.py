@@ -37,8 +37,13 @@ class GraphNode:
         overrides = []
         if getattr(self.args, "use_sim_time", False):
             overrides = [Parameter("use_sim_time", value=True)]
-        self.node = rclpy.create_node(self.node_name, start_parameter_services=False,
-                                      enable_rosout=False, parameter_overrides=overrides)
+        try:
+            self.node = rclpy.create_node(self.node_name, start_parameter_services=False,
+                                          enable_rosout=False, parameter_overrides=overrides)
+        except Exception as error:  # e.g. an invalid --node-name
+            rclpy.try_shutdown()
+            reason = str(error).splitlines()[0].rstrip(":")
+            raise CliError(f"Cannot create node '{self.node_name}': {reason}") from None
         return self.node
 
     def __exit__(self, exc_type, exc, tb):

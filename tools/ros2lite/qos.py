@@ -76,15 +76,13 @@ def profile_from_args(args, base=None):
     return profile
 
 
-def adapted_profile(publishers_info, args):
-    """ros2cli's choose_qos: the user's overrides if any; otherwise the --qos-profile preset made
-    reliable / transient-local only when every publisher offers it, so that the subscription
-    matches all publishers and still gets latched messages when they all keep them."""
+def adapted_profile(publishers_info, preset: str = "sensor_data"):
+    """ros2cli's choose_qos without overrides: the preset made reliable / transient-local only
+    when every publisher offers it, so that the subscription matches all publishers and still
+    gets latched messages when they all keep them."""
     from rclpy.qos import QoSDurabilityPolicy, QoSPresetProfiles, QoSReliabilityPolicy
 
-    if has_overrides(args):
-        return profile_from_args(args)
-    profile = QoSPresetProfiles.get_from_short_key(args.qos_profile)
+    profile = QoSPresetProfiles.get_from_short_key(preset)
     if not publishers_info:
         return profile
     reliable = sum(i.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE

@@ -277,9 +277,10 @@ def echo(args) -> int:
         if msg_class is not None and qos.has_overrides(args):
             profile = qos.profile_from_args(args)
         else:
-            # Like ros2cli, match the publishers' QoS: wait until there is one.
+            # The type and the QoS to match come from the publishers: wait until there is one.
             publishers = graph.wait_for_publishers(node, topic, args.spin_time)
-            profile = qos.adapted_profile(publishers, args)
+            profile = (qos.profile_from_args(args) if qos.has_overrides(args)
+                       else qos.adapted_profile(publishers, args.qos_profile))
             if msg_class is None:
                 msg_class = ament.message_class(_single_type(topic, publishers))
                 if not args.raw:
@@ -329,9 +330,7 @@ def hz(args) -> int:
         topic = graph.full_topic_name(node, args.topic_name)
         publishers = graph.wait_for_publishers(node, topic, args.spin_time)
         msg_class = ament.message_class(_single_type(topic, publishers))
-        preset = argparse.Namespace(qos_profile="sensor_data",
-                                    **{name: None for name in qos.OVERRIDES})
-        profile = qos.adapted_profile(publishers, preset)
+        profile = qos.adapted_profile(publishers, "sensor_data")
         clock = Clock(clock_type=ClockType.SYSTEM_TIME) if args.use_wtime else node.get_clock()
         window = RateWindow(args.window_size)
 

@@ -125,8 +125,9 @@ def test_hz_reports_the_publishing_rate(procs, ros_env):
     assert procs.stop(hz, signal.SIGINT) == 2  # Ctrl-C: quiet, ros2cli's exit code
     output += hz.stdout.read()
     assert "Traceback" not in output
+    # (No final newline required: the Ctrl-C may land between a report and its end of line.)
     reports = re.findall(r"average rate: ([\d.]+)\n\tmin: [\d.]+s max: [\d.]+s "
-                         r"std dev: [\d.]+s window: (\d+)\n", output)
+                         r"std dev: [\d.]+s window: (\d+)", output)
     assert len(reports) >= 2, output
     rate, window = float(reports[-1][0]), int(reports[-1][1])
     assert 14.0 <= rate <= 26.0, output
