@@ -242,7 +242,14 @@ def _filter(expression: str | None):
         code = compile(expression, "<filter>", "eval")
     except SyntaxError as error:
         raise CliError(f"Invalid filter expression '{expression}': {error.msg}") from None
-    return lambda m: eval(code, {}, {"m": m})
+
+    def keep(m) -> bool:
+        try:
+            return bool(eval(code, {}, {"m": m}))
+        except Exception as error:  # the user's expression: any failure is theirs to see
+            raise CliError(f"Filter expression '{expression}' failed: {error!r}") from None
+
+    return keep
 
 
 def _select(msg, field: list[str] | None):
