@@ -37,8 +37,11 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
 LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
-# Default length of the main job: measured update rate of the whole graph on 2 cores.
-DEFAULT_UPDATES=30000
+# Default length of the main job (PDSAC-P, env1, K = 5): on the 2-core machine, shared with
+# other work (load average 10-14), `make train` ran ~25 updates/s (data-bound at replay ratio
+# 0.25, ~100 env steps/s), took 11 min 13 s in all and its final evaluation gave 100 % (20/20);
+# an earlier run's evaluator was at 100 % between 14k and 16k updates.
+DEFAULT_UPDATES=16000
 LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
 SHARED_KEYS=" actor_hidden log_std_min log_std_max n_step gamma "
 

@@ -155,6 +155,7 @@ class CheckpointStore:
 
 def write_json_atomic(path: Path, data: dict) -> None:
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    os.fchmod(fd, 0o644)  # mkstemp makes 0600; results are meant to be read by others
     with os.fdopen(fd, "w") as out:
         json.dump(data, out, indent=2)
         out.write("\n")
