@@ -14,7 +14,7 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --method M           sac | sac-p | pdsac | pdsac-p                     (default pdsac-p)
   --world W            env1 | env2 | env3 or a world file                (default env1)
   --actors K           sim + actor pairs incl. the evaluator, pdsac*: K-1 explorers
-                       (sac and sac-p always use 1 explorer + the evaluator)  (default 19)
+                       (sac and sac-p always use 1 explorer + the evaluator)  (default 5)
   --updates N          learner updates to run (default: sized for ~20 min on 2 cores)
   --out DIR            run directory (default runs/<method>-<world>-<time>)
   --resume             continue the run in --out from its newest checkpoint
@@ -24,7 +24,8 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --actor-param K:=V   actor parameter (repeatable)
   --sim-param K:=V     sim parameter (repeatable)
   --nice N             niceness of sims and actors, so the learner keeps its core (default 19)
-  --no-final-eval      skip the final evaluation episodes
+  --no-final-eval      skip the final evaluation (evaluator episodes and the paper's
+                       100-trial protocol on the final checkpoint)
   -h, --help           this text
 
 Defaults of `make train` (no arguments): PDSAC-P in env1 with K = 5, sized to finish in
@@ -248,5 +249,15 @@ print(f"train.sh: evaluator success rate {r['success_rate']:.1f} % over {r['epis
       f"(policy v{r['policy_version']}, {r['learner_updates']} updates), "
       f"return {r['return_mean']:.1f} +- {r['return_std']:.1f}")
 EOF
+fi
+# The paper's protocol (4 fixed targets x 25 trials, deterministic policy, reward 200 / -20 / 0)
+# on the final checkpoint, in-process: the table of `pdsac_learner.evaluate`.
+if $FINAL_EVAL; then
+  final_ckpt=$(ls "$OUT"/checkpoints/ckpt_*.pt 2>/dev/null | LC_ALL=C sort | tail -n 1 || true)
+  if [ -n "$final_ckpt" ]; then
+    echo "train.sh: paper protocol on $final_ckpt"
+    python -m pdsac_learner.evaluate --checkpoint "$final_ckpt" --world "$WORLD" \
+      --label "$METHOD" --out "$OUT/eval" || echo "train.sh: final evaluation failed" >&2
+  fi
 fi
 echo "train.sh: done; run directory $OUT"
