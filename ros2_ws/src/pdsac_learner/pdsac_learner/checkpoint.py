@@ -20,13 +20,13 @@ load with torch.load(weights_only=True): only tensors and plain Python values, n
 
 from __future__ import annotations
 
-import os
 import random
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
+
+from pdsac_learner.atomic import write_atomic
 
 FORMAT = "pdsac-checkpoint"
 VERSION = 1
@@ -67,17 +67,7 @@ def save_checkpoint(path: str | Path, agent, extra: dict | None = None) -> Path:
         "rng": _rng_state(),
         "extra": dict(extra or {}),
     }
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomic(path, lambda f: torch.save(payload, f))
 
 
 def _first_line(err: BaseException) -> str:

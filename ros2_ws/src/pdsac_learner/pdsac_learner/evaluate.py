@@ -50,6 +50,8 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import yaml
 
+from pdsac_learner.atomic import write_atomic
+
 OUTCOMES = ("arrived", "collision", "timeout")
 
 
@@ -664,19 +666,6 @@ def format_row(summary: dict, label: str, world: str) -> str:
             f"{(f'{ttg:.1f}' if math.isfinite(ttg) else '-'):>14}")
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Runs write(file) on a temp file in path's folder, then moves it to path."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _json_safe(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
@@ -707,7 +696,7 @@ def save_trajectories(path: Path, trajectories: Sequence[Trajectory]) -> None:
     for name in ("actions", "cmds"):
         arrays[name] = np.concatenate(
             [np.vstack([getattr(t, name), np.full((1, 3), np.nan)]) for t in trajectories])
-    _atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+    write_atomic(path, lambda f: np.savez_compressed(f, **arrays))
 
 
 def load_trajectories(path: str | Path) -> list[Trajectory]:
@@ -740,14 +729,14 @@ def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None
     paths = {"json": out / f"eval_{stem}.json", "csv": out / f"eval_{stem}.csv",
              "trajectories": out / f"trajectories_{stem}.npz"}
     text = json.dumps(_json_safe(doc), indent=1)
-    _atomic_write(paths["json"], lambda f: f.write(text.encode()))
+    write_atomic(paths["json"], lambda f: f.write(text.encode()))
     buf = io.StringIO()
     names = list(asdict(ev.results[0]).keys()) if ev.results else []
     writer = csv.DictWriter(buf, fieldnames=names)
     writer.writeheader()
     for r in ev.results:
         writer.writerow(asdict(r))
-    _atomic_write(paths["csv"], lambda f: f.write(buf.getvalue().encode()))
+    write_atomic(paths["csv"], lambda f: f.write(buf.getvalue().encode()))
     save_trajectories(paths["trajectories"], ev.trajectories)
     return paths
 

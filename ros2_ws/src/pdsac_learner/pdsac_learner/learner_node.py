@@ -27,11 +27,9 @@ import array
 import csv
 import json
 import math
-import os
 import re
 import signal
 import sys
-import tempfile
 import threading
 import time
 from collections import deque
@@ -39,6 +37,8 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+
+from pdsac_learner.atomic import write_text_atomic
 
 OUTCOME_ARRIVED, OUTCOME_ABORTED = 1, 4  # hydrone_msgs/EpisodeStats constants
 EPISODE_FIELDS = ("wall_time", "learner_updates", "actor_id", "role", "policy_version",
@@ -154,12 +154,7 @@ class CheckpointStore:
 
 
 def write_json_atomic(path: Path, data: dict) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    os.fchmod(fd, 0o644)  # mkstemp makes 0600; results are meant to be read by others
-    with os.fdopen(fd, "w") as out:
-        json.dump(data, out, indent=2)
-        out.write("\n")
-    os.replace(tmp, path)
+    write_text_atomic(path, json.dumps(data, indent=2) + "\n")
 
 
 class CsvLog:

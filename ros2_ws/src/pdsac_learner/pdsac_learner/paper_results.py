@@ -14,11 +14,11 @@ import argparse
 import csv
 import io
 import json
-import os
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+
+from pdsac_learner.atomic import write_text_atomic
 
 # User-facing method names (the ones scripts and configs take) and the paper's spelling.
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
@@ -123,17 +123,6 @@ def markdown_table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _atomic_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -> list[Path]:
     """results.md (table + how it was made) and results.csv in results_dir."""
     out = Path(results_dir)
@@ -148,8 +137,8 @@ def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
            "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "", markdown_table(rows)]
     paths = [out / "results.md", out / "results.csv"]
-    _atomic_text(paths[0], "\n".join(md))
-    _atomic_text(paths[1], buf.getvalue())
+    write_text_atomic(paths[0], "\n".join(md))
+    write_text_atomic(paths[1], buf.getvalue())
     return paths
 
 

@@ -18,9 +18,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import os
 import sys
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -29,6 +27,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after selecting the Agg back end)
 import numpy as np  # noqa: E402
+
+from pdsac_learner.atomic import write_atomic
 
 # Line colours per paper method name, so every figure uses the same one for a method.
 METHOD_COLORS = {"SAC": "tab:orange", "SAC-P": "tab:green", "PDSAC": "tab:purple",
@@ -83,14 +83,8 @@ def _save(fig, out_base: str | Path) -> list[Path]:
     paths = []
     for ext in ("png", "pdf"):
         path = out_base.with_name(out_base.name + "." + ext)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                fig.savefig(f, format=ext, dpi=150, bbox_inches="tight")
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_atomic(path, lambda f, ext=ext: fig.savefig(f, format=ext, dpi=150,
+                                                          bbox_inches="tight"))
         paths.append(path)
     plt.close(fig)
     return paths

@@ -22,10 +22,8 @@ import argparse
 import csv
 import io
 import json
-import os
 import random
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -33,6 +31,7 @@ import numpy as np
 import torch
 import yaml
 
+from pdsac_learner.atomic import write_text_atomic
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config, parse_value
 from pdsac_learner.nstep import NStepBuilder, transitions_to_arrays
@@ -41,17 +40,6 @@ from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio
 
 CSV_FIELDS = ["episode", "env_steps", "updates", "return", "length", "outcome", "wall_s",
               *METRIC_NAMES]
-
-
-def write_atomic(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def make_env(cfg: dict):
@@ -106,7 +94,7 @@ class EpisodeLog:
         writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS)
         writer.writeheader()
         writer.writerows(self.rows)
-        write_atomic(self.path, buffer.getvalue())
+        write_text_atomic(self.path, buffer.getvalue())
 
 
 def _progress_bar(total: int, enabled: bool):
@@ -120,7 +108,7 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     step as many updates as the replay ratio allows, until max_updates. Returns a summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
+    write_text_atomic(out / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
     torch.set_num_threads(cfg["torch_threads"])
     seed_everything(cfg["seed"])
 

@@ -1,0 +1,37 @@
+"""Atomic file writes for every output of the project (checkpoints, CSV/JSON results, figures).
+
+The data goes to a temporary file in the target's own folder, is flushed to disk, and
+os.replace moves it into place: a reader never sees a half-written file, and a crash leaves the
+previous version. Files get mode 0644 (mkstemp's 0600 would hide results from other users).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import BinaryIO
+
+
+def write_atomic(path: str | Path, write: Callable[[BinaryIO], object]) -> Path:
+    """Calls write(binary_file) on a temp file next to path, then renames it to path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, 0o644)
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Writes text (UTF-8) to path atomically."""
+    return write_atomic(path, lambda f: f.write(text.encode()))
