@@ -29,7 +29,6 @@ from __future__ import annotations
 import array
 import dataclasses
 import math
-import os
 import signal
 import sys
 import time
@@ -68,27 +67,11 @@ from hydrone_sim.config import (
     load_sim_params,
     read_param_file,
 )
+from hydrone_sim.quiet_import import import_drone_sim
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import WorldError, available_worlds, load_world
 
-
-def _import_drone_sim():
-    """Imports DroneSim with pybullet's C-level "build time" banner kept off stderr, so that a
-    failing start prints its one error line only."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 2)
-        from hydrone_sim.physics import DroneSim
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(devnull)
-    return DroneSim
-
-
-DroneSim = _import_drone_sim()
+DroneSim = import_drone_sim()
 
 PACKAGE = "hydrone_sim"
 STEPPING_MODES = ("lockstep", "realtime")

@@ -206,26 +206,13 @@ class Frame:
     stamp_ns: int  # simulated time
 
 
-def _import_drone_sim():
-    """hydrone_sim.physics.DroneSim, imported with pybullet's C-level "build time" banner kept
-    off stderr (as the sim node does), so the output is the results and errors only."""
-    sys.stderr.flush()
-    saved, devnull = os.dup(2), os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 2)
-        from hydrone_sim.physics import DroneSim
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(devnull)
-    return DroneSim
-
-
 class InProcessSim:
     """The DroneSim of this process; reset reseeds its noise like the sim node's reset does."""
 
     def __init__(self, world, sim_config) -> None:
-        self.sim = _import_drone_sim()(world, sim_config)
+        from hydrone_sim.quiet_import import import_drone_sim
+
+        self.sim = import_drone_sim()(world, sim_config)
         self.period_ns = round(sim_config.control_period * 1e9)
         self.stamp_ns = self.period_ns  # the sim node's clock after its start-up reset
         self.vertical = sim_config.vertical_rangefinders
