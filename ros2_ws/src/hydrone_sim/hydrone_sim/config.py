@@ -82,9 +82,12 @@ def _field_table(cls: type) -> dict[str, tuple[type, str]]:
 SIM_FIELDS: dict[str, tuple[type, str]] = _field_table(SimConfig)
 TASK_FIELDS: dict[str, tuple[type, str]] = _field_table(TaskConfig)
 
-_POSITIVE = ("> 0", lambda v: v > 0)
-_NON_NEGATIVE = (">= 0", lambda v: v >= 0)
-_RANGES: dict[str, tuple[str, Any]] = {
+# The bounded fields, one table for the checks below and for the sim node's parameter
+# descriptors: name -> (text of the error, low, high, low excluded).
+_POSITIVE = ("> 0", 0.0, math.inf, True)
+_NON_NEGATIVE = (">= 0", 0.0, math.inf, False)
+_AT_LEAST_ONE = ("an integer >= 1", 1, math.inf, False)
+FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "control_period": _POSITIVE,
     "max_substep": _POSITIVE,
     "max_linear": _NON_NEGATIVE,
@@ -94,14 +97,14 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "cmd_noise": _NON_NEGATIVE,
     "drone_radius": _POSITIVE,
     "drone_height": _POSITIVE,
-    "n_beams": ("an integer >= 1", lambda v: v >= 1),
-    "fov": ("in (0, 2*pi]", lambda v: 0 < v <= 2 * math.pi + 1e-9),
+    "n_beams": _AT_LEAST_ONE,
+    "fov": ("in (0, 2*pi]", 0.0, 2 * math.pi + 1e-9, True),
     "range_min": _NON_NEGATIVE,
     "range_max": _POSITIVE,
     "lidar_noise": _NON_NEGATIVE,
     "arrival_radius": _POSITIVE,
     "collision_range": _NON_NEGATIVE,
-    "max_steps": ("an integer >= 1", lambda v: v >= 1),
+    "max_steps": _AT_LEAST_ONE,
     "goal_clearance": _NON_NEGATIVE,
     "min_goal_distance": _NON_NEGATIVE,
 }
@@ -149,9 +152,9 @@ def _check(name: str, value: Any, kind: type) -> Any:
         raise ValueError(f"{name} must be a {kind.__name__}, got {value!r}")
     if kind is float and not math.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value!r}")
-    if name in _RANGES:
-        text, ok = _RANGES[name]
-        if not ok(value):
+    if name in FIELD_BOUNDS:
+        text, low, high, low_excluded = FIELD_BOUNDS[name]
+        if not ((value > low if low_excluded else value >= low) and value <= high):
             raise ValueError(f"{name} must be {text}, got {value!r}")
     return value
 

@@ -59,6 +59,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan
 
 from hydrone_sim.config import (
+    FIELD_BOUNDS,
     SIM_FIELDS,
     TASK_FIELDS,
     SimConfig,
@@ -93,35 +94,21 @@ NODE_PARAMS: dict[str, tuple[object, str]] = {
     ),
 }
 
-# Ranges advertised in the descriptors (hydrone_sim.config checks the same and more).
-_POSITIVE = (1e-9, 1e9)
-_NON_NEGATIVE = (0.0, 1e9)
+# Ranges advertised in the descriptors: the core's bounds (hydrone_sim.config.FIELD_BOUNDS,
+# which it checks) plus the node's own parameters; descriptors need finite, closed ranges.
+def _descriptor_range(low: float, high: float, low_excluded: bool) -> tuple[float, float]:
+    return (low + 1e-9 if low_excluded else low), min(high, 1e9)
+
+
 FLOAT_RANGES: dict[str, tuple[float, float]] = {
-    "control_period": _POSITIVE,
-    "max_substep": _POSITIVE,
-    "max_linear": _NON_NEGATIVE,
-    "max_angular": _NON_NEGATIVE,
-    "max_vertical": _NON_NEGATIVE,
-    "response_lag": _NON_NEGATIVE,
-    "cmd_noise": _NON_NEGATIVE,
-    "drone_radius": _POSITIVE,
-    "drone_height": _POSITIVE,
-    "fov": (1e-6, 2.0 * math.pi),
-    "range_min": _NON_NEGATIVE,
-    "range_max": _POSITIVE,
-    "lidar_noise": _NON_NEGATIVE,
-    "arrival_radius": _POSITIVE,
-    "collision_range": _NON_NEGATIVE,
-    "goal_clearance": _NON_NEGATIVE,
-    "min_goal_distance": _NON_NEGATIVE,
-    "real_time_factor": _POSITIVE,
-    "cmd_timeout": _POSITIVE,
+    name: _descriptor_range(low, high, excluded)
+    for name, (_, low, high, excluded) in FIELD_BOUNDS.items() if isinstance(low, float)
 }
+FLOAT_RANGES.update(real_time_factor=(1e-9, 1e9), cmd_timeout=(1e-9, 1e9))
 INT_RANGES: dict[str, tuple[int, int]] = {
-    "n_beams": (1, 4096),
-    "max_steps": (1, 10**9),
-    "seed": (0, 2**63 - 1),
+    name: (low, 10**9) for name, (_, low, _, _) in FIELD_BOUNDS.items() if isinstance(low, int)
 }
+INT_RANGES["seed"] = (0, 2**63 - 1)
 
 
 STOP = (0.0, 0.0, 0.0)
