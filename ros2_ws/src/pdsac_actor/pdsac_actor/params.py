@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from pdsac_learner.config import coerce
 
 
 def package_config(package: str, filename: str) -> Path:
@@ -47,25 +48,6 @@ def yaml_comments(path: Path) -> dict[str, str]:
     return out
 
 
-def coerce(name: str, value: Any, default: Any) -> Any:
-    """value in the type of default (ints are fine for floats); ValueError naming the parameter."""
-    if isinstance(default, bool):
-        ok = isinstance(value, bool)
-    elif isinstance(default, int):
-        ok = isinstance(value, int) and not isinstance(value, bool)
-    elif isinstance(default, float):
-        ok = isinstance(value, int | float) and not isinstance(value, bool)
-        value = float(value) if ok else value
-    elif isinstance(default, list | tuple):
-        ok = isinstance(value, list | tuple)
-        value = list(value) if ok else value
-    else:
-        ok = isinstance(value, str)
-    if not ok:
-        raise ValueError(f"parameter '{name}' must be {type(default).__name__}, got {value!r}")
-    return value
-
-
 def declare_all(node, defaults: dict[str, Any], descriptions: dict[str, str]) -> dict[str, Any]:
     """Declares one read-only parameter per key (default = the YAML's value, -p overrides win)
     and returns the values, each in the type of its default (ValueError otherwise)."""
@@ -77,5 +59,5 @@ def declare_all(node, defaults: dict[str, Any], descriptions: dict[str, str]) ->
         descriptor = ParameterDescriptor(description=descriptions.get(name, name),
                                          read_only=True, dynamic_typing=True)
         value = node.declare_parameter(name, default, descriptor).value
-        values[name] = coerce(name, value, default)
+        values[name] = coerce(name, value, default, what="parameter")
     return values

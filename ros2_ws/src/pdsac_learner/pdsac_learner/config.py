@@ -95,8 +95,9 @@ def _read_yaml(path: Path) -> tuple[dict, dict]:
     return params, presets
 
 
-def _coerce(key: str, value: Any, default: Any) -> Any:
-    """`value` converted to the type of `default`, or ValueError naming the key."""
+def coerce(key: str, value: Any, default: Any, what: str = "config key") -> Any:
+    """`value` converted to the type of `default` (ints are fine for floats), or ValueError
+    naming the key; `what` names the kind of key in the message (the actor says "parameter")."""
     kind = type(default).__name__
     if isinstance(default, bool):
         ok = isinstance(value, bool)
@@ -105,14 +106,14 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
     elif isinstance(default, float):
         ok = isinstance(value, int | float) and not isinstance(value, bool)
         value = float(value) if ok else value
-    elif isinstance(default, list):
+    elif isinstance(default, list | tuple):
         ok = isinstance(value, list | tuple)
         value = list(value) if ok else value
         kind = "list"
     else:
         ok = isinstance(value, str)
     if not ok:
-        raise ValueError(f"config key '{key}' must be {kind}, got {value!r}")
+        raise ValueError(f"{what} '{key}' must be {kind}, got {value!r}")
     return value
 
 
@@ -135,7 +136,7 @@ def load_config(
     for key, value in list(preset.items()) + list(overrides.items()):
         if key not in defaults:
             raise ValueError(f"unknown config key '{key}'")
-        cfg[key] = _coerce(key, value, defaults[key])
+        cfg[key] = coerce(key, value, defaults[key])
     for key, (expected, check) in _RANGES.items():
         if not check(cfg[key]):
             raise ValueError(f"config key '{key}' must be {expected}, got {cfg[key]!r}")
