@@ -33,3 +33,7 @@
     include_prev_action: false
     goal_clearance: 0.8        # m
     min_goal_distance: 1.0     # m
+    # Not in the paper (every episode of its code starts at the world's start): half of the
+    # training episodes start at a random pose, so goals behind obstacles are common. Without
+    # it PDSAC-P never learned env2's corner targets, which lie straight behind the pillars.
+    random_start: 0.5

@@ -72,6 +72,9 @@ class TaskConfig:
     include_prev_action: bool = _f(False, "append the previous action to the observation")
     goal_clearance: float = _f(0.8, "m, sampled goals keep this distance from every obstacle")
     min_goal_distance: float = _f(1.0, "m, sampled goals keep this distance from the start")
+    random_start: float = _f(
+        0.5, "probability that a training episode starts at a random pose (0: the world's start)"
+    )
 
 
 def _field_table(cls: type) -> dict[str, tuple[type, str]]:
@@ -107,6 +110,7 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "max_steps": _AT_LEAST_ONE,
     "goal_clearance": _NON_NEGATIVE,
     "min_goal_distance": _NON_NEGATIVE,
+    "random_start": ("in [0, 1]", 0.0, 1.0, False),
 }
 
 

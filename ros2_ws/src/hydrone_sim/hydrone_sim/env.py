@@ -10,7 +10,9 @@ API:
             seeded one) instead of samples.
     reset(seed=None, options=None) -> (obs, info)
         options: {"goal": xyz} sets the goal; {"start": (position, quaternion xyzw) or
-        position} sets the start (default: the world's). The seed drives goal sampling and the
+        position} sets the start (default: the world's; in a training episode, one with neither
+        option outside eval_mode, a random pose with probability random_start, as the sim node
+        does). The seed drives goal sampling, random starts and the
         sim's noise: the same seed and actions give the same trajectory bit for bit.
     step(action) -> (obs, reward, terminated, truncated, info); action float32[3] in [-1, 1],
         order [linear_x, angular_z, linear_z].
@@ -79,7 +81,10 @@ class HydroneNavEnv(gym.Env):
         if unknown:
             raise ValueError(f"unknown reset option {unknown[0]!r} (known: goal, start)")
         self.sim.reseed(int(self.np_random.integers(2**63)))
-        self.sim.reset(_start_pose(options["start"]) if "start" in options else None)
+        start = _start_pose(options["start"]) if "start" in options else None
+        if start is None and "goal" not in options and not self.eval_mode:
+            start = self.task.sample_start(self.np_random)  # training episodes only
+        self.sim.reset(start)
         position, quaternion = self.sim.pose
         if "goal" in options:
             goal = np.asarray(options["goal"], dtype=np.float64)

@@ -404,6 +404,8 @@ class SimNode(Node):
         """Puts the drone at start (None: the world's), sets the goal (None: a training goal
         sampled as HydroneNavEnv.reset does), publishes step 0."""
         self.sim.reseed(int(self.rng.integers(2**63)))
+        if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
+            start = self.task.sample_start(self.rng)
         self.sim.reset(start)
         if goal is None:
             goal = self.task.sample_goal(self.rng, start=self.sim.pose[0])

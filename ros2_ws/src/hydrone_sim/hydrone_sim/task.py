@@ -12,6 +12,8 @@ API:
           -> StepResult(reward, terminated, truncated, outcome)
       distance(position, goal) -> float: 3-D distance (m).
       sample_goal(rng: np.random.Generator, start=None) -> float64[3]
+      sample_start(rng) -> (position float64[3], quaternion float64[4]) | None: the start of a
+          training episode; None (the world's start) unless random_start draws a random pose.
       observation_bounds() -> (low float32[obs_dim], high float32[obs_dim]); the distance's
           bound is the diagonal of the world's bounding box (World.extent_diagonal).
 
@@ -38,6 +40,10 @@ given (progress shaping for training only; every reported number uses shaping = 
 Goals: uniform in the world's goal region, rejected while closer than goal_clearance to any
 obstacle surface (World.clearance, exact signed distances) or, when `start` is given, closer
 than min_goal_distance to it.
+
+Training starts (random_start > 0, a deviation from the paper, whose episodes all start at the
+world's start): with that probability a pose drawn like a goal (same region and clearance) with
+a uniform yaw, so that many training goals lie behind an obstacle. Evaluation never uses it.
 """
 
 from __future__ import annotations
@@ -48,7 +54,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
-from hydrone_sim.world import World
+from hydrone_sim.world import World, quaternion_from_rpy
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
 _GOAL_BATCH = 16  # candidates per try: most are valid, so keep the batch small
@@ -172,6 +178,16 @@ class NavTask:
             f"world {self.world.name}: no goal in the goal region keeps goal_clearance "
             f"{self.config.goal_clearance} m from the obstacles"
         )
+
+    def sample_start(self, rng: np.random.Generator):
+        """(position, quaternion) of a random training start, or None for the world's start.
+        Draws nothing from rng when random_start is 0, so seeded runs of the paper's task stay
+        what they were."""
+        p = self.config.random_start
+        if p <= 0.0 or (p < 1.0 and rng.random() >= p):
+            return None
+        position = self.sample_goal(rng)
+        return position, quaternion_from_rpy(0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
 
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         n = self.n_ranges

@@ -101,12 +101,44 @@ def test_eval_mode_cycles_the_four_fixed_targets():
 
 def test_training_goals_are_sampled_from_the_seed():
     env = HydroneNavEnv("env3")
-    first = env.reset(seed=11)[1]["goal"]
+    _, info = env.reset(seed=11)
+    first, start = info["goal"], info["position"]
     again = env.reset(seed=11)[1]["goal"]
     other = env.reset(seed=12)[1]["goal"]
     np.testing.assert_array_equal(first, again)
     assert not np.array_equal(first, other)
-    assert env.task.goal_is_valid(first, start=env.world.start_position)
+    assert env.task.goal_is_valid(first, start=start)
+
+
+def test_random_starts_only_in_training_episodes():
+    env = HydroneNavEnv("env2", task_config={"random_start": 0.5})
+    env.reset(seed=5)
+    starts = np.array([env.reset()[1]["position"] for _ in range(400)])
+    at_world = np.all(starts == env.world.start_position, axis=1)
+    assert 0.4 < at_world.mean() < 0.6  # about half at the world's start
+    others = starts[~at_world]
+    assert env.world.clearance(others).min() >= env.task_config.goal_clearance
+    assert np.all((others >= env.world.goal_low) & (others <= env.world.goal_high))
+    assert np.ptp(others[:, 0]) > 5.0 and np.ptp(others[:, 2]) > 2.0  # spread over the region
+    yaws = []
+    for _ in range(50):
+        _, info = env.reset()
+        if not np.array_equal(info["position"], env.world.start_position):
+            yaws.append(env.sim.yaw)
+    assert np.ptp(yaws) > 4.0  # uniform yaw, not the world's 0
+    # A given goal, a given start or eval mode: always the world's start (or the given one).
+    for _ in range(20):
+        np.testing.assert_array_equal(
+            env.reset(options={"goal": [3.0, 0.0, 2.0]})[1]["position"], env.world.start_position
+        )
+    evaluation = HydroneNavEnv("env2", eval_mode=True, task_config={"random_start": 1.0})
+    for seed in range(10):
+        np.testing.assert_array_equal(evaluation.reset(seed=seed)[1]["position"],
+                                      evaluation.world.start_position)  # fmt: skip
+    paper = HydroneNavEnv("env2", task_config={"random_start": 0.0})
+    for seed in range(10):
+        np.testing.assert_array_equal(paper.reset(seed=seed)[1]["position"],
+                                      paper.world.start_position)  # fmt: skip
 
 
 def test_flying_straight_at_the_goal_arrives_with_200():

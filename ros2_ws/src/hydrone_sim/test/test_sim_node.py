@@ -229,7 +229,9 @@ def test_ros_path_equals_in_process_env(procs, ros_env, client):
 
 def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
     params = tmp_path / "sim.yaml"
-    params.write_text("/**:\n  ros__parameters:\n    n_beams: 12\n    range_max: 4.0\n")
+    params.write_text(
+        "/**:\n  ros__parameters:\n    n_beams: 12\n    range_max: 4.0\n    random_start: 0.0\n"
+    )  # at the world's start, the centre of env1
     proc = start_sim(procs, ros_env, "--params-file", str(params))
     sim = client()
     sim.wait_connected()
@@ -263,7 +265,8 @@ def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
 
 def test_realtime_holds_command_then_stops(procs, ros_env, client):
     # 5x real time: a step every 0.04 s of wall time.
-    proc = start_sim(procs, ros_env, "-p", "stepping:=realtime", "-p", "real_time_factor:=5.0")
+    proc = start_sim(procs, ros_env, "-p", "stepping:=realtime", "-p", "real_time_factor:=5.0",
+                     "-p", "random_start:=0.0")  # fmt: skip
     sim = client(qos=qos_profile_sensor_data)
     sim.wait_connected()
     positions: list[tuple[float, float]] = []  # (wall time, x)

@@ -257,3 +257,19 @@ def test_eval_targets_are_the_papers_clear_and_reachable(name):
         index = tuple(int(round((target[i] - axes[i][0]) / 0.1)) for i in range(3))
         assert reached[index], f"{name}: target {target} cannot be reached"
     assert task.world.clearance(task.world.start_position) > 0.65 + 0.25
+
+
+def test_sample_start_draws_nothing_when_off_and_a_valid_pose_when_on():
+    rng, twin = np.random.default_rng(3), np.random.default_rng(3)
+    assert make_task("env3", random_start=0.0).sample_start(rng) is None
+    assert rng.random() == twin.random()  # off: the stream is untouched
+    task = make_task("env3", random_start=1.0)
+    for _ in range(50):
+        position, quaternion = task.sample_start(rng)
+        assert task.goal_is_valid(position)
+        assert np.linalg.norm(quaternion) == pytest.approx(1.0)
+        assert quaternion[0] == 0.0 and quaternion[1] == 0.0  # yaw only
+    with pytest.raises(ValueError, match="random_start"):
+        from hydrone_sim.config import make_configs
+
+        make_configs(task={"random_start": 1.5})
