@@ -24,6 +24,7 @@ setup(
             "learner = pdsac_learner.learner_node:main",
             "train_local = pdsac_learner.train_local:main",
             "evaluate = pdsac_learner.evaluate:main",
+            "eval_run = pdsac_learner.eval_run:main",
         ],
     },
 )

@@ -1,0 +1,150 @@
+"""Evaluates every checkpoint of a training run on the paper's protocol: success against updates
+and training time (how long a run took to reach a success rate).
+
+    python -m pdsac_learner.eval_run runs/NAME --world env2 [--checkpoints DIR]
+                                     [--trials-per-target 25] [--seed 0] [--no-plot]
+
+The learner keeps only its newest `keep_checkpoints` files: train with e.g.
+`--param checkpoint_every:=10000 --param keep_checkpoints:=50` to keep them all. Each
+checkpoint goes through pdsac_learner.evaluate (in-process back end, deterministic policy,
+shaping off). The training time of a checkpoint is read from the run's metrics.csv: the wall
+time of the first row at or past its update count, minus the learner's start (the mtime of
+config.json, which the learner writes first). Writes RUN/eval/checkpoints_<world>.csv (atomic)
+and, unless --no-plot, a figure of success % against thousands of updates (PNG + PDF).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+import sys
+from pathlib import Path
+
+from pdsac_learner.evaluate import (
+    CheckpointPolicy,
+    EvaluationError,
+    evaluate,
+    make_task,
+)
+from pdsac_learner.paper_results import paper_name
+
+COLUMNS = ("checkpoint", "updates", "train_minutes", "success_rate", "reward_mean",
+           "reward_std", "collision_rate", "timeout_rate", "mean_time_to_goal")
+
+
+def _metrics_times(run_dir: Path) -> list[tuple[int, float]]:
+    """(updates, wall time) of every metrics.csv row; [] when the file is missing."""
+    path = run_dir / "metrics.csv"
+    if not path.is_file():
+        return []
+    with path.open(newline="") as f:
+        return [(int(r["updates"]), float(r["wall_time"])) for r in csv.DictReader(f)]
+
+
+def train_minutes(updates: int, times: list[tuple[int, float]], start: float) -> float:
+    """Minutes from the learner's start to the first metrics row with >= updates (NaN if the
+    metrics end before it)."""
+    for done, wall in times:
+        if done >= updates:
+            return (wall - start) / 60.0
+    return math.nan
+
+
+def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
+                 trials_per_target: int = 25, seed: int = 0,
+                 echo=None) -> tuple[list[dict], str]:
+    """(one row of COLUMNS per checkpoint in update order, the run's method); echo(row) is
+    called as each row is done."""
+    if not run_dir.is_dir():
+        raise EvaluationError(f"run directory {run_dir} does not exist")
+    folder = checkpoints or run_dir / "checkpoints"
+    files = sorted(folder.glob("ckpt_*.pt"))
+    if not files:
+        raise EvaluationError(f"no checkpoints (ckpt_*.pt) in {folder}")
+    task = make_task(world)  # checks the world before any work
+    config = run_dir / "config.json"
+    start = config.stat().st_mtime if config.is_file() else math.nan
+    times = _metrics_times(run_dir)
+    rows, method = [], ""
+    for path in files:
+        policy = CheckpointPolicy(path, task.obs_dim, task.act_dim)
+        method = policy.config.get("method", method)
+        summary = evaluate(policy, world, trials_per_target=trials_per_target, seed=seed).summary
+        row = {"checkpoint": path.name, "updates": policy.updates,
+               "train_minutes": train_minutes(policy.updates, times, start)}
+        row.update({k: summary[k] for k in COLUMNS[3:]})
+        rows.append(row)
+        if echo:
+            echo(row)
+    return sorted(rows, key=lambda r: r["updates"]), method
+
+
+HEADER = (f"{'updates':>8} {'minutes':>8} {'success %':>9} {'reward (mean +- std)':>20} "
+          f"{'collision %':>11} {'timeout %':>9}")
+
+
+def format_row(row: dict) -> str:
+    minutes = f"{row['train_minutes']:.1f}" if math.isfinite(row["train_minutes"]) else "-"
+    reward = f"{row['reward_mean']:.2f} +- {row['reward_std']:.2f}"
+    return (f"{row['updates']:>8} {minutes:>8} {row['success_rate']:>9.2f} {reward:>20} "
+            f"{row['collision_rate']:>11.2f} {row['timeout_rate']:>9.2f}")
+
+
+def write_rows(rows: list[dict], path: Path) -> Path:
+    from pdsac_learner.atomic import write_atomic
+
+    text = io.StringIO()
+    writer = csv.DictWriter(text, COLUMNS)
+    writer.writeheader()
+    writer.writerows(rows)
+    return write_atomic(path, lambda f: f.write(text.getvalue().encode()))
+
+
+def plot_rows(rows: list[dict], label: str, world: str, out_base: Path) -> list[Path]:
+    from pdsac_learner.plots import _save, plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot([r["updates"] / 1000 for r in rows], [r["success_rate"] for r in rows], "o-",
+            label=label)
+    ax.set(xlabel="learner updates (thousands)", ylabel="success % (100 trials)",
+           ylim=(-3, 103), title=f"{world}: the paper's protocol on each checkpoint")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    return _save(fig, out_base)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="eval_run", description=__doc__.split("\n\n")[0])
+    parser.add_argument("run_dir", type=Path, help="train.sh run directory")
+    parser.add_argument("--world", required=True, help="world name or world file")
+    parser.add_argument("--checkpoints", type=Path, help="folder of ckpt_*.pt (default "
+                        "RUN/checkpoints)")
+    parser.add_argument("--trials-per-target", type=int, default=25)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--no-plot", action="store_true")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        print(HEADER)
+        rows, method = evaluate_run(args.run_dir, args.world, args.checkpoints,
+                                    args.trials_per_target, args.seed,
+                                    echo=lambda row: print(format_row(row), flush=True))
+        world = make_task(args.world).world.name
+        out = args.run_dir / "eval"
+        print(f"table: {write_rows(rows, out / f'checkpoints_{world}.csv')}")
+        if not args.no_plot:
+            for path in plot_rows(rows, paper_name(method), world, out / f"checkpoints_{world}"):
+                print(f"figure: {path}")
+    except EvaluationError as err:
+        print(f"eval_run: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("eval_run: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
