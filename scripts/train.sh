@@ -22,7 +22,8 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --sim-domain-base B  actor i and its sim use domain B+i (default 11)
   --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
   --actor-param K:=V   actor parameter (repeatable)
-  --sim-param K:=V     sim parameter (repeatable)
+  --sim-param K:=V     sim / task parameter (repeatable), e.g. shaping:=10; written to
+                       OUT/sim_params.yaml, which the sims, actors and learner all read
   --nice N             niceness of sims and actors, so the learner keeps its core (default 19)
   --no-final-eval      skip the final evaluation (evaluator episodes and the paper's
                        100-trial protocol on the final checkpoint)
@@ -117,6 +118,15 @@ ACTOR_EXE=$(executable pdsac_actor actor)
 SIM_EXE=$(executable hydrone_sim sim)
 
 ros_params() { local p; for p in "$@"; do printf -- '-p\n%s\n' "$p"; done; }
+# --sim-param values go into one parameter file that the sims read (--params-file) and the
+# learner and actors too (sim_config), so a task setting such as shaping changes the rewards
+# the actors compute and the bounds the learner checks, not only the sims.
+SIM_FILE_ARGS=() TASK_FILE_PARAMS=()
+if [ ${#SIM_PARAMS[@]} -gt 0 ]; then
+  python -m hydrone_sim.config write "$OUT/sim_params.yaml" "${SIM_PARAMS[@]}" || exit 2
+  SIM_FILE_ARGS=(--params-file "$OUT/sim_params.yaml")
+  TASK_FILE_PARAMS=("sim_config:=$OUT/sim_params.yaml")
+fi
 ACTOR_SHARED=()
 for p in "${LEARNER_PARAMS[@]}"; do
   case "$SHARED_KEYS" in *" ${p%%:=*} "*) ACTOR_SHARED+=("$p") ;; esac
@@ -129,20 +139,19 @@ command_for() {
   local name="$1" resume="$2" i
   case "$name" in
     learner)
-      mapfile -t extra < <(ros_params "${LEARNER_PARAMS[@]}")
+      mapfile -t extra < <(ros_params "${TASK_FILE_PARAMS[@]}" "${LEARNER_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
       printf '%s\n' $LEARNER_EXE --ros-args -p "method:=$METHOD" -p "world:=$WORLD" \
         -p "run_dir:=$OUT" -p "max_updates:=$UPDATES" -p "resume:=$resume" \
         -p "n_actors:=$ACTORS" -p "final_eval_episodes:=$(final_eval_episodes)" "${extra[@]}" ;;
     sim*)
       i="${name#sim}"
-      mapfile -t extra < <(ros_params "${SIM_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$((SIM_BASE + i))"
-      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args -p "world:=$WORLD" "${extra[@]}" ;;
+      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args "${SIM_FILE_ARGS[@]}" -p "world:=$WORLD" ;;
     actor*)
       i="${name#actor}"
       local role=explore; [ "$i" = 0 ] && role=evaluate
-      mapfile -t extra < <(ros_params "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
+      mapfile -t extra < <(ros_params "${TASK_FILE_PARAMS[@]}" "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
       printf '%s\n' nice -n "$NICE" $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
         -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \

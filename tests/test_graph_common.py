@@ -36,15 +36,15 @@ def short_episode_config(folder: Path, max_steps: int = 60) -> Path:
 
 def train_args(out: Path, domain: int, actors: int, updates: int, *extra: str) -> list[str]:
     out.parent.mkdir(parents=True, exist_ok=True)
-    sim_config = short_episode_config(out.parent)
+    # 60-step episodes through --sim-param: train.sh hands the one file to sims, actors and
+    # the learner (OUT/sim_params.yaml).
     args = ["bash", str(TRAIN_SH), "--actors", str(actors), "--updates", str(updates),
             "--out", str(out), "--learner-domain", str(domain),
             "--sim-domain-base", str(domain + 1), "--no-final-eval",
-            "--param", f"sim_config:={sim_config}"]
+            "--sim-param", "max_steps:=60"]
     for param in FAST_PARAMS:
         args += ["--param", param]
-    for param in ("step_timeout:=2.0", "max_backoff:=1.0", "log_every:=2.0",
-                  f"sim_config:={sim_config}"):
+    for param in ("step_timeout:=2.0", "max_backoff:=1.0", "log_every:=2.0"):
         args += ["--actor-param", param]
     return args + list(extra)
 

@@ -36,7 +36,9 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                           (["--actors", "one"], "--actors"),
                           (["--updates", "-5"], "--updates"),
                           (["--world", "env9"], "unknown world"),
-                          (["--bogus"], "unknown argument")):
+                          (["--bogus"], "unknown argument"),
+                          (["--sim-param", "shaping:=fast"], "shaping must be"),
+                          (["--sim-param", "z_min:=9.0"], "z_min must be below z_max")):
         done = subprocess.run(["bash", str(TRAIN_SH), *args, "--out", str(tmp_path / "x")],
                               capture_output=True, text=True, timeout=30)
         assert done.returncode == 2, args
@@ -65,6 +67,9 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     # The actors ran with the learner's weights (episode stats carry their version).
     episodes = read_csv(run_dir / "episodes.csv")  # 60-step episodes
     assert {r["role"] for r in episodes} <= {"explore", "evaluate"}
+    # --sim-param max_steps:=60 reached the actors (they end the episodes), via the run's file.
+    assert max(int(r["steps"]) for r in episodes) == 60
+    assert "max_steps: 60" in (run_dir / "sim_params.yaml").read_text()
     assert max(int(r["policy_version"]) for r in episodes if r["role"] == "explore") >= 1
     assert "stopped at 200 updates" in (run_dir / "logs" / "learner.log").read_text()
     assert run_processes(run_dir) == []  # every sim and actor is gone too

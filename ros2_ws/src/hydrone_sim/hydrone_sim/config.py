@@ -12,6 +12,11 @@ API:
         `sim` / `task` applied, each a dataclass instance or a {field: value} dict.
     read_param_file(path) -> dict: the flat `ros__parameters` of a parameter file.
     default_params_path() -> Path of the installed config/sim.yaml (else the source tree's).
+    write_params_file(path, assignments) -> Path: config/sim.yaml with "key:=value" assignments
+        (ROS -p syntax, values parsed as YAML) applied and checked, written atomically. What
+        scripts/train.sh gives the sims (--params-file) and the learner and actors
+        (sim_config), so a task setting such as shaping reaches every process of a run.
+        CLI: python -m hydrone_sim.config write PATH KEY:=VALUE ... (one-line error, exit 2).
     SIM_FIELDS, TASK_FIELDS: field name -> (type, doc) for the node's parameter descriptors.
 """
 
@@ -19,6 +24,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, get_type_hints
@@ -207,3 +215,43 @@ def make_configs(
 
 def _one_line(err: Exception) -> str:
     return " ".join(str(err).split())
+
+
+def write_params_file(path: str | Path, assignments: list[str]) -> Path:
+    params = read_param_file(default_params_path())
+    for text in assignments:
+        key, sep, raw = text.partition(":=")
+        if not sep or not key:
+            raise ValueError(f"expected KEY:=VALUE, got {text!r}")
+        try:
+            value = yaml.load(raw, Loader=_YAML_LOADER)
+        except yaml.YAMLError:
+            value = raw
+        fields = {**SIM_FIELDS, **TASK_FIELDS}
+        params[key] = _check(key, value, fields[key][0]) if key in fields else value
+    _build(params)  # the cross-field checks
+    path = Path(path)
+    text = yaml.safe_dump({"/**": {"ros__parameters": params}}, sort_keys=False)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)  # atomic: readers never see half a file
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) < 2 or args[0] != "write":
+        print("usage: python -m hydrone_sim.config write PATH [KEY:=VALUE ...]", file=sys.stderr)
+        return 2
+    try:
+        write_params_file(args[1], args[2:])
+    except (ValueError, OSError) as err:
+        print(f"hydrone_sim.config: {_one_line(err)}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -85,3 +85,26 @@ def test_every_field_has_a_description():
         for name, (kind, doc) in table.items():
             assert kind in (int, float, bool, str) and len(doc) > 3, name
     assert dataclasses.fields(SimConfig)[0].name == "world"
+
+
+def test_write_params_file_applies_checks_and_reads_back(tmp_path):
+    import subprocess
+    import sys
+
+    from hydrone_sim.config import load_sim_params, read_param_file, write_params_file
+
+    path = write_params_file(tmp_path / "run.yaml",
+                             ["shaping:=10", "max_steps:=60", "stepping:=realtime"])
+    sim_cfg, task_cfg = load_sim_params(path)
+    assert task_cfg.shaping == 10.0 and isinstance(task_cfg.shaping, float)  # int -> float
+    assert task_cfg.max_steps == 60 and sim_cfg.n_beams == 23  # the rest: sim.yaml's
+    assert read_param_file(path)["stepping"] == "realtime"  # node parameters pass through
+    for bad, message in (["shaping:=fast"], "shaping must be"), (["nokey"], "KEY:=VALUE"):
+        with pytest.raises(ValueError, match=message):
+            write_params_file(tmp_path / "bad.yaml", bad)
+    assert not (tmp_path / "bad.yaml").exists()
+    done = subprocess.run([sys.executable, "-m", "hydrone_sim.config", "write",
+                           str(tmp_path / "x.yaml"), "random_start:=2"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1
+    assert "random_start must be in [0, 1]" in done.stderr
