@@ -265,8 +265,16 @@ if $FINAL_EVAL; then
   final_ckpt=$(ls "$OUT"/checkpoints/ckpt_*.pt 2>/dev/null | LC_ALL=C sort | tail -n 1 || true)
   if [ -n "$final_ckpt" ]; then
     echo "train.sh: paper protocol on $final_ckpt"
+    # The run's physical settings (limits, sensors, noise) apply; its task settings (shaping,
+    # random starts, episode length) do not: the protocol is the paper's.
+    mapfile -t sim_fields < <(python -c 'from hydrone_sim.config import SIM_FIELDS; print("\n".join(k for k in SIM_FIELDS if k != "world"))')
+    eval_params=()
+    for p in "${SIM_PARAMS[@]}"; do
+      printf '%s\n' "${sim_fields[@]}" | grep -qx -- "${p%%:=*}" && eval_params+=(--sim-param "$p")
+    done
     python -m pdsac_learner.evaluate --checkpoint "$final_ckpt" --world "$WORLD" \
-      --label "$METHOD" --out "$OUT/eval" || echo "train.sh: final evaluation failed" >&2
+      --label "$METHOD" --out "$OUT/eval" "${eval_params[@]}" \
+      || echo "train.sh: final evaluation failed" >&2
   fi
 fi
 echo "train.sh: done; run directory $OUT"
