@@ -12,6 +12,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PolicyWeights.msg"
   "msg/EpisodeStats.msg"
   "msg/SimStatus.msg"
+  "msg/CommandBatch.msg"
+  "msg/StateBatch.msg"
   "srv/ResetSim.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
 )

@@ -6,7 +6,10 @@ into calls on the ROS-free core (world, physics, task).
 
 Topics: publishes /hydrone/scan, /hydrone/odom, /hydrone/status (one stamp per control step),
 /hydrone/goal (transient local) and /clock (simulated time); subscribes /hydrone/cmd_vel;
-serves /hydrone/reset (hydrone_msgs/srv/ResetSim).
+serves /hydrone/reset (hydrone_msgs/srv/ResetSim). Those are env 0's. With lockstep stepping it
+also serves the batched interface of all n_envs envs (hydrone_sim.vector.VectorSim):
+/hydrone/batch/cmd (hydrone_msgs/CommandBatch) -> /hydrone/batch/state (StateBatch), one
+message each way per control step of all envs (reliable, depth 10, volatile).
 
 Stepping:
 - "lockstep" (default): each valid cmd_vel advances exactly one control period and publishes
@@ -18,6 +21,13 @@ Stepping:
 - "realtime": a timer steps the sim every control_period / real_time_factor s of wall time,
   holding the last command; the drone stops when no command came for cmd_timeout s.
   Scan, odom and status use the sensor-data profile (best effort).
+
+Batched lockstep: each valid CommandBatch resets the flagged envs (as /hydrone/reset without a
+start) and steps the others, then publishes one StateBatch with the batch's sequence and one
+simulated-time stamp. Env 0's scan, odom and status are then published only while someone
+subscribes to them (debugging works, an unwatched batch costs nothing extra). A batch of the
+wrong size or with NaN/inf values is refused: nothing moves, a StateBatch with `error` set
+answers, a counter and a throttled warning record it.
 
 Commands with NaN or inf are ignored (no step, a throttled warning); commands beyond the speed
 limits are clipped to them. Ranges travel as float32 and poses as float64 exactly as the core
@@ -37,7 +47,7 @@ import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped, Twist
-from hydrone_msgs.msg import SimStatus
+from hydrone_msgs.msg import CommandBatch, SimStatus, StateBatch
 from hydrone_msgs.srv import ResetSim
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
@@ -68,11 +78,8 @@ from hydrone_sim.config import (
     load_sim_params,
     read_param_file,
 )
-from hydrone_sim.quiet_import import import_drone_sim
-from hydrone_sim.task import NavTask
+from hydrone_sim.vector import VectorSim
 from hydrone_sim.world import WorldError, available_worlds, load_world
-
-DroneSim = import_drone_sim()
 
 PACKAGE = "hydrone_sim"
 STEPPING_MODES = ("lockstep", "realtime")
@@ -90,7 +97,13 @@ NODE_PARAMS: dict[str, tuple[object, str]] = {
     "base_frame": ("base_link", "frame of the drone's body and its lidar (REP-105)"),
     "seed": (
         0,
-        "seed of goal sampling and sim noise (as gymnasium's reset(seed)); reset can reseed",
+        "seed of goal sampling and sim noise (as gymnasium's reset(seed)); reset can reseed; "
+        "env i > 0 uses hydrone_sim.vector.env_seed(seed, i)",
+    ),
+    "n_envs": (
+        1,
+        "envs (drones) in this node, stepped together by /hydrone/batch/cmd (lockstep only); "
+        "env 0 also serves the single-env topics",
     ),
 }
 
@@ -109,6 +122,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     name: (low, 10**9) for name, (_, low, _, _) in FIELD_BOUNDS.items() if isinstance(low, int)
 }
 INT_RANGES["seed"] = (0, 2**63 - 1)
+INT_RANGES["n_envs"] = (1, 1024)
 
 
 STOP = (0.0, 0.0, 0.0)
@@ -226,7 +240,8 @@ def _stamp(nanoseconds: int) -> Time:
 
 
 class SimNode(Node):
-    """Owns one DroneSim and its NavTask (for goal sampling) and serves them over ROS."""
+    """Owns a VectorSim of n_envs drones (env 0 behind the single-env topics, all of them
+    behind the batch topics) and serves it over ROS."""
 
     def __init__(self) -> None:
         super().__init__("hydrone_sim")
@@ -237,31 +252,42 @@ class SimNode(Node):
         self.cmd_timeout = node_cfg["cmd_timeout"]
         self.real_time_factor = node_cfg["real_time_factor"]
 
+        self.n_envs = node_cfg["n_envs"]
+        if self.n_envs > 1 and self.stepping != "lockstep":
+            raise StartupError(f"parameter n_envs: {self.n_envs} envs need lockstep stepping")
+
         self.world = load_world(sim_cfg.world)
-        self.sim = DroneSim(self.world, sim_cfg)
-        self.task = NavTask(self.world, task_cfg, sim_cfg)
-        # Seeded like HydroneNavEnv.reset(seed=...) (gymnasium's np_random is default_rng), so
-        # a reset with seed s gives the env's goal and noise for seed s.
-        self.rng = np.random.default_rng(node_cfg["seed"])
+        # Env i is seeded like HydroneNavEnv.reset(seed=env_seed(seed, i)) (gymnasium's
+        # np_random is default_rng), so a reset with seed s gives the env's goal and noise.
+        self.envs = VectorSim(self.world, sim_cfg, task_cfg, self.n_envs, node_cfg["seed"])
+        self.sim, self.task = self.envs.sims[0], self.envs.task
         self.period_ns = round(sim_cfg.control_period * 1e9)
 
         self.sim_time_ns = 0
-        self.episode = -1  # the start-up reset makes it 0; each /hydrone/reset counts up
-        self.step_count = 0
-        self.goal = np.zeros(3)
         self.cmd = STOP
         self.last_cmd_wall = -math.inf
+        self.refused_batches = 0
 
         self._make_messages(node_cfg["odom_frame"], node_cfg["base_frame"])
         self._make_interfaces()
         try:
+            for i in range(1, self.n_envs):  # envs 1.. report episode 0 from the start too
+                self.envs.reset_env(i)
             self.reset_episode(None, None)
         except RuntimeError as exc:  # NavTask.sample_goal found no valid goal
             raise StartupError(_one_line(exc)) from exc
         self.get_logger().info(
             f"world {sim_cfg.world}, {self.stepping} stepping, control period "
-            f"{sim_cfg.control_period} s, {sim_cfg.n_beams} beams"
+            f"{sim_cfg.control_period} s, {sim_cfg.n_beams} beams, {self.n_envs} env(s)"
         )
+
+    @property
+    def episode(self) -> int:  # env 0's reset counter (the start-up reset makes it 0)
+        return int(self.envs.episodes[0])
+
+    @property
+    def goal(self) -> np.ndarray:
+        return self.envs.goals[0]
 
     # --- configuration ------------------------------------------------------------------
     def _declare_parameters(self) -> tuple[SimConfig, TaskConfig, dict]:
@@ -323,6 +349,10 @@ class SimNode(Node):
         self.goal_msg = PointStamped()
         self.goal_msg.header.frame_id = odom_frame
         self.clock_msg = ClockMsg()
+        self.state_msg = StateBatch()
+        self.state_msg.header.frame_id = odom_frame
+        self.state_msg.n_envs = self.n_envs
+        self.state_msg.n_ranges = self.envs.n_ranges
 
     def _make_interfaces(self) -> None:
         if self.stepping == "lockstep":
@@ -347,6 +377,13 @@ class SimNode(Node):
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", clock_qos)
         self.cmd_sub = self.create_subscription(Twist, "/hydrone/cmd_vel", self.on_cmd_vel, 10)
         self.create_service(ResetSim, "/hydrone/reset", self.on_reset)
+        self.batch_sub = None
+        if self.stepping == "lockstep":
+            batch_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            self.state_pub = self.create_publisher(StateBatch, "/hydrone/batch/state", batch_qos)
+            self.batch_sub = self.create_subscription(
+                CommandBatch, "/hydrone/batch/cmd", self.on_cmd_batch, batch_qos
+            )
         if self.stepping == "realtime":
             # A steady clock, so the timer runs even if someone sets use_sim_time on this node.
             period = self.sim_cfg.control_period / self.real_time_factor
@@ -382,7 +419,7 @@ class SimNode(Node):
             response.message = str(exc)
             return response
         if request.use_seed:
-            self.rng = np.random.default_rng(request.seed)
+            self.envs.reseed(0, request.seed)
         try:
             stamp = self.reset_episode(start, goal)
         except RuntimeError as exc:  # NavTask.sample_goal found no valid goal
@@ -401,40 +438,109 @@ class SimNode(Node):
 
     # --- stepping -----------------------------------------------------------------------
     def reset_episode(self, start: tuple | None, goal: np.ndarray | None) -> Time:
-        """Puts the drone at start (None: the world's), sets the goal (None: a training goal
-        sampled as HydroneNavEnv.reset does), publishes step 0."""
-        self.sim.reseed(int(self.rng.integers(2**63)))
-        if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
-            start = self.task.sample_start(self.rng)
-        self.sim.reset(start)
-        if goal is None:
-            goal = self.task.sample_goal(self.rng, start=self.sim.pose[0])
-        self.goal = np.asarray(goal, dtype=np.float64)
-        self.episode += 1
-        self.step_count = 0
+        """Puts env 0's drone at start (None: the world's), sets the goal (None: a training
+        goal sampled as HydroneNavEnv.reset does), publishes step 0."""
+        self.envs.reset_env(0, start, goal)
         self.cmd = STOP
         self.last_cmd_wall = -math.inf
-        self.status_msg.episode = self.episode
-        g = self.status_msg.goal
-        g.x, g.y, g.z = self.goal.tolist()
         stamp = self._tick()
-        self.goal_msg.header.stamp = stamp
-        self.goal_msg.point = g
-        self.goal_pub.publish(self.goal_msg)
+        self._publish_goal(stamp)
         self.publish_step(stamp)
         return stamp
 
+    def _publish_goal(self, stamp: Time) -> None:
+        """Env 0's new episode and goal: into the status message, and latched on /hydrone/goal."""
+        self.status_msg.episode = self.episode
+        g = self.status_msg.goal
+        g.x, g.y, g.z = self.goal.tolist()
+        self.goal_msg.header.stamp = stamp
+        self.goal_msg.point = g
+        self.goal_pub.publish(self.goal_msg)
+
     def advance(self, cmd: tuple[float, float, float]) -> None:
         self.sim.step(cmd)
-        self.step_count += 1
+        self.envs.steps[0] += 1
         self.publish_step(self._tick())
+
+    def on_cmd_batch(self, msg: CommandBatch) -> None:
+        """One control step of every env (resets where flagged), answered by one StateBatch."""
+        try:
+            cmds, reset, goals, seed = self._parse_batch(msg)
+            stamp = self._tick()
+            state = self.envs.step(cmds, reset, goals, seed)
+        except (ValueError, RuntimeError) as exc:  # bad batch / NavTask found no valid goal
+            self._refuse_batch(msg, _one_line(exc))
+            return
+        reply = self.state_msg
+        reply.header.stamp = stamp
+        reply.sequence = msg.sequence
+        reply.error = ""
+        reply.ranges = array.array("f", state.ranges.tobytes())  # float32, as the core
+        reply.positions = array.array("d", state.positions.tobytes())
+        reply.quaternions = array.array("d", state.quaternions.tobytes())
+        reply.in_contact = array.array("B", state.in_contact.tobytes())
+        reply.step = array.array("I", state.steps.astype(np.uint32).tobytes())
+        reply.episode = array.array("Q", state.episodes.astype(np.uint64).tobytes())
+        reply.goals = array.array("d", state.goals.tobytes())
+        self.state_pub.publish(reply)
+        if reset[0]:
+            self._publish_goal(stamp)
+        self.publish_step(stamp, lazy=True)
+
+    def _parse_batch(self, msg: CommandBatch):
+        """(cmds float64[N, 3], reset bool[N], goals float64[N, 3] with NaN rows = sample,
+        seed or None); ValueError (one line) for a batch that does not fit this sim."""
+        n = self.n_envs
+        if msg.n_envs != n:
+            raise ValueError(f"a batch for {msg.n_envs} envs, this sim has n_envs {n}")
+        sizes = {"cmd": (len(msg.cmd), (3 * n,)), "reset": (len(msg.reset), (n,)),
+                 "use_goal": (len(msg.use_goal), (0, n)), "goal": (len(msg.goal), (0, 3 * n))}
+        for name, (size, allowed) in sizes.items():
+            if size not in allowed:
+                raise ValueError(f"{name} has {size} values, expected "
+                                 f"{' or '.join(map(str, allowed))} for {n} envs")
+        cmds = np.frombuffer(msg.cmd, np.float64).reshape(n, 3)
+        reset = np.frombuffer(bytes(msg.reset), np.uint8) != 0
+        goals = None
+        if len(msg.use_goal) and any(msg.use_goal):
+            if not len(msg.goal):
+                raise ValueError("use_goal is set but goal is empty")
+            use_goal = np.frombuffer(bytes(msg.use_goal), np.uint8) != 0
+            goals = np.frombuffer(msg.goal, np.float64).reshape(n, 3).copy()
+            goals[~(use_goal & reset)] = np.nan  # NaN row: the sim samples that env's goal
+            if not np.isfinite(goals[use_goal & reset]).all():
+                raise ValueError("a goal has NaN or inf")
+        if not np.isfinite(cmds[~reset]).all():
+            raise ValueError("a command has NaN or inf")
+        if msg.use_seed and msg.seed < 0:
+            raise ValueError(f"seed must be >= 0, got {msg.seed}")
+        return cmds, reset, goals, (int(msg.seed) if msg.use_seed else None)
+
+    def _refuse_batch(self, msg: CommandBatch, reason: str) -> None:
+        self.refused_batches += 1
+        self.get_logger().warning(
+            f"refused a command batch: {reason} ({self.refused_batches} refused so far)",
+            throttle_duration_sec=2.0,
+        )
+        reply = StateBatch()
+        reply.header.frame_id = self.state_msg.header.frame_id
+        reply.header.stamp = _stamp(self.sim_time_ns)
+        reply.sequence, reply.error = msg.sequence, reason
+        reply.n_envs, reply.n_ranges = self.n_envs, self.envs.n_ranges
+        self.state_pub.publish(reply)
 
     def _tick(self) -> Time:
         self.sim_time_ns += self.period_ns
         return _stamp(self.sim_time_ns)
 
-    def publish_step(self, stamp: Time) -> None:
-        """Publishes scan, odom and status of the current state with one stamp, then /clock."""
+    def publish_step(self, stamp: Time, lazy: bool = False) -> None:
+        """Publishes env 0's scan, odom and status of the current state with one stamp (with
+        lazy, each only while it has a subscriber), then /clock."""
+        self.clock_msg.clock = stamp
+        self.clock_pub.publish(self.clock_msg)
+        publishers = (self.scan_pub, self.odom_pub, self.status_pub)
+        if lazy and not any(pub.get_subscription_count() for pub in publishers):
+            return
         position, quaternion = self.sim.pose
         linear, angular = self.sim.velocity
 
@@ -454,17 +560,15 @@ class SimNode(Node):
 
         status = self.status_msg
         status.header.stamp = stamp
-        status.step = self.step_count
+        status.step = int(self.envs.steps[0])
         status.in_contact = bool(self.sim.in_contact())
 
-        self.scan_pub.publish(scan)
-        self.odom_pub.publish(odom)
-        self.status_pub.publish(status)
-        self.clock_msg.clock = stamp
-        self.clock_pub.publish(self.clock_msg)
+        for pub, msg in zip(publishers, (scan, odom, status), strict=True):
+            if not lazy or pub.get_subscription_count():
+                pub.publish(msg)
 
     def close(self) -> None:
-        self.sim.close()
+        self.envs.close()
 
 
 def _finite_xyz(point, what: str) -> np.ndarray:
@@ -514,7 +618,8 @@ def main(argv: list[str] | None = None) -> int:
         node = SimNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        spinner = FastSpinner(node, executor, hot=[node.cmd_sub])
+        hot = [node.cmd_sub] + ([node.batch_sub] if node.batch_sub else [])
+        spinner = FastSpinner(node, executor, hot=hot)
         while not stop:
             spinner.spin_once(timeout_sec=0.1)  # the timeout bounds the exit latency only
         executor.shutdown()

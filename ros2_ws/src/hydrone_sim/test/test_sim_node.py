@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import array
 import math
 import shutil
 import signal
@@ -11,14 +12,20 @@ import time
 
 import numpy as np
 import pytest
+import rclpy
 import yaml
 from geometry_msgs.msg import PointStamped
+from hydrone_msgs.msg import CommandBatch, StateBatch
 from hydrone_msgs.srv import ResetSim
 from hydrone_sim.bench import LockstepClient, stamp_ns
+from hydrone_sim.vector import env_seed
 from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import DescribeParameters, GetParameters
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
 
 pytestmark = pytest.mark.ros
 
@@ -305,6 +312,8 @@ def test_bad_configuration_is_one_line(procs, ros_env, tmp_path):
         (["-p", "real_time_factor:=2"], ["real_time_factor", "2.0"]),
         (["-p", "z_min:=5.0"], ["z_min", "z_max"]),
         (["-p", "broken"], ["bad ROS arguments"]),
+        (["-p", "n_envs:=0"], ["n_envs"]),
+        (["-p", "n_envs:=2", "-p", "stepping:=realtime"], ["n_envs", "lockstep"]),
     ]
     # All at once: the start-up (imports) dominates and overlaps.
     started = [(procs.start(sim_command(*args), env=ros_env), expect) for args, expect in cases]
@@ -337,3 +346,149 @@ def test_ros2_run_and_topic_echo_once(procs, ros_env):
     assert len(message["ranges"]) == 23
     assert message["angle_increment"] == pytest.approx(2 * math.pi / 23)
     stop_cleanly(procs, sim)
+
+
+class BatchClient:
+    """The test's side of /hydrone/batch/cmd -> /hydrone/batch/state, on its own context."""
+
+    def __init__(self, domain: int) -> None:
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node("test_batch_client", context=self.context,
+                                      start_parameter_services=False)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub = self.node.create_publisher(CommandBatch, "/hydrone/batch/cmd", qos)
+        self.replies: dict[int, StateBatch] = {}
+        self.sub = self.node.create_subscription(
+            StateBatch, "/hydrone/batch/state",
+            lambda m: self.replies.__setitem__(m.sequence, m), qos)
+        self.sequence = 0
+
+    def spin_until(self, done, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while not done() and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.05)
+        return bool(done())
+
+    def connected(self) -> bool:
+        return self.pub.get_subscription_count() > 0 and self.sub.get_publisher_count() > 0
+
+    def send(self, cmds, reset, n_envs=None, goals=None, seed=None) -> StateBatch:
+        cmds, reset = np.asarray(cmds, np.float64), np.asarray(reset, bool)
+        msg = CommandBatch(n_envs=len(reset) if n_envs is None else n_envs)
+        self.sequence += 1
+        msg.sequence = self.sequence
+        msg.cmd = array.array("d", cmds.tobytes())
+        msg.reset = array.array("B", reset.astype(np.uint8).tobytes())
+        if goals is not None:
+            use_goal = np.isfinite(goals).all(axis=1)
+            msg.use_goal = array.array("B", use_goal.astype(np.uint8).tobytes())
+            msg.goal = array.array("d", np.asarray(goals, np.float64).tobytes())
+        if seed is not None:
+            msg.use_seed, msg.seed = True, seed
+        self.pub.publish(msg)
+        assert self.spin_until(lambda: msg.sequence in self.replies, 10.0), "no state batch"
+        return self.replies.pop(msg.sequence)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def decode(reply: StateBatch) -> dict:
+    n = reply.n_envs
+    return {"ranges": np.frombuffer(reply.ranges, np.float32).reshape(n, reply.n_ranges),
+            "positions": np.frombuffer(reply.positions, np.float64).reshape(n, 3),
+            "quaternions": np.frombuffer(reply.quaternions, np.float64).reshape(n, 4),
+            "in_contact": np.frombuffer(bytes(reply.in_contact), np.uint8),
+            "step": np.frombuffer(reply.step, np.uint32).tolist(),
+            "episode": np.frombuffer(reply.episode, np.uint64).tolist(),
+            "goals": np.frombuffer(reply.goals, np.float64).reshape(n, 3)}
+
+
+def test_batch_topics_equal_in_process_envs_and_env0_single_interface(
+        procs, ros_env, ros_domain_env, client):
+    """n_envs = 3: one CommandBatch steps all three exactly as three HydroneNavEnv instances
+    with the node's per-env seeds; env 0's scan is published only for a subscriber; env 0 still
+    answers /hydrone/reset and cmd_vel; a batch that does not fit is refused, nothing moves."""
+    from hydrone_sim.env import HydroneNavEnv
+
+    n = 3
+    proc = procs.start(sim_command("-p", "world:=env2", "-p", f"n_envs:={n}"), env=ros_env)
+    batch = BatchClient(ros_domain_env)
+    envs = [HydroneNavEnv(world="env2") for _ in range(n)]
+    try:
+        assert batch.spin_until(batch.connected, 30.0), "batch topics not matched"
+        reply = batch.send(np.zeros((n, 3)), [True] * n, seed=11)
+        obs = [env.reset(seed=env_seed(11, i)) for i, env in enumerate(envs)]
+        assert reply.error == "" and (reply.n_envs, reply.n_ranges) == (n, 23)
+        rng = np.random.default_rng(5)
+        for k in range(25):
+            state = decode(reply)
+            for i, env in enumerate(envs):
+                where = f"step {k} env {i}"
+                assert state["ranges"][i].tobytes() == env.sim.scan().tobytes(), where
+                assert state["positions"][i].tobytes() == env.sim.pose[0].tobytes(), where
+                assert state["quaternions"][i].tobytes() == env.sim.pose[1].tobytes(), where
+                assert state["goals"][i].tobytes() == env.goal.tobytes(), where
+                assert state["in_contact"][i] == env.sim.in_contact(), where
+                assert state["step"][i] == env._steps, where
+            actions = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+            reset = np.array([k == 10 and i == 1 or k == 15 and i == 2 for i in range(n)])
+            goals = np.full((n, 3), np.nan)
+            goals[2] = (2.0, -1.0, 1.5)  # given for env 2's reset; the others are sampled
+            for i, env in enumerate(envs):
+                if reset[i]:
+                    obs[i] = env.reset(options={"goal": goals[i]} if i == 2 else None)
+                else:
+                    obs[i] = env.step(actions[i])
+            reply = batch.send(envs[0].task.action_to_cmd(actions), reset, goals=goals)
+            assert reply.error == ""
+        assert decode(reply)["episode"] == [1, 2, 2]  # start-up, the seeded reset, one more
+        stamp = stamp_ns(reply.header.stamp)
+
+        # Nobody listened to env 0's topics: the latched scan is still the start-up one.
+        scans: list = []
+        latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        batch.node.create_subscription(LaserScan, "/hydrone/scan", scans.append, latched)
+        assert batch.spin_until(lambda: scans, 10.0), "no latched scan"
+        assert [stamp_ns(m.header.stamp) for m in scans] == [PERIOD_NS]
+        # With a subscriber, each batch publishes env 0's scan (the sim may need a few steps
+        # to match the new subscription).
+        for _ in range(20):
+            reply = batch.send(np.zeros((n, 3)), [False] * n)
+            stamp = stamp_ns(reply.header.stamp)
+            if batch.spin_until(lambda s=stamp: stamp_ns(scans[-1].header.stamp) == s, 0.5):
+                break
+        assert stamp_ns(scans[-1].header.stamp) == stamp, "env 0's scan follows the batches"
+        assert np.frombuffer(scans[-1].ranges, np.float32).tobytes() == \
+            decode(reply)["ranges"][0].tobytes()
+
+        # Env 0 still serves the single-env interface, and it is the batch's env 0.
+        sim = client()
+        sim.wait_connected()
+        response, _ = sim.reset()
+        assert response.success and response.episode == 2
+        _, _, status = sim.step(0.25)
+        assert status.step == 1
+        state = decode(batch.send(np.zeros((n, 3)), [False] * n))
+        assert state["step"][0] == 2 and state["episode"][0] == 2
+
+        # Bad batches: refused with a reason, nothing moves, the sim goes on.
+        refused = batch.send(np.zeros((2, 3)), [False] * 2)
+        assert "n_envs 3" in refused.error and len(refused.ranges) == 0
+        nan = np.zeros((n, 3))
+        nan[1, 0] = math.nan
+        assert "NaN" in batch.send(nan, [False] * n).error
+        assert decode(batch.send(np.zeros((n, 3)), [False] * n))["step"] == [
+            s + 1 for s in state["step"]]
+    finally:
+        batch.close()
+        for env in envs:
+            env.close()
+    output = stop_cleanly(procs, proc)
+    assert "refused a command batch" in output and "3 env(s)" in output

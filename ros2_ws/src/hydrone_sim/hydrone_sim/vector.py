@@ -1,0 +1,135 @@
+"""N drones of one world stepped together: the ROS-free core of the sim node's batched lockstep
+(/hydrone/batch/cmd -> /hydrone/batch/state) and of its single-env interface (env 0).
+
+API:
+    env_seed(seed, i) -> int: the seed of env i's stream for a node seed; env_seed(seed, 0) ==
+        seed, so env 0 is seeded exactly as the single-env sim (and HydroneNavEnv.reset(seed)).
+    VectorSim(world, sim_config, task_config, n_envs, seed=0)
+      sims (list of DroneSim), task (NavTask), rngs (one np.random.Generator per env),
+      goals float64[N, 3], steps int64[N], episodes int64[N] (-1 before the first reset).
+      reset_env(i, start=None, goal=None, seed=None): one env's reset, exactly as
+          HydroneNavEnv.reset(seed=env_seed(seed, i), options=...) does for a training
+          episode: reseed the sim from the env's stream, a random start (random_start) when
+          neither start nor goal is given, the start (None: the world's), the goal (None:
+          sampled away from the start). RuntimeError when no valid goal exists.
+      step(cmds float64[N, 3], reset=None bool[N], goals=None float64[N, 3] (NaN rows:
+          sample), seed=None) -> BatchState: envs flagged in `reset` are reset (their command
+          ignored), the others step one control period; then every env's state is read.
+      state() -> BatchState of the current state (arrays owned by the VectorSim, overwritten
+          by the next call: copy what you keep).
+      close()
+
+Each env is a HydroneNavEnv without the task's bookkeeping: the same seed, the same resets and
+the same commands give the same ranges, poses and contacts bit for bit (tested). Envs share
+nothing but the world; each DroneSim is its own pybullet client.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.quiet_import import import_drone_sim
+from hydrone_sim.task import NavTask
+from hydrone_sim.world import World
+
+
+def env_seed(seed: int, i: int) -> int:
+    """Seed of env i: SeedSequence([seed, i]) equals SeedSequence(seed) for i = 0 (trailing zero
+    words do not change its state), so env 0 keeps the node seed; others get distinct streams
+    that do not repeat another node's env 0 (seed + i would: actors use seed + actor_id)."""
+    if i == 0:
+        return int(seed)
+    state = np.random.SeedSequence([int(seed), int(i)]).generate_state(2, np.uint32)
+    return int(state[0]) | (int(state[1]) & 0x7FFF_FFFF) << 32  # < 2**63, fits an int64
+
+
+class BatchState(NamedTuple):
+    ranges: np.ndarray  # float32[N, n_ranges], m, +inf = no return
+    positions: np.ndarray  # float64[N, 3]
+    quaternions: np.ndarray  # float64[N, 4] xyzw
+    in_contact: np.ndarray  # uint8[N]
+    steps: np.ndarray  # int64[N]
+    episodes: np.ndarray  # int64[N]
+    goals: np.ndarray  # float64[N, 3]
+
+
+class VectorSim:
+    def __init__(
+        self,
+        world: World,
+        sim_config: SimConfig,
+        task_config: TaskConfig,
+        n_envs: int,
+        seed: int = 0,
+    ) -> None:
+        if not isinstance(n_envs, int) or n_envs < 1:
+            raise ValueError(f"n_envs must be an integer >= 1, got {n_envs!r}")
+        drone_sim = import_drone_sim()
+        self.n_envs, self.world = n_envs, world
+        self.task = NavTask(world, task_config, sim_config)
+        self.sims = []
+        try:
+            for _ in range(n_envs):
+                self.sims.append(drone_sim(world, sim_config))
+        except BaseException:
+            self.close()
+            raise
+        self._vertical = sim_config.vertical_rangefinders
+        self.n_ranges = self.task.n_ranges
+        self.rngs = [np.random.default_rng(env_seed(seed, i)) for i in range(n_envs)]
+        self.goals = np.zeros((n_envs, 3))
+        self.steps = np.zeros(n_envs, np.int64)
+        self.episodes = np.full(n_envs, -1, np.int64)
+        self._ranges = np.empty((n_envs, self.n_ranges), np.float32)
+        self._positions = np.empty((n_envs, 3))
+        self._quaternions = np.empty((n_envs, 4))
+        self._contact = np.empty(n_envs, np.uint8)
+
+    def reseed(self, i: int, seed: int) -> None:
+        """Restarts env i's stream from the node seed `seed` (as ResetSim's use_seed)."""
+        self.rngs[i] = np.random.default_rng(env_seed(seed, i))
+
+    def reset_env(self, i: int, start=None, goal=None, seed: int | None = None) -> None:
+        if seed is not None:
+            self.reseed(i, seed)
+        rng, sim = self.rngs[i], self.sims[i]
+        sim.reseed(int(rng.integers(2**63)))
+        if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
+            start = self.task.sample_start(rng)
+        sim.reset(start)
+        if goal is None:
+            goal = self.task.sample_goal(rng, start=sim.pose[0])
+        self.goals[i] = goal
+        self.episodes[i] += 1
+        self.steps[i] = 0
+
+    def step(self, cmds, reset=None, goals=None, seed: int | None = None) -> BatchState:
+        cmds = np.asarray(cmds, dtype=np.float64)
+        if cmds.shape != (self.n_envs, 3):
+            raise ValueError(f"expected commands of shape ({self.n_envs}, 3), got {cmds.shape}")
+        for i, sim in enumerate(self.sims):
+            if reset is not None and reset[i]:
+                goal = None if goals is None or np.isnan(goals[i, 0]) else goals[i]
+                self.reset_env(i, None, goal, seed)
+            else:
+                sim.step(cmds[i])
+                self.steps[i] += 1
+        return self.state()
+
+    def state(self) -> BatchState:
+        for i, sim in enumerate(self.sims):
+            if self._vertical:
+                self._ranges[i] = np.concatenate([sim.scan(), sim.vertical_scan()])
+            else:
+                self._ranges[i] = sim.scan()
+            self._positions[i], self._quaternions[i] = sim.pose
+            self._contact[i] = sim.in_contact()
+        return BatchState(self._ranges, self._positions, self._quaternions, self._contact,
+                          self.steps, self.episodes, self.goals)
+
+    def close(self) -> None:
+        for sim in self.sims:
+            sim.close()
