@@ -16,6 +16,8 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --actors K           sim + actor pairs incl. the evaluator, pdsac*: K-1 explorers
                        (sac and sac-p always use 1 explorer + the evaluator)  (default 5)
   --updates N          learner updates to run (default: sized for ~20 min on 2 cores)
+  --envs-per-actor N   envs each explorer runs at once through its sim's batched lockstep
+                       (the sim gets n_envs N; the evaluator always runs 1)     (default 1)
   --out DIR            run directory (default runs/<method>-<world>-<time>)
   --resume             continue the run in --out from its newest checkpoint
   --learner-domain D   ROS domain of the learner (default 10)
@@ -38,6 +40,9 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
 LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
+# 1 env per explorer by default: at replay ratio 0.25 the learner needs ~150 env steps/s, which
+# 4 single-env explorers exceed, so more envs would only take CPU from the learner.
+ENVS_PER_ACTOR=1
 # Default length of the main job (PDSAC-P, env1, K = 5): on the 2-core machine, shared with
 # other work (load average 10-14), `make train` ran ~25 updates/s (data-bound at replay ratio
 # 0.25, ~100 env steps/s), took 11 min 13 s in all and its final evaluation gave 100 % (20/20);
@@ -57,6 +62,7 @@ while [ $# -gt 0 ]; do
     --world) need_value "$@"; WORLD="$2"; shift 2 ;;
     --actors) need_value "$@"; ACTORS="$2"; ACTORS_GIVEN=true; shift 2 ;;
     --updates) need_value "$@"; UPDATES="$2"; shift 2 ;;
+    --envs-per-actor) need_value "$@"; ENVS_PER_ACTOR="$2"; shift 2 ;;
     --out) need_value "$@"; OUT="$2"; shift 2 ;;
     --resume) RESUME=true; shift ;;
     --learner-domain) need_value "$@"; LEARNER_DOMAIN="$2"; shift 2 ;;
@@ -82,6 +88,7 @@ case "$METHOD" in
   *) die "unknown method '$METHOD' (choose from sac, sac-p, pdsac, pdsac-p)" ;;
 esac
 UPDATES="${UPDATES:-$DEFAULT_UPDATES}"
+is_uint "$ENVS_PER_ACTOR" && [ "$ENVS_PER_ACTOR" -ge 1 ] || die "--envs-per-actor must be an integer >= 1, got '$ENVS_PER_ACTOR'"
 is_uint "$NICE" && [ "$NICE" -le 19 ] || die "--nice must be an integer in 0..19, got '$NICE'"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
 is_uint "$LEARNER_DOMAIN" && [ "$LEARNER_DOMAIN" -le 232 ] || die "--learner-domain must be in 0..232"
@@ -123,6 +130,7 @@ for p in "${LEARNER_PARAMS[@]}"; do
 done
 
 final_eval_episodes() { $FINAL_EVAL && echo 20 || echo 0; }
+n_envs_of() { [ "$1" = 0 ] && echo 1 || echo "$ENVS_PER_ACTOR"; }  # the evaluator runs one
 
 # Command line of each process, by name: learner, sim<i>, actor<i>.
 command_for() {
@@ -138,7 +146,8 @@ command_for() {
       i="${name#sim}"
       mapfile -t extra < <(ros_params "${SIM_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$((SIM_BASE + i))"
-      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args -p "world:=$WORLD" "${extra[@]}" ;;
+      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args -p "world:=$WORLD" \
+        -p "n_envs:=$(n_envs_of "$i")" "${extra[@]}" ;;
     actor*)
       i="${name#actor}"
       local role=explore; [ "$i" = 0 ] && role=evaluate
@@ -146,7 +155,7 @@ command_for() {
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
       printf '%s\n' nice -n "$NICE" $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
         -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
-        -p "sim_domain_base:=$SIM_BASE" "${extra[@]}" ;;
+        -p "sim_domain_base:=$SIM_BASE" -p "n_envs:=$(n_envs_of "$i")" "${extra[@]}" ;;
   esac
 }
 
@@ -198,7 +207,7 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-echo "train.sh: $METHOD on $WORLD, $EXPLORERS explorer(s) + evaluator, $UPDATES updates, run dir $OUT"
+echo "train.sh: $METHOD on $WORLD, $EXPLORERS explorer(s) x $ENVS_PER_ACTOR env(s) + evaluator, $UPDATES updates, run dir $OUT"
 echo "train.sh: learner domain $LEARNER_DOMAIN, sims on $SIM_BASE..$((SIM_BASE + ACTORS - 1)), logs in $OUT/logs"
 for name in "${NAMES[@]}"; do
   if [ "$name" = learner ]; then start learner "$RESUME"; else start "$name"; fi

@@ -36,6 +36,7 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                           (["--actors", "one"], "--actors"),
                           (["--updates", "-5"], "--updates"),
                           (["--world", "env9"], "unknown world"),
+                          (["--envs-per-actor", "0"], "--envs-per-actor"),
                           (["--bogus"], "unknown argument")):
         done = subprocess.run(["bash", str(TRAIN_SH), *args, "--out", str(tmp_path / "x")],
                               capture_output=True, text=True, timeout=30)
@@ -46,7 +47,10 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
 
 
 def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
-    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=200), env=ros_env)
+    """The explorer runs 3 envs through its sim's batched lockstep (the evaluator one). 600
+    updates: the 3 envs fill the replay fast, and explorer episodes with weights must follow."""
+    train = procs.start(train_args(run_dir, ros_domain, 2, 600, "--envs-per-actor", "3"),
+                        env=ros_env)
     output, _ = train.communicate(timeout=170)
     assert train.returncode == 0, output[-3000:]
     rows = metrics(run_dir)
@@ -55,18 +59,26 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     assert int(rows[-1]["replay_size"]) >= 300
     assert [int(r["updates"]) for r in rows] == sorted(int(r["updates"]) for r in rows)
     assert int(rows[-1]["rejected_batches"]) == 0
-    # Weights: 200 updates / weights_every 25 = 8 versions, + 1 final publication.
+    # Weights: 600 updates / weights_every 25 = 24 versions, + 1 final publication.
     versions = [int(r["policy_version"]) for r in rows]
     assert versions == sorted(versions) and versions[-1] >= 4
-    # Checkpoints: the final one (200) and the newest others, atomically named.
+    # Checkpoints: the final one (600) and the newest others, atomically named.
     names = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
-    assert "ckpt_000000200.pt" in names and len(names) <= 3
+    assert "ckpt_000000600.pt" in names and len(names) <= 3
     assert not [n for n in names if not n.startswith("ckpt_")]  # no temp files left
     # The actors ran with the learner's weights (episode stats carry their version).
     episodes = read_csv(run_dir / "episodes.csv")  # 60-step episodes
     assert {r["role"] for r in episodes} <= {"explore", "evaluate"}
     assert max(int(r["policy_version"]) for r in episodes if r["role"] == "explore") >= 1
-    assert "stopped at 200 updates" in (run_dir / "logs" / "learner.log").read_text()
+    # The batched explorer's experience was accepted, and its 3 envs' episodes all arrived.
+    assert int(rows[-1]["accepted_batches"]) >= 300 // 50  # 50 transitions per batch
+    explore = [r for r in episodes if r["role"] == "explore"]
+    assert len(explore) >= 3 and {r["outcome"] for r in explore} <= {"1", "2", "3", "4"}
+    logs = run_dir / "logs"
+    assert "3 env(s)" in (logs / "actor1.log").read_text()
+    assert "3 env(s)" in (logs / "sim1.log").read_text()
+    assert "1 env(s)" in (logs / "actor0.log").read_text()
+    assert "stopped at 600 updates" in (run_dir / "logs" / "learner.log").read_text()
     assert run_processes(run_dir) == []  # every sim and actor is gone too
 
 
@@ -123,6 +135,8 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     ("learner", ["weights_every:=0"], "weights_every"),
     ("actor", ["role:=watch"], "role must be"),
     ("actor", ["world:=env9"], "env9"),
+    ("actor", ["n_envs:=0"], "n_envs must be >= 1"),
+    ("actor", ["role:=evaluate", "n_envs:=3"], "n_envs must be 1 for the evaluate role"),
 ])
 def test_nodes_refuse_bad_parameters_in_one_line(ros_env, tmp_path, node, params, message):
     package = {"learner": "pdsac_learner", "actor": "pdsac_actor"}[node]

@@ -21,3 +21,4 @@
     max_episodes: 0             # stop after this many episodes (0 = run until stopped)
     torch_threads: 1            # intra-op threads of the policy forward pass
     log_every: 30.0             # s between progress lines
+    n_envs: 1                   # explore role: envs run at once through the sim's batch topics (the sim's n_envs must match); evaluate: 1

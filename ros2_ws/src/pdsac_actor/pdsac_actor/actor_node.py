@@ -15,6 +15,10 @@
   Weights of another architecture are rejected (the old ones stay; one warning per kind).
 - Learner away: batches wait in a bounded outbox (oldest dropped beyond outbox_batches).
   Sim away or restarting: the episode is aborted and resets are retried with backoff.
+- n_envs > 1 (explorers): the sim's n_envs envs run N episodes at once through its batch topics
+  (pdsac_actor.lockstep.BatchLockstepSim): one policy forward for all N per step, per env the
+  NavTask and an NStepBuilder (pdsac_actor.batch.BatchEpisodes), finished envs reset in the
+  next command. A sim timeout aborts all N episodes and resets them with backoff.
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
   at exit), exit code 0.
 """
@@ -44,8 +48,9 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
+from pdsac_actor.batch import BatchEpisodes, Finished
 from pdsac_actor.experience import Outbox, PackedBatch, TransitionPacker
-from pdsac_actor.lockstep import LockstepSim, SimUnavailable
+from pdsac_actor.lockstep import BatchLockstepSim, BatchRefused, LockstepSim, SimUnavailable
 from pdsac_actor.params import declare_all, package_config, read_ros_params, yaml_comments
 
 EXPERIENCE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
@@ -140,6 +145,7 @@ class Actor:
         self.p, self.stop = params, stop
         self.actor_id, self.role = int(params["actor_id"]), params["role"]
         self.evaluate = self.role == "evaluate"
+        self.n_envs = int(params["n_envs"])
         sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
         self.task = NavTask(load_world(params["world"]), task_cfg, sim_cfg)
         self.rng = np.random.default_rng(params["seed"] + self.actor_id)
@@ -173,8 +179,14 @@ class Actor:
         self.sim_executor.add_node(self.sim_node)
         self.learner_executor = SingleThreadedExecutor(context=self.learner_context)
         self.learner_executor.add_node(self.learner_node)
-        self.sim = LockstepSim(self.sim_node, self.sim_executor, params["step_timeout"],
-                               params["reset_timeout"])
+        # One client only: the single-env one's scan/odom/status subscriptions would make a
+        # batched sim publish env 0's messages too (it does so only for subscribers).
+        if self.n_envs > 1:
+            self.batch_sim = BatchLockstepSim(self.sim_node, self.sim_executor, self.n_envs,
+                                              params["step_timeout"], params["reset_timeout"])
+        else:
+            self.sim = LockstepSim(self.sim_node, self.sim_executor, params["step_timeout"],
+                                   params["reset_timeout"])
         self.experience_pub = self.learner_node.create_publisher(
             TransitionBatch, "/pdsac/experience", EXPERIENCE_QOS)
         self.episodes_pub = self.learner_node.create_publisher(
@@ -184,7 +196,7 @@ class Actor:
         self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
         self.log.info(f"actor {self.actor_id} ({self.role}) on sim domain {sim_domain}, "
                       f"learner domain {params['learner_domain']}, world {params['world']}, "
-                      f"obs_dim {self.task.obs_dim}")
+                      f"obs_dim {self.task.obs_dim}, {self.n_envs} env(s)")
 
     def _spin_learner(self) -> None:
         try:
@@ -209,8 +221,10 @@ class Actor:
         self.policy_version = int(msg.version)
 
     def choose_action(self, obs: np.ndarray) -> np.ndarray:
+        """Action(s) for one observation [obs_dim] or a batch [N, obs_dim] (one forward)."""
         if self.policy_version == 0 and not self.evaluate:
-            return self.rng.uniform(-1.0, 1.0, self.task.act_dim).astype(np.float32)
+            shape = np.shape(obs)[:-1] + (self.task.act_dim,)
+            return self.rng.uniform(-1.0, 1.0, shape).astype(np.float32)
         return self.policy.act(obs, deterministic=self.evaluate).astype(np.float32)
 
     # --- experience ------------------------------------------------------------------------
@@ -235,11 +249,16 @@ class Actor:
             return np.asarray(targets[self.episodes % len(targets)], dtype=np.float64)
         return None  # the sim samples a training goal
 
-    def reset_with_backoff(self):
+    def reset_with_backoff(self, reset_batch: np.ndarray | None = None):
+        """The single env's reset (goal, step-0 Frame), or with reset_batch (bool[N]) the
+        batched one (BatchFrame); None when stopped meanwhile."""
         backoff, first = 0.5, True
         while not self.stop.is_set():
             seed = self.p["seed"] + self.actor_id if first and self.episodes == 0 else None
             try:
+                if reset_batch is not None:
+                    cmds = np.zeros((self.n_envs, self.task.act_dim))
+                    return self.batch_sim.step(cmds, reset_batch, None, seed)
                 return self.sim.reset(self.episode_goal(), seed)
             except SimUnavailable as err:
                 self.log.warning(f"sim unavailable ({err}); retrying in {backoff:.1f} s",
@@ -289,36 +308,77 @@ class Actor:
                 outcome = result.outcome
                 break
         self.steps += steps
-        self.publish_episode(goal, frame, episode_return, steps, outcome,
+        self.publish_episode(goal, frame.position, episode_return, steps, outcome,
                              (frame.stamp_ns - t0) / 1e9)
-        self.episodes += 1
 
-    def publish_episode(self, goal, frame, episode_return, steps, outcome, duration) -> None:
+    def run_batched(self) -> None:
+        """n_envs episodes at once until stopped (or max_episodes), one CommandBatch per step."""
+        episodes = BatchEpisodes(self.task, self.n_envs, self.p["n_step"], self.p["gamma"])
+        actions = np.zeros((self.n_envs, self.task.act_dim), np.float32)
+        while not self.stop.is_set():
+            reset = episodes.needs_reset()
+            if reset.all():  # start-up, or after a lost sim: wait for it with backoff
+                state = self.reset_with_backoff(reset)
+                if state is None:
+                    break
+            else:
+                self.maybe_swap_weights()
+                actions = self.choose_action(episodes.observations())
+                try:
+                    state = self.batch_sim.step(self.task.action_to_cmd(actions), reset)
+                except SimUnavailable as err:
+                    self.log.warning(f"{int((~reset).sum())} episodes aborted: {err}")
+                    for done in episodes.abort_all():
+                        self.publish_finished(done)
+                    continue
+            transitions, finished = episodes.update(state, actions, reset)
+            for transition in transitions:
+                self.queue_batch(self.packer.add(transition, self.policy_version))
+            self.steps += int((~reset).sum())
+            for done in finished:
+                self.publish_finished(done)
+            if 0 < self.p["max_episodes"] <= self.episodes:
+                break
+            self.log_progress()
+        for done in episodes.abort_all():  # stopped: the running episodes end here
+            self.publish_finished(done)
+
+    def publish_finished(self, done: Finished) -> None:
+        self.publish_episode(done.goal, done.position, done.episode_return, done.steps,
+                             done.outcome, done.duration)
+
+    def publish_episode(self, goal, position, episode_return, steps, outcome, duration) -> None:
         msg = EpisodeStats()
         msg.stamp = self.learner_node.get_clock().now().to_msg()
         msg.actor_id, msg.role = self.actor_id, self.role
         msg.policy_version, msg.episode = self.policy_version, self.episodes
         msg.episode_return, msg.steps = float(episode_return), steps
         msg.outcome = OUTCOMES.get(outcome, EpisodeStats.OUTCOME_ABORTED)
-        msg.final_distance = float(np.linalg.norm(frame.position - goal))
+        msg.final_distance = float(np.linalg.norm(position - goal))
         msg.duration = float(duration)
         msg.goal.x, msg.goal.y, msg.goal.z = (float(v) for v in goal)
         self.episodes_pub.publish(msg)
+        self.episodes += 1
+
+    def log_progress(self) -> None:
+        now = time.monotonic()
+        if now - self._last_log >= self.p["log_every"]:
+            rate = (self.steps - self._last_steps) / (now - self._last_log)
+            self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
+                          f"policy v{self.policy_version}, outbox {len(self.outbox)}, "
+                          f"dropped {self.outbox.dropped} batches")
+            self._last_log, self._last_steps = now, self.steps
 
     def run(self) -> None:
         self.learner_thread.start()
-        last_log, last_steps = time.monotonic(), 0
-        while not self.stop.is_set():
+        self._last_log, self._last_steps = time.monotonic(), 0
+        if self.n_envs > 1:
+            self.run_batched()
+        while self.n_envs == 1 and not self.stop.is_set():
             self.run_episode()
             if 0 < self.p["max_episodes"] <= self.episodes:
                 break
-            now = time.monotonic()
-            if now - last_log >= self.p["log_every"]:
-                rate = (self.steps - last_steps) / (now - last_log)
-                self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
-                              f"policy v{self.policy_version}, outbox {len(self.outbox)}, "
-                              f"dropped {self.outbox.dropped} batches")
-                last_log, last_steps = now, self.steps
+            self.log_progress()
         if not self.evaluate:  # the rows collected so far are whole transitions too
             self.queue_batch(self.packer.flush())
             self._drain_outbox(timeout=1.0)
@@ -358,9 +418,12 @@ def check_parameters(params: dict) -> None:
     for name in ("step_timeout", "reset_timeout", "max_backoff"):
         if not (params[name] > 0 and math.isfinite(params[name])):
             raise ValueError(f"{name} must be > 0, got {params[name]}")
-    for name in ("batch_size", "outbox_batches", "torch_threads"):
+    for name in ("batch_size", "outbox_batches", "torch_threads", "n_envs"):
         if params[name] < 1:
             raise ValueError(f"{name} must be >= 1, got {params[name]}")
+    if params["role"] == "evaluate" and params["n_envs"] != 1:
+        raise ValueError(f"n_envs must be 1 for the evaluate role (the paper's agent 0 runs one "
+                         f"episode at a time), got {params['n_envs']}")
 
 
 def main(args: list[str] | None = None) -> int:
@@ -377,6 +440,9 @@ def main(args: list[str] | None = None) -> int:
         return 2
     try:
         actor.run()
+    except BatchRefused as err:  # e.g. the sim's n_envs differs from ours
+        print(f"actor: {err}", file=sys.stderr)
+        return 2
     finally:
         actor.close()
     return 0

@@ -2,6 +2,7 @@
 while no learner listens, weights taken at once, weights of another architecture rejected."""
 
 import array
+import subprocess
 import threading
 import time
 from pathlib import Path
@@ -136,3 +137,20 @@ def test_actor_buffers_takes_and_rejects_weights(procs, ros_env, ros_domain, tmp
     log = actor_log.read_text()
     assert "rejected policy version 2" in log and "rejected policy version 3" in log
     assert "terminate called" not in log and "Traceback" not in log
+
+
+def test_actor_refuses_a_sim_of_another_n_envs(procs, ros_env, ros_domain, tmp_path):
+    """An explorer with n_envs 3 against a sim with n_envs 2: one line naming both, exit 2."""
+    sim_env = dict(ros_env, ROS_DOMAIN_ID=str(ros_domain + 1))
+    procs.start([exe("hydrone_sim", "sim"), "--ros-args", "-p", "world:=env1", "-p", "n_envs:=2"],
+                env=sim_env, stdout=open(tmp_path / "sim.log", "w"))
+    actor = procs.start(
+        [exe("pdsac_actor", "actor"), "--ros-args", "-p", "actor_id:=1", "-p", "n_envs:=3",
+         "-p", f"learner_domain:={ros_domain}", "-p", f"sim_domain_base:={ros_domain}",
+         "-p", "actor_hidden:=[16,16]", "-p", "reset_timeout:=30.0"],
+        env=ros_env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, err = actor.communicate(timeout=90)
+    assert actor.returncode == 2, err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("actor: sim refused the command batch") and "n_envs 2" in last, err
+    assert "Traceback" not in err and "terminate called" not in err
