@@ -168,25 +168,33 @@ class LockstepClient:
         rclpy.try_shutdown(context=self.context)
 
 
-def bench_in_process(world: str, seconds: float, seed: int = 0) -> tuple[float, float]:
-    """Env steps per wall-clock second and per CPU second, random actions, resets included."""
+def bench_in_process(
+    world: str, seconds: float, seed: int = 0, n_envs: int = 1
+) -> tuple[float, float]:
+    """Env steps per wall-clock second and per CPU second, random actions, resets included;
+    with n_envs, that many envs stepped in turn (the in-process twin of a batched sim)."""
     from hydrone_sim.env import HydroneNavEnv
 
-    env = HydroneNavEnv(world=world)
+    envs = [HydroneNavEnv(world=world) for _ in range(n_envs)]
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, size=(4096, env.action_space.shape[0])).astype(np.float32)
-    env.reset(seed=seed)
-    steps = 0
+    actions = rng.uniform(-1.0, 1.0, size=(4096, 3)).astype(np.float32)
+    for i, env in enumerate(envs):
+        env.reset(seed=seed + 1000 * i)
+    steps = rounds = 0
+    clock_every = max(1, 256 // n_envs)  # read the clock every ~256 steps
     cpu = time.process_time()
     start = time.perf_counter()
     deadline = start + seconds
-    while steps % 256 or time.perf_counter() < deadline:  # read the clock every 256 steps
-        _, _, terminated, truncated, _ = env.step(actions[steps % len(actions)])
-        if terminated or truncated:
-            env.reset()
-        steps += 1
+    while rounds % clock_every or time.perf_counter() < deadline:
+        for env in envs:
+            _, _, terminated, truncated, _ = env.step(actions[steps % len(actions)])
+            if terminated or truncated:
+                env.reset()
+            steps += 1
+        rounds += 1
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    env.close()
+    for env in envs:
+        env.close()
     return steps / wall, steps / cpu
 
 

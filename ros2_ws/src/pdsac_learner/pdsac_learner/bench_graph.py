@@ -1,14 +1,19 @@
 """`make bench-graph`: throughput of the distributed graph next to in-process baselines (JSON).
 
-    python -m pdsac_learner.bench_graph [--explorers 1 2 4] [--seconds 15] [--domain 60]
-                                        [--world env1]
+    python -m pdsac_learner.bench_graph [--explorers 1 2 4] [--envs-per-actor 16] [--seconds 15]
+                                        [--domain 60] [--world env1]
 
 For each number K of exploring actors it starts the learner node and K sim + actor pairs (the
-installed executables, as scripts/train.sh does, sims and actors at nice 19 in this session)
-and measures, from the learner's metrics.csv:
+installed executables, as scripts/train.sh does, sims and actors at nice 19 in this session),
+each pair running N = --envs-per-actor envs through the sim's batched lockstep (N = 1: the
+single-env topics), and measures, from the learner's metrics.csv:
 - collect: aggregate env steps/s reaching the replay while the learner does not train, next to
-  K in-process HydroneNavEnv processes with random actions run in the same way (the cores the
-  graph's envs get when the learner idles); ratio = graph / in-process (issue goal >= 0.6);
+  K in-process processes each stepping N HydroneNavEnv in turn with random actions, run in the
+  same way (the cores the graph's envs get when the learner idles); ratio = graph / in-process
+  (issue goal >= 0.6 with 4 explorers). Also env steps per CPU second of the whole graph
+  (learner, sims, actors) and of the in-process envs, and their ratio: on a machine shared with
+  other work the wall-clock ratio is skewed (the graph's 2K processes get a larger share of a
+  busy CPU than K in-process ones), the CPU-time ratio much less;
 - train: learner updates/s with no replay-ratio limit while the K actors keep running, next to
   the bare update rate (Agent.update + PER sampling in this process, one torch thread, same
   settings as the node); ratio = graph / bare (issue goal >= 0.8), and the env steps/s then.
@@ -34,6 +39,10 @@ from pathlib import Path
 import numpy as np
 
 GOALS = {"env_ratio_4_explorers": 0.6, "update_ratio_4_explorers": 0.8}
+# The per-message rclpy cost is paid once per batch: with 4 explorers, env steps per CPU second
+# were 0.44 of in-process with 8 envs each, 0.54 with 16; 32 gained only 7 % more (1 explorer)
+# for twice the memory (each env is a pybullet client of ~28 MB).
+DEFAULT_ENVS_PER_ACTOR = 16
 
 
 def node_settings(method: str) -> dict:
@@ -79,18 +88,24 @@ def bare_update_rate(cfg: dict, seconds: float, obs_dim: int = 26, act_dim: int 
     return done / (time.perf_counter() - start)
 
 
-def _env_worker(args: tuple) -> float:
-    world, seconds, seed = args
+def _env_worker(args: tuple) -> tuple[float, float]:
+    world, seconds, seed, n_envs = args
     from hydrone_sim.bench import bench_in_process
 
-    return bench_in_process(world, seconds, seed)[0]
+    return bench_in_process(world, seconds, seed, n_envs)
 
 
-def in_process_env_rate(n_envs: int, world: str, seconds: float) -> float:
-    """Aggregate random-action steps/s of n_envs HydroneNavEnv processes running together."""
-    with multiprocessing.get_context("spawn").Pool(n_envs, initializer=os.nice,
+def in_process_env_rate(n_procs: int, n_envs: int, world: str,
+                        seconds: float) -> tuple[float, float]:
+    """Aggregate random-action steps/s of n_procs processes of n_envs HydroneNavEnv each, and
+    their steps per CPU second."""
+    with multiprocessing.get_context("spawn").Pool(n_procs, initializer=os.nice,
                                                   initargs=(19,)) as pool:
-        return float(sum(pool.map(_env_worker, [(world, seconds, i) for i in range(n_envs)])))
+        jobs = [(world, seconds, i, n_envs) for i in range(n_procs)]
+        rates = pool.map(_env_worker, jobs)
+    steps = [wall * seconds for wall, _ in rates]
+    cpu = sum(n / per_cpu for n, (_, per_cpu) in zip(steps, rates, strict=True))
+    return float(sum(wall for wall, _ in rates)), sum(steps) / cpu
 
 
 def executable(package: str, name: str) -> list[str]:
@@ -107,7 +122,7 @@ class Graph:
     """A learner and K sim + actor pairs, each in its own process group of this session."""
 
     def __init__(self, n_explorers: int, world: str, domain: int, run_dir: Path,
-                 learner_params: list[str]) -> None:
+                 learner_params: list[str], envs_per_actor: int = 1) -> None:
         self.run_dir, self.procs = run_dir, []
         env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
         logs = run_dir / "logs"
@@ -119,12 +134,13 @@ class Graph:
                     dict(env, ROS_DOMAIN_ID=str(domain)), logs / "learner.log")
         for i in range(1, n_explorers + 1):
             self._start(["nice", "-n", "19", *executable("hydrone_sim", "sim"),
-                         *_ros_args([f"world:={world}"])],
+                         *_ros_args([f"world:={world}", f"n_envs:={envs_per_actor}"])],
                         dict(env, ROS_DOMAIN_ID=str(domain + i)), logs / f"sim{i}.log")
             self._start(["nice", "-n", "19", *executable("pdsac_actor", "actor"),
                          *_ros_args([f"actor_id:={i}", f"world:={world}",
                                      f"learner_domain:={domain}",
-                                     f"sim_domain_base:={domain}", "log_every:=1000.0"])],
+                                     f"sim_domain_base:={domain}", "log_every:=1000.0",
+                                     f"n_envs:={envs_per_actor}"])],
                         dict(env, ROS_DOMAIN_ID=str(domain)), logs / f"actor{i}.log")
 
     def _start(self, args: list[str], env: dict, log: Path) -> None:
@@ -167,6 +183,18 @@ class Graph:
             return None
         return self._poll(find, timeout, f"{key} rate")
 
+    def cpu_seconds(self) -> float:
+        """User + system CPU time so far of every live process of the graph."""
+        from hydrone_sim.bench import process_cpu_seconds
+
+        total = 0.0
+        for proc in self.procs:
+            try:
+                total += process_cpu_seconds(proc.pid)
+            except OSError:  # gone meanwhile
+                pass
+        return total
+
     def stop(self) -> None:
         for proc in reversed(self.procs):
             if proc.poll() is None:
@@ -192,12 +220,17 @@ def graph_phase(phase: str, n_explorers: int, args, scratch: Path) -> dict:
         params = ["min_replay:=1000000000", "max_updates:=1000000"]
     else:  # no replay-ratio limit once 2,000 transitions are in
         params = ["min_replay:=2000", "replay_ratio:=1000.0", "max_updates:=1000000"]
-    graph = Graph(n_explorers, args.world, args.domain, run_dir, params)
+    graph = Graph(n_explorers, args.world, args.domain, run_dir, params, args.envs_per_actor)
     try:
         if phase == "collect":
             since = graph.first_time("env_steps", args.timeout) + args.warmup
-            return {"env_steps_per_s": round(
-                graph.rate("env_steps", since, args.seconds, args.timeout), 1)}
+            time.sleep(max(0.0, since - time.time()))  # metrics' wall_time is time.time()
+            cpu0, t0 = graph.cpu_seconds(), time.monotonic()
+            steps = graph.rate("env_steps", since, args.seconds, args.timeout)
+            cpu_per_s = (graph.cpu_seconds() - cpu0) / (time.monotonic() - t0)
+            return {"env_steps_per_s": round(steps, 1),
+                    "graph_cpu_cores": round(cpu_per_s, 2),
+                    "env_steps_per_cpu_s": round(steps / cpu_per_s, 1)}
         since = graph.first_time("updates", args.timeout) + args.warmup
         updates = graph.rate("updates", since, args.seconds, args.timeout)
         steps = graph.rate("env_steps", since, args.seconds, args.timeout)
@@ -209,6 +242,8 @@ def graph_phase(phase: str, n_explorers: int, args, scratch: Path) -> dict:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="bench_graph", description=__doc__.splitlines()[0])
     parser.add_argument("--explorers", type=int, nargs="+", default=[1, 2, 4])
+    parser.add_argument("--envs-per-actor", type=int, default=DEFAULT_ENVS_PER_ACTOR,
+                        help="envs each sim + actor pair steps at once (batched lockstep)")
     parser.add_argument("--seconds", type=float, default=15.0, help="measurement window")
     parser.add_argument("--warmup", type=float, default=3.0, help="s skipped after start")
     parser.add_argument("--timeout", type=float, default=180.0)
@@ -218,6 +253,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if min(args.explorers) < 1 or not 0 <= args.domain <= 232 - max(args.explorers):
         parser.error("explorers must be >= 1 and domain + explorers <= 232")
+    if args.envs_per_actor < 1:
+        parser.error(f"--envs-per-actor must be >= 1, got {args.envs_per_actor}")
 
     load_before = os.getloadavg()[0]
     cfg = node_settings(args.method)
@@ -225,19 +262,23 @@ def main(argv: list[str] | None = None) -> int:
         "machine": {"cpus": os.cpu_count(), "load_avg_1min_before": round(load_before, 2)},
         "settings": {"method": args.method, "world": args.world, "critic": cfg["critic"],
                      "hidden": cfg["critic_hidden"], "batch_size": cfg["batch_size"],
-                     "torch_threads": 1, "seconds": args.seconds},
+                     "torch_threads": 1, "seconds": args.seconds,
+                     "envs_per_actor": args.envs_per_actor},
         "bare_updates_per_s": round(bare_update_rate(cfg, args.seconds), 2),
         "explorers": {},
     }
     scratch = Path(tempfile.mkdtemp(prefix="bench_graph_"))
     try:
         for k in args.explorers:
-            entry = {"in_process_env_steps_per_s": round(
-                in_process_env_rate(k, args.world, args.seconds), 1)}
+            wall, per_cpu = in_process_env_rate(k, args.envs_per_actor, args.world, args.seconds)
+            entry = {"envs": k * args.envs_per_actor, "in_process_env_steps_per_s": round(wall, 1),
+                     "in_process_env_steps_per_cpu_s": round(per_cpu, 1)}
             entry["collect"] = graph_phase("collect", k, args, scratch)
             entry["train"] = graph_phase("train", k, args, scratch)
             entry["env_ratio"] = round(entry["collect"]["env_steps_per_s"]
                                        / entry["in_process_env_steps_per_s"], 3)
+            entry["env_cpu_ratio"] = round(entry["collect"]["env_steps_per_cpu_s"]
+                                           / entry["in_process_env_steps_per_cpu_s"], 3)
             entry["update_ratio"] = round(entry["train"]["updates_per_s"]
                                           / result["bare_updates_per_s"], 3)
             result["explorers"][str(k)] = entry
