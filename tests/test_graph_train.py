@@ -83,7 +83,8 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
 
 
 def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):
-    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=1_000_000),
+    """The explorer runs 2 batched envs, the evaluator the single-env topics."""
+    train = procs.start(train_args(run_dir, ros_domain, 2, 1_000_000, "--envs-per-actor", "2"),
                         env=ros_env)
     wait_until(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
 
@@ -121,6 +122,17 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     assert starts(run_dir, "learner") == 2
     assert starts(run_dir, "actor1") == 2 and starts(run_dir, "actor0") == 1
     assert int(metrics(run_dir)[-1]["replay_size"]) > 0  # refilled by the same actors
+
+    # kill -9 of the batched explorer's sim: the same actor process aborts its 2 episodes,
+    # finds the restarted sim with backoff and sends experience again.
+    actor1 = pid_of(run_dir, "actor1")
+    os.kill(pid_of(run_dir, "sim1"), signal.SIGKILL)
+    wait_until(lambda: starts(run_dir, "sim1") == 2, 30, "train.sh to restart sim1")
+    accepted = last_metric(run_dir, "accepted_batches")
+    wait_until(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 90,
+               "experience from the batched explorer on its restarted sim")
+    assert pid_of(run_dir, "actor1") == actor1 and alive(actor1)
+    assert "episodes aborted" in (run_dir / "logs" / "actor1.log").read_text()
 
     # Ctrl-C: train.sh stops everything and leaves no process behind.
     procs.signal_group(train, signal.SIGINT)
