@@ -71,7 +71,9 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     assert {r["role"] for r in episodes} <= {"explore", "evaluate"}
     assert max(int(r["policy_version"]) for r in episodes if r["role"] == "explore") >= 1
     # The batched explorer's experience was accepted, and its 3 envs' episodes all arrived.
-    assert int(rows[-1]["accepted_batches"]) >= 300 // 50  # 50 transitions per batch
+    # 50 transitions per env in each batch: 150 rows (the last row may miss one batch's count)
+    accepted, steps = int(rows[-1]["accepted_batches"]), int(rows[-1]["env_steps"])
+    assert accepted >= 2 and abs(steps - 150 * accepted) <= 150, (steps, accepted)
     explore = [r for r in episodes if r["role"] == "explore"]
     assert len(explore) >= 3 and {r["outcome"] for r in explore} <= {"1", "2", "3", "4"}
     logs = run_dir / "logs"

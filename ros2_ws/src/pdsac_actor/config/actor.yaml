@@ -11,7 +11,7 @@
     sim_domain_base: 11         # this actor's sim is on sim_domain_base + actor_id
     pdsac_config: ""            # path of a pdsac.yaml; "" = the installed one
     sim_config: ""              # path of a hydrone_sim sim.yaml; "" = the installed one
-    batch_size: 50              # transitions per TransitionBatch (Ape-X local batches)
+    batch_size: 50              # transitions per TransitionBatch and env (Ape-X local batches; n_envs N: N x 50)
     outbox_batches: 400         # batches kept while the learner is away; oldest dropped beyond
     eval_goals: targets         # evaluate role: targets (the world's 4 fixed ones) | training
     step_timeout: 5.0           # s to wait for a step's scan/odom/status before a new reset
@@ -21,4 +21,4 @@
     max_episodes: 0             # stop after this many episodes (0 = run until stopped)
     torch_threads: 1            # intra-op threads of the policy forward pass
     log_every: 30.0             # s between progress lines
-    n_envs: 1                   # explore role: envs run at once through the sim's batch topics (the sim's n_envs must match); evaluate: 1
+    n_envs: 1                   # explore role: envs run at once through the sim's batch topics (the sim's n_envs must match)

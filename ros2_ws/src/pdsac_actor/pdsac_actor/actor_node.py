@@ -156,7 +156,9 @@ class Actor:
         self.policy_version = 0  # 0 = random actions
         self.pending_weights = LatestSlot()
         self.rejected: set[str] = set()
-        self.packer = TransitionPacker(params["batch_size"], self.task.obs_dim,
+        # batch_size rows per env: with N envs a batch fills as many control steps as with one
+        # (the same experience latency), and the learner pays its per-message cost N x less.
+        self.packer = TransitionPacker(params["batch_size"] * self.n_envs, self.task.obs_dim,
                                        self.task.act_dim)
         self.outbox = Outbox(params["outbox_batches"])
         self.sequence = 0
