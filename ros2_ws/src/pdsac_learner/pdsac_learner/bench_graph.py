@@ -40,8 +40,8 @@ import numpy as np
 
 GOALS = {"env_ratio_4_explorers": 0.6, "update_ratio_4_explorers": 0.8}
 # The per-message rclpy cost is paid once per batch: with 4 explorers, env steps per CPU second
-# were 0.44 of in-process with 8 envs each, 0.54 with 16; 32 gained only 7 % more (1 explorer)
-# for twice the memory (each env is a pybullet client of ~28 MB).
+# were 0.50 of in-process with 8 envs each, 0.70 with 16 (goal 0.6); more costs memory (each env
+# is a pybullet client of ~28 MB) for less and less.
 DEFAULT_ENVS_PER_ACTOR = 16
 
 
