@@ -36,6 +36,7 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                           (["--actors", "one"], "--actors"),
                           (["--updates", "-5"], "--updates"),
                           (["--world", "env9"], "unknown world"),
+                          (["--envs-per-actor", "0"], "--envs-per-actor"),
                           (["--bogus"], "unknown argument"),
                           (["--sim-param", "shaping:=fast"], "shaping must be"),
                           (["--sim-param", "z_min:=9.0"], "z_min must be below z_max")):
@@ -48,7 +49,10 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
 
 
 def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
-    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=200), env=ros_env)
+    """The explorer runs 3 envs through its sim's batched lockstep (the evaluator one). 600
+    updates: the 3 envs fill the replay fast, and explorer episodes with weights must follow."""
+    train = procs.start(train_args(run_dir, ros_domain, 2, 600, "--envs-per-actor", "3"),
+                        env=ros_env)
     output, _ = train.communicate(timeout=170)
     assert train.returncode == 0, output[-3000:]
     rows = metrics(run_dir)
@@ -57,12 +61,12 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     assert int(rows[-1]["replay_size"]) >= 300
     assert [int(r["updates"]) for r in rows] == sorted(int(r["updates"]) for r in rows)
     assert int(rows[-1]["rejected_batches"]) == 0
-    # Weights: 200 updates / weights_every 25 = 8 versions, + 1 final publication.
+    # Weights: 600 updates / weights_every 25 = 24 versions, + 1 final publication.
     versions = [int(r["policy_version"]) for r in rows]
     assert versions == sorted(versions) and versions[-1] >= 4
-    # Checkpoints: the final one (200) and the newest others, atomically named.
+    # Checkpoints: the final one (600) and the newest others, atomically named.
     names = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
-    assert "ckpt_000000200.pt" in names and len(names) <= 3
+    assert "ckpt_000000600.pt" in names and len(names) <= 3
     assert not [n for n in names if not n.startswith("ckpt_")]  # no temp files left
     # The actors ran with the learner's weights (episode stats carry their version).
     episodes = read_csv(run_dir / "episodes.csv")  # 60-step episodes
@@ -71,12 +75,23 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     assert max(int(r["steps"]) for r in episodes) == 60
     assert "max_steps: 60" in (run_dir / "sim_params.yaml").read_text()
     assert max(int(r["policy_version"]) for r in episodes if r["role"] == "explore") >= 1
-    assert "stopped at 200 updates" in (run_dir / "logs" / "learner.log").read_text()
+    # The batched explorer's experience was accepted, and its 3 envs' episodes all arrived.
+    # 50 transitions per env in each batch: 150 rows (the last row may miss one batch's count)
+    accepted, steps = int(rows[-1]["accepted_batches"]), int(rows[-1]["env_steps"])
+    assert accepted >= 2 and abs(steps - 150 * accepted) <= 150, (steps, accepted)
+    explore = [r for r in episodes if r["role"] == "explore"]
+    assert len(explore) >= 3 and {r["outcome"] for r in explore} <= {"1", "2", "3", "4"}
+    logs = run_dir / "logs"
+    assert "3 env(s)" in (logs / "actor1.log").read_text()
+    assert "3 env(s)" in (logs / "sim1.log").read_text()
+    assert "1 env(s)" in (logs / "actor0.log").read_text()
+    assert "stopped at 600 updates" in (run_dir / "logs" / "learner.log").read_text()
     assert run_processes(run_dir) == []  # every sim and actor is gone too
 
 
 def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):
-    train = procs.start(train_args(run_dir, ros_domain, actors=2, updates=1_000_000),
+    """The explorer runs 2 batched envs, the evaluator the single-env topics."""
+    train = procs.start(train_args(run_dir, ros_domain, 2, 1_000_000, "--envs-per-actor", "2"),
                         env=ros_env)
     wait_until(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
 
@@ -115,6 +130,17 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     assert starts(run_dir, "actor1") == 2 and starts(run_dir, "actor0") == 1
     assert int(metrics(run_dir)[-1]["replay_size"]) > 0  # refilled by the same actors
 
+    # kill -9 of the batched explorer's sim: the same actor process aborts its 2 episodes,
+    # finds the restarted sim with backoff and sends experience again.
+    actor1 = pid_of(run_dir, "actor1")
+    os.kill(pid_of(run_dir, "sim1"), signal.SIGKILL)
+    wait_until(lambda: starts(run_dir, "sim1") == 2, 30, "train.sh to restart sim1")
+    accepted = last_metric(run_dir, "accepted_batches")
+    wait_until(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 90,
+               "experience from the batched explorer on its restarted sim")
+    assert pid_of(run_dir, "actor1") == actor1 and alive(actor1)
+    assert "episodes aborted" in (run_dir / "logs" / "actor1.log").read_text()
+
     # Ctrl-C: train.sh stops everything and leaves no process behind.
     procs.signal_group(train, signal.SIGINT)
     train.wait(timeout=60)
@@ -128,6 +154,8 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     ("learner", ["weights_every:=0"], "weights_every"),
     ("actor", ["role:=watch"], "role must be"),
     ("actor", ["world:=env9"], "env9"),
+    ("actor", ["n_envs:=0"], "n_envs must be >= 1"),
+    ("actor", ["role:=evaluate", "n_envs:=3"], "n_envs must be 1 for the evaluate role"),
 ])
 def test_nodes_refuse_bad_parameters_in_one_line(ros_env, tmp_path, node, params, message):
     package = {"learner": "pdsac_learner", "actor": "pdsac_actor"}[node]
