@@ -26,6 +26,7 @@
 from __future__ import annotations
 
 import array
+import dataclasses
 import math
 import signal
 import sys
@@ -138,6 +139,15 @@ def read_parameters(args: list[str]) -> dict:
     return params
 
 
+def actor_task(world: str, sim_config: str, role: str) -> NavTask:
+    """The task of an actor: sim_config's settings ("" = the installed sim.yaml), except that
+    the evaluator scores with the paper's reward (shaping off): its returns are the curve."""
+    sim_cfg, task_cfg = load_sim_params(sim_config or None)
+    if role == "evaluate":
+        task_cfg = dataclasses.replace(task_cfg, shaping=0.0)
+    return NavTask(load_world(world), task_cfg, sim_cfg)
+
+
 class Actor:
     """One actor: its sim client, the policy, the n-step builder and the learner links."""
 
@@ -146,8 +156,7 @@ class Actor:
         self.actor_id, self.role = int(params["actor_id"]), params["role"]
         self.evaluate = self.role == "evaluate"
         self.n_envs = int(params["n_envs"])
-        sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
-        self.task = NavTask(load_world(params["world"]), task_cfg, sim_cfg)
+        self.task = actor_task(params["world"], params["sim_config"], self.role)
         self.rng = np.random.default_rng(params["seed"] + self.actor_id)
         torch.manual_seed(params["seed"] + self.actor_id)
         torch.set_num_threads(params["torch_threads"])

@@ -65,3 +65,14 @@ def test_latest_slot_keeps_only_the_newest():
         slot.put(version)
     assert slot.take() == 3  # never an older, queued one
     assert slot.take() is None
+
+
+def test_the_evaluator_scores_unshaped_and_explorers_with_the_run_settings(tmp_path):
+    from hydrone_sim.config import write_params_file
+    from pdsac_actor.actor_node import actor_task
+
+    run = write_params_file(tmp_path / "sim_params.yaml", ["shaping:=10", "max_steps:=80"])
+    explorer, evaluator = (actor_task("env2", str(run), role) for role in ("explore", "evaluate"))
+    assert explorer.config.shaping == 10.0 and evaluator.config.shaping == 0.0
+    assert explorer.config.max_steps == evaluator.config.max_steps == 80
+    assert actor_task("env1", "", "explore").config.shaping == 0.0  # the installed sim.yaml
