@@ -68,6 +68,17 @@ def _stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+def spin_until(spinner, done, timeout: float) -> bool:
+    """Spins until done() is true (True) or timeout s have passed (False)."""
+    deadline = time.monotonic() + timeout
+    while not done():
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return False
+        spinner.spin_once(timeout_sec=min(left, 0.1))
+    return True
+
+
 class LockstepSim:
     """Drives one sim node through reset/cmd_vel, on the node's (sim-domain) executor."""
 
@@ -101,13 +112,7 @@ class LockstepSim:
             del self._pending[min(self._pending)]
 
     def _spin_until(self, done, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while not done():
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return False
-            self._spinner.spin_once(timeout_sec=min(left, 0.1))
-        return True
+        return spin_until(self._spinner, done, timeout)
 
     def connected(self) -> bool:
         """True when the sim's publishers, subscriber and service are all matched."""
@@ -212,13 +217,7 @@ class BatchLockstepSim:
             self._reply = msg
 
     def _spin_until(self, done, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while not done():
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return False
-            self._spinner.spin_once(timeout_sec=min(left, 0.1))
-        return True
+        return spin_until(self._spinner, done, timeout)
 
     def connected(self) -> bool:
         return self._sub.get_publisher_count() > 0 and self._cmd_pub.get_subscription_count() > 0
