@@ -30,11 +30,10 @@ metrics.csv, episodes.csv, logs), eval/<world>/<method>/ (eval_<world>.json/.csv
 figures/ (curves_<world>, trajectories_<world>: PNG + PDF), results.md, results.csv,
 timing.csv (wall-clock seconds of every training and evaluation).
 
-Time on the 2-core development machine, from measured rates (the whole graph trains at 15-25
-learner updates/s, the lower figure with the machine shared; evaluating 100 trials takes
-0.5-1 min): small 4-5 min a run (measured: PDSAC-P env1 254 s training + 49 s evaluation,
-SAC env1 200 s + 26 s), medium 20-35 min a run, paper 6-9 h a run. The default (12 runs:
-four methods on three worlds) takes about 1 h (small), 4-7 h (medium), 3-4 days (paper).
+Time on the 2-core development machine (measured: 10,000 updates in env1 took 257-287 s of
+training and 7-10 s of evaluation per method, about 36 updates/s plus ~1 min of start-up):
+small about 2 min a run, medium about 15 min, paper about 4 h. The default (12 runs: four
+methods on three worlds) takes about 30 min (small), 3-4 h (medium), 2 days (paper).
 EOF
 }
 
