@@ -108,9 +108,26 @@ def run_processes(out: Path) -> list[int]:
     return found
 
 
+def supervisors(out: Path) -> list[int]:
+    """pids of train.sh processes started with --out `out` (their environ predates the
+    marker, so run_processes cannot see them)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            argv = (entry / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if any(a.endswith(b"train.sh") for a in argv) and str(out).encode() in argv:
+            found.append(int(entry.name))
+    return found
+
+
 def kill_run(out: Path) -> None:
-    """SIGKILLs whatever is left of a run (test cleanup after a failure)."""
-    for pid in run_processes(out):
+    """SIGKILLs whatever is left of a run (test cleanup after a failure): train.sh first, so it
+    cannot restart what is killed next, then every process of the run."""
+    for pid in supervisors(out) + run_processes(out):
         try:
             os.killpg(pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
