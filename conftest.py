@@ -60,6 +60,15 @@ def ros_domain_env(ros_domain: int, monkeypatch: pytest.MonkeyPatch) -> int:
     return ros_domain
 
 
+def _default_signals() -> None:
+    """In the child before exec: SIGINT / SIGTERM at their defaults and unblocked. An in-process
+    rclpy of an earlier test can leave them ignored or blocked in pytest, and a child inherits
+    that (bash cannot even trap a signal ignored at its start), so Ctrl-C drills would hang."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+
+
 class ProcessGroup:
     """Starts child processes in their own sessions and kills each whole group at the end."""
 
@@ -70,7 +79,8 @@ class ProcessGroup:
         kwargs.setdefault("stdout", subprocess.PIPE)
         kwargs.setdefault("stderr", subprocess.STDOUT)
         kwargs.setdefault("text", True)
-        proc = subprocess.Popen(args, start_new_session=True, **kwargs)
+        proc = subprocess.Popen(args, start_new_session=True, preexec_fn=_default_signals,
+                                **kwargs)
         self.procs.append(proc)
         return proc
 
