@@ -219,6 +219,7 @@ def _one_line(err: Exception) -> str:
 
 def write_params_file(path: str | Path, assignments: list[str]) -> Path:
     params = read_param_file(default_params_path())
+    fields = {**SIM_FIELDS, **TASK_FIELDS}
     for text in assignments:
         key, sep, raw = text.partition(":=")
         if not sep or not key:
@@ -227,7 +228,6 @@ def write_params_file(path: str | Path, assignments: list[str]) -> Path:
             value = yaml.load(raw, Loader=_YAML_LOADER)
         except yaml.YAMLError:
             value = raw
-        fields = {**SIM_FIELDS, **TASK_FIELDS}
         params[key] = _check(key, value, fields[key][0]) if key in fields else value
     _build(params)  # the cross-field checks
     path = Path(path)
