@@ -37,3 +37,6 @@
     # training episodes start at a random pose, so goals behind obstacles are common. Without
     # it PDSAC-P never learned env2's corner targets, which lie straight behind the pillars.
     random_start: 0.5
+    # Not in the paper either: random starts lie within this distance (m) of the episode's goal,
+    # a reverse curriculum (0: anywhere in the goal region).
+    start_radius: 0.0

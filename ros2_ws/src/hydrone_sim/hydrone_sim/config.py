@@ -83,6 +83,9 @@ class TaskConfig:
     random_start: float = _f(
         0.5, "probability that a training episode starts at a random pose (0: the world's start)"
     )
+    start_radius: float = _f(
+        0.0, "m, random starts lie within this distance of the episode's goal (0: anywhere)"
+    )
 
 
 def _field_table(cls: type) -> dict[str, tuple[type, str]]:
@@ -119,6 +122,7 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "goal_clearance": _NON_NEGATIVE,
     "min_goal_distance": _NON_NEGATIVE,
     "random_start": ("in [0, 1]", 0.0, 1.0, False),
+    "start_radius": _NON_NEGATIVE,
 }
 
 

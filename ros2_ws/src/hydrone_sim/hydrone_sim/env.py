@@ -82,8 +82,9 @@ class HydroneNavEnv(gym.Env):
             raise ValueError(f"unknown reset option {unknown[0]!r} (known: goal, start)")
         self.sim.reseed(int(self.np_random.integers(2**63)))
         start = _start_pose(options["start"]) if "start" in options else None
+        goal = None
         if start is None and "goal" not in options and not self.eval_mode:
-            start = self.task.sample_start(self.np_random)  # training episodes only
+            start, goal = self.task.sample_episode(self.np_random)  # training episodes only
         self.sim.reset(start)
         position, quaternion = self.sim.pose
         if "goal" in options:
@@ -91,6 +92,8 @@ class HydroneNavEnv(gym.Env):
             if goal.shape != (3,) or not np.all(np.isfinite(goal)):
                 raise ValueError(f"goal must be 3 finite numbers, got {options['goal']!r}")
             self.goal = goal.copy()
+        elif goal is not None:
+            self.goal = goal
         elif self.eval_mode:
             targets = self.world.eval_targets
             self.goal = targets[self._resets % len(targets)].copy()

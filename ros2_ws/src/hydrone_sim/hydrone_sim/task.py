@@ -12,10 +12,13 @@ API:
           -> StepResult(reward, terminated, truncated, outcome)
       distance(position, goal) -> float: 3-D distance (m).
       sample_goal(rng: np.random.Generator, start=None) -> float64[3]
-      sample_start(rng) -> (position float64[3], quaternion float64[4]) | None: the start of a
-          training episode; None (the world's start) unless random_start draws a random pose.
+      sample_episode(rng) -> (start, goal): a training episode; start is None (the world's
+          start) or (position float64[3], quaternion float64[4]) when random_start draws one.
       observation_bounds() -> (low float32[obs_dim], high float32[obs_dim]); the distance's
           bound is the diagonal of the world's bounding box (World.extent_diagonal).
+      mirror() -> Mirror(obs_index int64[obs_dim], obs_sign float32[obs_dim],
+          act_sign float32[act_dim]): the left-right reflection of the body frame; the
+          mirrored observation is obs[obs_index] * obs_sign, the mirrored action a * act_sign.
 
 `ranges` are m, float32 as DroneSim.scan() / LaserScan give them: the n_beams horizontal beams,
 followed by (up, down) when the sim config has vertical_rangefinders. `position` float64[3],
@@ -43,7 +46,10 @@ than min_goal_distance to it.
 
 Training starts (random_start > 0, a deviation from the paper, whose episodes all start at the
 world's start): with that probability a pose drawn like a goal (same region and clearance) with
-a uniform yaw, so that many training goals lie behind an obstacle. Evaluation never uses it.
+a uniform yaw, so that many training goals lie behind an obstacle. With start_radius > 0 the goal
+is drawn first and the random start within start_radius of it (at least min_goal_distance away):
+a reverse curriculum, so that goals in tight pockets are reached early in training and their
+value spreads to longer ways in. Evaluation never uses either.
 """
 
 from __future__ import annotations
@@ -57,8 +63,18 @@ from hydrone_sim.config import SimConfig, TaskConfig
 from hydrone_sim.world import World, quaternion_from_rpy
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
+
 _GOAL_BATCH = 16  # candidates per try: most are valid, so keep the batch small
 _GOAL_MAX_BATCHES = 2000
+
+
+class Mirror(NamedTuple):
+    """Index map and signs of the left-right reflection (body y -> -y) of observations and
+    actions: what a drone would sense and do in the mirror image of its world."""
+
+    obs_index: np.ndarray  # int64[obs_dim]
+    obs_sign: np.ndarray  # float32[obs_dim]
+    act_sign: np.ndarray  # float32[act_dim]
 
 
 class StepResult(NamedTuple):
@@ -179,15 +195,52 @@ class NavTask:
             f"{self.config.goal_clearance} m from the obstacles"
         )
 
-    def sample_start(self, rng: np.random.Generator):
-        """(position, quaternion) of a random training start, or None for the world's start.
-        Draws nothing from rng when random_start is 0, so seeded runs of the paper's task stay
-        what they were."""
+    def sample_episode(self, rng: np.random.Generator):
+        """(start, goal) of a training episode: start None (the world's start) or (position,
+        quaternion). Draws nothing but the goal when random_start is 0, so seeded runs of the
+        paper's task stay what they were."""
         p = self.config.random_start
         if p <= 0.0 or (p < 1.0 and rng.random() >= p):
-            return None
-        position = self.sample_goal(rng)
-        return position, quaternion_from_rpy(0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
+            return None, self.sample_goal(rng, start=self.world.start_position)
+        if self.config.start_radius > 0.0:
+            goal = self.sample_goal(rng)
+            position = self._sample_near(rng, goal, self.config.start_radius)
+        else:
+            position = self.sample_goal(rng)
+            goal = None
+        start = position, quaternion_from_rpy(0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
+        if goal is None:
+            goal = self.sample_goal(rng, start=position)
+        return start, goal
+
+    def _sample_near(self, rng: np.random.Generator, goal: np.ndarray, radius: float):
+        """A valid start within radius of goal (and min_goal_distance from it), drawn uniformly
+        from the goal region's part of the cube around goal; anywhere when none is found."""
+        low = np.maximum(self.world.goal_low, goal - radius)
+        high = np.minimum(self.world.goal_high, goal + radius)
+        for _ in range(_GOAL_MAX_BATCHES):
+            points = rng.uniform(low, high, (_GOAL_BATCH, 3))
+            ok = self._valid(points, goal) & (np.linalg.norm(points - goal, axis=1) <= radius)
+            hits = np.flatnonzero(ok)
+            if hits.size:
+                return points[hits[0]]
+        return self.sample_goal(rng, start=goal)
+
+    def mirror(self) -> Mirror:
+        """The reflection y -> -y of the body frame. The beam fan is centred on the heading
+        (beam i at angle_min + i * increment, angle_min = -angle_max), so beam i sees what beam
+        n-1-i sees in the mirror world; the yaw error and the yaw rate change sign; distance,
+        elevation, the vertical rangefinders, linear and vertical speeds do not. A mapless
+        policy sees only these, so a mirrored transition is a valid one (of the mirror world)."""
+        n, b = self.n_ranges, self.n_beams
+        index = np.arange(self.obs_dim, dtype=np.int64)
+        index[:b] = index[:b][::-1]
+        obs_sign = np.ones(self.obs_dim, dtype=np.float32)
+        obs_sign[n + 1] = -1.0  # yaw error
+        act_sign = np.array([1.0, -1.0, 1.0], dtype=np.float32)  # [linear, angular, vertical]
+        if self.config.include_prev_action:
+            obs_sign[n + 3 :] = act_sign
+        return Mirror(index, obs_sign, act_sign)
 
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         n = self.n_ranges

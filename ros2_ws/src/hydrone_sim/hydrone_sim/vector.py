@@ -98,7 +98,7 @@ class VectorSim:
         rng, sim = self.rngs[i], self.sims[i]
         sim.reseed(int(rng.integers(2**63)))
         if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
-            start = self.task.sample_start(rng)
+            start, goal = self.task.sample_episode(rng)
         sim.reset(start)
         if goal is None:
             goal = self.task.sample_goal(rng, start=sim.pose[0])

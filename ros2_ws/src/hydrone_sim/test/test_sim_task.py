@@ -259,17 +259,87 @@ def test_eval_targets_are_the_papers_clear_and_reachable(name):
     assert task.world.clearance(task.world.start_position) > 0.65 + 0.25
 
 
-def test_sample_start_draws_nothing_when_off_and_a_valid_pose_when_on():
+def test_sample_episode_draws_only_the_goal_when_off_and_a_valid_pose_when_on():
     rng, twin = np.random.default_rng(3), np.random.default_rng(3)
-    assert make_task("env3", random_start=0.0).sample_start(rng) is None
-    assert rng.random() == twin.random()  # off: the stream is untouched
+    paper = make_task("env3", random_start=0.0)
+    start, goal = paper.sample_episode(rng)
+    assert start is None  # the world's start
+    np.testing.assert_array_equal(goal, paper.sample_goal(twin, start=paper.world.start_position))
+    assert rng.random() == twin.random()  # off: nothing else drawn
     task = make_task("env3", random_start=1.0)
     for _ in range(50):
-        position, quaternion = task.sample_start(rng)
+        (position, quaternion), goal = task.sample_episode(rng)
         assert task.goal_is_valid(position)
+        assert task.goal_is_valid(goal, start=position)
         assert np.linalg.norm(quaternion) == pytest.approx(1.0)
         assert quaternion[0] == 0.0 and quaternion[1] == 0.0  # yaw only
     with pytest.raises(ValueError, match="random_start"):
         from hydrone_sim.config import make_configs
 
         make_configs(task={"random_start": 1.5})
+
+
+def test_start_radius_puts_random_starts_near_the_goal():
+    rng = np.random.default_rng(4)
+    near = make_task("env2", random_start=1.0, start_radius=2.0)
+    far = make_task("env2", random_start=1.0)
+    gaps = {}
+    for name, task in (("near", near), ("far", far)):
+        pairs = [task.sample_episode(rng) for _ in range(300)]
+        starts = np.array([start[0] for start, _ in pairs])
+        goals = np.array([goal for _, goal in pairs])
+        assert task.world.clearance(starts).min() >= task.config.goal_clearance
+        assert all(task.goal_is_valid(g, start=s) for s, g in zip(starts, goals, strict=True))
+        gaps[name] = np.linalg.norm(starts - goals, axis=1)
+    assert gaps["near"].max() <= 2.0 and gaps["near"].min() >= near.config.min_goal_distance
+    assert np.mean(gaps["far"] > 2.0) > 0.5  # without it, most starts are farther
+    with pytest.raises(ValueError, match="start_radius"):
+        from hydrone_sim.config import make_configs
+
+        make_configs(task={"start_radius": -1.0})
+
+
+@pytest.mark.parametrize("sim_kw, task_kw", [
+    ({}, {}),
+    ({"vertical_rangefinders": True, "n_beams": 16, "fov": 3.0}, {"include_prev_action": True}),
+])
+def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, task_kw):
+    """env2 is symmetric under y -> -y: the mirrored observation of a pose must be what the
+    drone senses at the mirrored pose, before and after mirrored actions."""
+    from hydrone_sim.physics import DroneSim
+
+    world, sim_cfg = load_world("env2"), SimConfig(**sim_kw)
+    task = NavTask(world, TaskConfig(**task_kw), sim_cfg)
+    m = task.mirror()
+    assert sorted(m.obs_index.tolist()) == list(range(task.obs_dim))  # a permutation
+    sims = [DroneSim(world, sim_cfg, seed=0) for _ in range(2)]
+    rng = np.random.default_rng(8)
+
+    def observe(sim, goal, prev):
+        ranges = sim.scan()
+        if sim_cfg.vertical_rangefinders:
+            ranges = np.concatenate([ranges, sim.vertical_scan()])
+        position, quaternion = sim.pose
+        return task.observe(ranges, position, quaternion, goal, prev)
+
+    checked = 0
+    for _ in range(6):
+        (position, quaternion), goal = NavTask(world, TaskConfig(random_start=1.0),
+                                               sim_cfg).sample_episode(rng)  # fmt: skip
+        yaw = rng.uniform(-math.pi, math.pi)
+        flip = np.array([1.0, -1.0, 1.0])
+        sims[0].reset((position, quaternion_from_rpy(0, 0, yaw)))
+        sims[1].reset((position * flip, quaternion_from_rpy(0, 0, -yaw)))
+        prev = np.zeros(3, np.float32)
+        for _ in range(15):
+            obs, mirrored = observe(sims[0], goal, prev), observe(sims[1], goal * flip,
+                                                                   prev * m.act_sign)
+            np.testing.assert_allclose(obs[m.obs_index] * m.obs_sign, mirrored, atol=2e-4)
+            action = rng.uniform(-1, 1, 3).astype(np.float32)
+            sims[0].step(task.action_to_cmd(action))
+            sims[1].step(task.action_to_cmd(action * m.act_sign))
+            prev = action
+            checked += 1
+    assert checked == 90
+    # the map is not the identity: beams reverse and the yaw error changes sign
+    assert m.obs_index[0] == task.n_beams - 1 and m.obs_sign[task.n_ranges + 1] == -1.0

@@ -22,14 +22,16 @@ def test_env_seed_keeps_env0_and_separates_the_others():
     assert a.tolist() == np.random.default_rng(3).integers(2**63, size=4).tolist()
 
 
-@pytest.mark.parametrize("world, sim_overrides", [
-    ("env2", {}),
-    ("env3", {"cmd_noise": 0.05, "lidar_noise": 0.02, "vertical_rangefinders": True}),
+@pytest.mark.parametrize("world, sim_overrides, start_radius", [
+    ("env2", {}, 0.0),
+    ("env2", {}, 2.5),
+    ("env3", {"cmd_noise": 0.05, "lidar_noise": 0.02, "vertical_rangefinders": True}, 0.0),
 ])
-def test_vector_equals_separate_envs_bit_for_bit(world, sim_overrides):
+def test_vector_equals_separate_envs_bit_for_bit(world, sim_overrides, start_radius):
     n, seed, steps = 3, 11, 120
-    sim_cfg, task_cfg = make_configs(dict(sim_overrides, world=world),
-                                     {"max_steps": 40, "random_start": 0.5})
+    sim_cfg, task_cfg = make_configs(
+        dict(sim_overrides, world=world),
+        {"max_steps": 40, "random_start": 0.5, "start_radius": start_radius})
     vec = VectorSim(load_world(world), sim_cfg, task_cfg, n, seed)
     envs = [HydroneNavEnv(world=world, sim_config=sim_cfg, task_config=task_cfg)
             for _ in range(n)]

@@ -25,7 +25,7 @@ def test_bundled_worlds_match_the_paper():
         np.testing.assert_array_equal(world.start_position, [0, 0, 2.5])
         assert world.eval_targets.shape == (4, 3)
         assert world.goal_low[2] == 0.5 and world.goal_high[2] == 3.5
-    assert env3.goal_high[0] == 4.0 and env2.goal_high[0] == 3.5
+    assert env3.goal_high[0] == 4.0 and env2.goal_high[0] == 4.0
 
 
 def test_walls_close_the_room_at_five_metres():

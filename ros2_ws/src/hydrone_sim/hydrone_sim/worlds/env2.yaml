@@ -2,7 +2,7 @@
 name: env2
 description: room with four cylinders r 0.6 at (+-2, +-2), full height
 start: {position: [0.0, 0.0, 2.5], yaw_deg: 0.0}
-goal_region: {x: [-3.5, 3.5], y: [-3.5, 3.5], z: [0.5, 3.5]}
+goal_region: {x: [-4.0, 4.0], y: [-4.0, 4.0], z: [0.5, 3.5]}   # the code: [-3.5, 3.5], without the corners of the targets
 eval_targets:
   - [3.75, 3.75, 2.5]
   - [-3.75, 3.75, 2.5]
