@@ -24,6 +24,8 @@
     init_alpha: 1.0
     target_entropy_per_dim: -1.0    # target entropy = this * |A| (-3 for the drone)
     n_step: 1                       # 1..5, bootstrap gamma^k * (1 - terminated)
+    mirror_augment: 0.0             # probability of a sample's left-right mirror image (not in
+                                    # the paper; needs a task with a mirror: HydroneNav)
 
     # distributional critics
     n_atoms: 51                     # categorical: atoms evenly spaced on [v_min, v_max]

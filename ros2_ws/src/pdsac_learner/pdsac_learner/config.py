@@ -52,6 +52,7 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "torch_threads": ("an integer >= 1", lambda v: v >= 1),
     "max_episode_steps": ("an integer >= 0", lambda v: v >= 0),
     "checkpoint_every": ("an integer >= 0", lambda v: v >= 0),
+    "mirror_augment": ("in [0, 1]", lambda v: 0 <= v <= 1),
 }
 
 

@@ -307,7 +307,7 @@ class Learner:
             reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
             explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"])
         self.known_actors = frozenset(range(n_actors))
-        self.agent = Agent(cfg, self.obs_dim, self.act_dim)
+        self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror())
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
         self.ratio = ReplayRatio(cfg["replay_ratio"], cfg["min_replay"])
 

@@ -1,7 +1,7 @@
 """Soft actor-critic with a plain, categorical or quantile twin critic (cfg["critic"]).
 
 API:
-    agent = Agent(cfg, obs_dim, act_dim)          cfg from pdsac_learner.config.load_config
+    agent = Agent(cfg, obs_dim, act_dim, mirror=None)   cfg from pdsac_learner.config.load_config
     metrics, priorities = agent.update(batch)     one critic, actor and temperature step + Polyak
     agent.act(obs, deterministic=False) -> np     actions in [-1, 1]
     agent.policy (GaussianPolicy), agent.critic, agent.critic_target, agent.updates
@@ -13,6 +13,13 @@ API:
 n-step discounted sum), next_obs, n_steps (k), terminated, and optionally weights (importance
 weights; all ones when absent). The bootstrap factor is d = gamma^k * (1 - terminated): a
 time-limit truncation is not a termination, so it bootstraps.
+
+Mirror augmentation (cfg["mirror_augment"] = p > 0, with `mirror` = hydrone_sim's
+NavTask.mirror(): obs_index, obs_sign, act_sign): each sample of a batch is replaced by its
+left-right mirror image with probability p before the update (obs and next_obs permuted and
+signed, actions signed; rewards and discounts unchanged). A mapless policy cannot tell a world
+from its mirror, so this is valid experience; it doubles the data and teaches the policy the
+same skill turning either way. Priorities are those of the samples as used.
 
 `metrics` (floats, one tensor-to-list sync per update): critic_loss, actor_loss, alpha_loss,
 alpha, entropy (-mean log pi), q_mean (the policy's min-twin Q), priority_mean.
@@ -50,9 +57,21 @@ METRIC_NAMES = (
 
 
 class Agent:
-    def __init__(self, cfg: dict, obs_dim: int, act_dim: int) -> None:
+    def __init__(self, cfg: dict, obs_dim: int, act_dim: int, mirror=None) -> None:
         self.cfg = dict(cfg)
         self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
+        self.mirror_p = float(cfg.get("mirror_augment", 0.0))
+        self.mirror = None
+        if self.mirror_p > 0.0:
+            if mirror is None:
+                raise ValueError("mirror_augment > 0 needs the task's mirror (NavTask.mirror())")
+            index, obs_sign, act_sign = (np.asarray(v) for v in mirror)
+            if index.shape != (self.obs_dim,) or act_sign.shape != (self.act_dim,):
+                raise ValueError(f"the mirror maps obs_dim {index.shape[0]} / act_dim "
+                                 f"{act_sign.shape[0]}, the agent has {obs_dim} / {act_dim}")
+            self.mirror = (torch.as_tensor(index, dtype=torch.int64),
+                           torch.as_tensor(obs_sign, dtype=torch.float32),
+                           torch.as_tensor(act_sign, dtype=torch.float32))
         self.kind = cfg["critic"]
         self.gamma = float(cfg["gamma"])
         self.tau = float(cfg["tau"])
@@ -147,6 +166,18 @@ class Agent:
         t["weights"] = None if weights is None else torch.as_tensor(weights, dtype=torch.float32)
         return t
 
+    def _mirrored(self, t: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """t with each sample mirrored with probability mirror_p (all of them when it is 1)."""
+        index, obs_sign, act_sign = self.mirror
+        n = t["obs"].shape[0]
+        flip = (torch.ones(n, dtype=torch.bool) if self.mirror_p >= 1.0
+                else torch.rand(n) < self.mirror_p)[:, None]  # fmt: skip
+        t = dict(t)
+        for key in ("obs", "next_obs"):
+            t[key] = torch.where(flip, t[key][:, index] * obs_sign, t[key])
+        t["actions"] = torch.where(flip, t["actions"] * act_sign, t["actions"])
+        return t
+
     def bootstrap_target(self, batch: dict) -> torch.Tensor:
         """The critic's regression target for a batch: [B] (mlp), [B, n_atoms] probabilities
         (categorical) or [B, M] target quantiles (quantile)."""
@@ -155,6 +186,8 @@ class Agent:
 
     def update(self, batch: dict) -> tuple[dict[str, float], np.ndarray]:
         t = self._tensors(batch)
+        if self.mirror is not None:
+            t = self._mirrored(t)
         obs, actions, weights = t["obs"], t["actions"], t["weights"]
         alpha = self.log_alpha.detach().exp()
 

@@ -115,7 +115,8 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     env = make_env(cfg)
     obs_dim, act_dim = env.observation_space.shape[0], env.action_space.shape[0]
     low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
-    agent = Agent(cfg, obs_dim, act_dim)
+    task = getattr(env.unwrapped, "task", None)  # HydroneNavEnv's NavTask: its mirror
+    agent = Agent(cfg, obs_dim, act_dim, mirror=task.mirror() if hasattr(task, "mirror") else None)
     replay = make_replay(cfg, obs_dim, act_dim)
     nstep = NStepBuilder(cfg["n_step"], cfg["gamma"])
     ratio = ReplayRatio(cfg["replay_ratio"], cfg["min_replay"])

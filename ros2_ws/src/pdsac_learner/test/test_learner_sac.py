@@ -18,11 +18,11 @@ def one_torch_thread():
     torch.set_num_threads(previous)
 
 
-def make_agent(critic="mlp", **overrides):
+def make_agent(critic="mlp", mirror=None, **overrides):
     torch.manual_seed(0)
     cfg = load_config("sac", overrides={"critic": critic, "actor_hidden": [32, 32],
                                         "critic_hidden": [32, 32], **overrides})
-    return Agent(cfg, OBS, ACT)
+    return Agent(cfg, OBS, ACT, mirror=mirror)
 
 
 def random_batch(size=64, seed=0, **fields):
@@ -150,3 +150,52 @@ def test_replay_ratio():
     assert ReplayRatio(4.0).owed(0, 3) == 12
     with pytest.raises(ValueError, match="must be > 0"):
         ReplayRatio(0.0)
+
+
+MIRROR = (np.array([2, 1, 0, 3, 4, 5]), np.array([1, 1, 1, 1, -1, 1], np.float32),
+          np.array([1, -1, 1], np.float32))  # fmt: skip
+
+
+def mirrored(batch):
+    index, obs_sign, act_sign = MIRROR
+    out = dict(batch)
+    out["obs"] = batch["obs"][:, index] * obs_sign
+    out["next_obs"] = batch["next_obs"][:, index] * obs_sign
+    out["actions"] = batch["actions"] * act_sign
+    return out
+
+
+def params(agent):
+    return torch.cat([p.detach().flatten() for p in
+                      [*agent.policy.parameters(), *agent.critic.parameters()]])  # fmt: skip
+
+
+@pytest.mark.parametrize("critic", ["mlp", "categorical"])
+def test_mirror_augment_trains_on_the_mirror_images(critic):
+    batch = random_batch(seed=4)
+    augmented = make_agent(critic, mirror=MIRROR, mirror_augment=1.0)
+    plain = make_agent(critic)
+    torch.manual_seed(1)
+    _, prio_aug = augmented.update(batch)
+    torch.manual_seed(1)
+    _, prio_plain = plain.update(mirrored(batch))  # the mirrored batch, by hand
+    assert torch.equal(params(augmented), params(plain))
+    np.testing.assert_array_equal(prio_aug, prio_plain)
+    unmirrored = make_agent(critic)
+    torch.manual_seed(1)
+    unmirrored.update(batch)
+    assert not torch.equal(params(augmented), params(unmirrored))  # it did change the batch
+    off = make_agent(critic, mirror=MIRROR)  # mirror_augment 0: the mirror is not used
+    torch.manual_seed(1)
+    off.update(batch)
+    assert torch.equal(params(off), params(unmirrored))
+
+
+def test_mirror_augment_needs_a_mirror_of_the_right_size():
+    with pytest.raises(ValueError, match="needs the task's mirror"):
+        make_agent(mirror_augment=0.5)
+    cfg = load_config("sac", overrides={"mirror_augment": 0.5})
+    with pytest.raises(ValueError, match="obs_dim 6 / act_dim 3, the agent has 7 / 3"):
+        Agent(cfg, 7, ACT, mirror=MIRROR)
+    with pytest.raises(ValueError, match="mirror_augment"):
+        load_config("sac", overrides={"mirror_augment": 1.5})

@@ -109,6 +109,7 @@ def test_cli_ros_args_style(tmp_path):
     (["--ros-args", "-p", "gamma"], "-p needs key:=value"),
     (["--ros-args", "-p", "colour:=red"], "unknown config key 'colour'"),
     (["--ros-args", "-r", "__node:=x"], "unsupported --ros-args argument '-r'"),
+    (["--set", "mirror_augment=0.5"], "mirror_augment > 0 needs the task's mirror"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message):
     status = main(["--out", str(tmp_path / "x"), "--env", "Pendulum-v1", *args])
@@ -148,3 +149,14 @@ def test_train_is_reproducible_with_a_seed(tmp_path):
     a = load_checkpoint(tmp_path / "a" / "checkpoint.pt")["agent"]["policy"]
     b = load_checkpoint(tmp_path / "b" / "checkpoint.pt")["agent"]["policy"]
     assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_mirror_augment_trains_on_hydrone_nav(tmp_path):
+    """train_local hands HydroneNav's mirror to the agent (Pendulum has none: see above)."""
+    cfg = load_config("sac", overrides={"env": "HydroneNav-v0", "world": "env2",
+                                        "max_updates": 40, "min_replay": 64, "batch_size": 16,
+                                        "actor_hidden": [8], "critic_hidden": [8],
+                                        "mirror_augment": 0.5, "checkpoint_every": 0})
+    summary = train(cfg, tmp_path, progress=False)
+    assert summary["updates"] == 40
+    assert load_checkpoint(tmp_path / "checkpoint.pt")["config"]["mirror_augment"] == 0.5
