@@ -25,6 +25,7 @@ setup(
             "train_local = pdsac_learner.train_local:main",
             "evaluate = pdsac_learner.evaluate:main",
             "eval_run = pdsac_learner.eval_run:main",
+            "episode_stats = pdsac_learner.episode_stats:main",
         ],
     },
 )
