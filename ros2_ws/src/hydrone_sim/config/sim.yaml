@@ -38,5 +38,6 @@
     # it PDSAC-P never learned env2's corner targets, which lie straight behind the pillars.
     random_start: 0.5
     # Not in the paper either: random starts lie within this distance (m) of the episode's goal,
-    # a reverse curriculum (0: anywhere in the goal region).
-    start_radius: 0.0
+    # a reverse curriculum (0: anywhere in the goal region). With it PDSAC-P reached one of
+    # env2's corner targets (25 %) and env3's goals more often; without it, none.
+    start_radius: 3.0

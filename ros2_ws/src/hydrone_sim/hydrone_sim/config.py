@@ -84,7 +84,7 @@ class TaskConfig:
         0.5, "probability that a training episode starts at a random pose (0: the world's start)"
     )
     start_radius: float = _f(
-        0.0, "m, random starts lie within this distance of the episode's goal (0: anywhere)"
+        3.0, "m, random starts lie within this distance of the episode's goal (0: anywhere)"
     )
 
 

@@ -282,7 +282,7 @@ def test_sample_episode_draws_only_the_goal_when_off_and_a_valid_pose_when_on():
 def test_start_radius_puts_random_starts_near_the_goal():
     rng = np.random.default_rng(4)
     near = make_task("env2", random_start=1.0, start_radius=2.0)
-    far = make_task("env2", random_start=1.0)
+    far = make_task("env2", random_start=1.0, start_radius=0.0)
     gaps = {}
     for name, task in (("near", near), ("far", far)):
         pairs = [task.sample_episode(rng) for _ in range(300)]
