@@ -204,18 +204,18 @@ class NavTask:
             return None, self.sample_goal(rng, start=self.world.start_position)
         if self.config.start_radius > 0.0:
             goal = self.sample_goal(rng)
-            position = self._sample_near(rng, goal, self.config.start_radius)
-        else:
-            position = self.sample_goal(rng)
-            goal = None
-        start = position, quaternion_from_rpy(0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
-        if goal is None:
-            goal = self.sample_goal(rng, start=position)
-        return start, goal
+            return self._random_pose(rng, self._sample_near(rng, goal)), goal
+        start = self._random_pose(rng, self.sample_goal(rng))
+        return start, self.sample_goal(rng, start=start[0])
 
-    def _sample_near(self, rng: np.random.Generator, goal: np.ndarray, radius: float):
-        """A valid start within radius of goal (and min_goal_distance from it), drawn uniformly
-        from the goal region's part of the cube around goal; anywhere when none is found."""
+    @staticmethod
+    def _random_pose(rng: np.random.Generator, position: np.ndarray):
+        return position, quaternion_from_rpy(0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
+
+    def _sample_near(self, rng: np.random.Generator, goal: np.ndarray):
+        """A valid start within start_radius of goal (and min_goal_distance from it), drawn
+        uniformly from the goal region's part of the cube around goal; anywhere when none is."""
+        radius = self.config.start_radius
         low = np.maximum(self.world.goal_low, goal - radius)
         high = np.minimum(self.world.goal_high, goal + radius)
         for _ in range(_GOAL_MAX_BATCHES):
