@@ -10,7 +10,8 @@ API:
         Reads and checks the file; with `agent`, checks the architecture and loads the state
         into it (and the RNG states unless restore_rng=False). Returns the checkpoint dict
         (its "config" rebuilds a matching Agent, its "extra" holds the caller's counters).
-    agent_from_checkpoint(path) -> (Agent, dict)
+    agent_from_checkpoint(path, mirror=None) -> (Agent, dict): a checkpoint trained with
+        mirror_augment > 0 needs the task's mirror (NavTask.mirror()) to rebuild its Agent.
     CheckpointError(ValueError): the one-line error for every unreadable, truncated, foreign or
         mismatching file.
 
@@ -116,12 +117,16 @@ def load_checkpoint(path: str | Path, agent=None, restore_rng: bool = True) -> d
     return payload
 
 
-def agent_from_checkpoint(path: str | Path):
+def agent_from_checkpoint(path: str | Path, mirror=None):
     """A new Agent built from the checkpoint's own config, with its state loaded."""
     from pdsac_learner.sac import Agent
 
     payload = load_checkpoint(path)
-    arch = payload["architecture"]
-    agent = Agent(payload["config"], arch["obs_dim"], arch["act_dim"])
+    arch, cfg = payload["architecture"], payload["config"]
+    if float(cfg.get("mirror_augment", 0.0)) > 0.0 and mirror is None:
+        raise CheckpointError(f"checkpoint {path} was trained with mirror_augment "
+                              f"{cfg['mirror_augment']}: pass the task's mirror "
+                              f"(NavTask.mirror()) to rebuild its agent")
+    agent = Agent(cfg, arch["obs_dim"], arch["act_dim"], mirror=mirror)
     load_checkpoint(path, agent)
     return agent, payload

@@ -85,6 +85,19 @@ def test_agent_from_checkpoint_rebuilds_the_agent(tmp_path):
     assert rebuilt.architecture() == payload["architecture"]
 
 
+
+def test_agent_from_checkpoint_of_a_mirror_trained_agent(tmp_path):
+    cfg = load_config("pdsac", overrides={"actor_hidden": [16], "critic_hidden": [16],
+                                          "mirror_augment": 0.5})
+    mirror = (np.arange(OBS)[::-1].copy(), np.ones(OBS, np.float32),
+              np.array([1.0, -1.0, 1.0], np.float32))
+    save_checkpoint(tmp_path / "m.pt", Agent(cfg, OBS, ACT, mirror=mirror))
+    with pytest.raises(CheckpointError) as err:
+        agent_from_checkpoint(tmp_path / "m.pt")
+    assert "mirror_augment 0.5" in str(err.value) and "\n" not in str(err.value)
+    rebuilt, _ = agent_from_checkpoint(tmp_path / "m.pt", mirror=mirror)
+    assert rebuilt.mirror_p == 0.5 and rebuilt.mirror is not None
+
 def one_line_error(path, agent=None) -> str:
     with pytest.raises(CheckpointError) as err:
         load_checkpoint(path, agent)
