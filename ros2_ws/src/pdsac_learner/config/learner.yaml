@@ -24,5 +24,9 @@
     init_alpha: 0.05            # temperature start: at 1.0 the entropy bonus (~2/step) swamps
                                 # the sparse 200 / -20 rewards for the first ~5k updates
     tau: 0.005                  # Polyak factor (standard SAC; 0.001 is slow for a short run)
+    gamma: 0.995                # discount: at 0.99 a goal 250 steps away is worth 200 x 0.08
+                                # and the critic's Q from env 2's start was flat
+    mirror_augment: 0.5         # left-right mirror images (NavTask.mirror()): env 2 went
+                                # from 50 % (one turning side) to 75 % with it
     replay_ratio: 0.25          # updates per inserted transition (4 env steps per update)
     min_replay: 2000            # transitions before the first update
