@@ -26,6 +26,7 @@ setup(
             "evaluate = pdsac_learner.evaluate:main",
             "eval_run = pdsac_learner.eval_run:main",
             "episode_stats = pdsac_learner.episode_stats:main",
+            "q_grid = pdsac_learner.q_grid:main",
         ],
     },
 )
