@@ -61,7 +61,7 @@ def test_grid_is_the_lower_twins_expected_q(flown, capsys):
 def test_bad_input_is_one_line_and_exit_2(flown, capsys, args, message):
     _, _, ckpt, traj = flown
     base = {"--checkpoint": ckpt, "--trajectories": traj, "--world": "env1"}
-    for flag, value in zip(args[::2], args[1::2]):
+    for flag, value in zip(args[::2], args[1::2], strict=True):
         base[flag] = value
     argv = [v for kv in base.items() for v in kv]
     code = main(argv)

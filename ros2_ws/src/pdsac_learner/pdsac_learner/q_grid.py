@@ -42,7 +42,7 @@ def q_grid(agent, obs: np.ndarray, size: int = 9) -> tuple[np.ndarray, np.ndarra
 
 def format_grid(levels: np.ndarray, q: np.ndarray) -> str:
     head = "linear \\ yaw " + " ".join(f"{v:7.2f}" for v in levels)
-    rows = [f"{lin:12.2f} " + " ".join(f"{v:7.2f}" for v in row) for lin, row in zip(levels, q)]
+    rows = [f"{lin:12.2f} " + " ".join(f"{v:7.2f}" for v in row) for lin, row in zip(levels, q, strict=True)]
     return "\n".join([head, *rows])
 
 
