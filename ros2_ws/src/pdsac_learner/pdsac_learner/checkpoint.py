@@ -100,21 +100,25 @@ def load_checkpoint(path: str | Path, agent=None, restore_rng: bool = True) -> d
             f"checkpoint {path} has version {payload.get('version')}, this code reads {VERSION}"
         )
     if agent is not None:
-        ours = agent.architecture()
-        if payload["architecture"] != ours:
-            raise CheckpointError(
-                f"checkpoint {path} does not match this agent: "
-                f"{_differences(payload['architecture'], ours)}"
-            )
-        try:
-            agent.load_state_dict(payload["agent"])
-        except (KeyError, RuntimeError, ValueError) as err:
-            raise CheckpointError(
-                f"checkpoint {path} has unusable agent state ({_first_line(err)})"
-            ) from None
-        if restore_rng:
-            _set_rng_state(payload["rng"])
+        _load_into(agent, payload, path, restore_rng)
     return payload
+
+
+def _load_into(agent, payload: dict, path: Path, restore_rng: bool) -> None:
+    ours = agent.architecture()
+    if payload["architecture"] != ours:
+        raise CheckpointError(
+            f"checkpoint {path} does not match this agent: "
+            f"{_differences(payload['architecture'], ours)}"
+        )
+    try:
+        agent.load_state_dict(payload["agent"])
+    except (KeyError, RuntimeError, ValueError) as err:
+        raise CheckpointError(
+            f"checkpoint {path} has unusable agent state ({_first_line(err)})"
+        ) from None
+    if restore_rng:
+        _set_rng_state(payload["rng"])
 
 
 def agent_from_checkpoint(path: str | Path, mirror=None):
@@ -128,5 +132,5 @@ def agent_from_checkpoint(path: str | Path, mirror=None):
                               f"{cfg['mirror_augment']}: pass the task's mirror "
                               f"(NavTask.mirror()) to rebuild its agent")
     agent = Agent(cfg, arch["obs_dim"], arch["act_dim"], mirror=mirror)
-    load_checkpoint(path, agent)
+    _load_into(agent, payload, Path(path), restore_rng=True)  # the file is read once
     return agent, payload
