@@ -23,7 +23,7 @@
     tau: 0.001                      # Polyak factor, applied every update
     init_alpha: 1.0
     target_entropy_per_dim: -1.0    # target entropy = this * |A| (-3 for the drone)
-    n_step: 1                       # 1..5, bootstrap gamma^k * (1 - terminated)
+    n_step: 1                       # 1..20, bootstrap gamma^k * (1 - terminated)
     mirror_augment: 0.0             # probability of a sample's left-right mirror image (not in
                                     # the paper; needs a task with a mirror: HydroneNav)
 

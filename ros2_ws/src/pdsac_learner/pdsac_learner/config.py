@@ -37,7 +37,7 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "gamma": ("in (0, 1]", lambda v: 0 < v <= 1),
     "tau": ("in (0, 1]", lambda v: 0 < v <= 1),
     "init_alpha": ("> 0", lambda v: v > 0),
-    "n_step": ("an integer in 1..5", lambda v: 1 <= v <= 5),
+    "n_step": ("an integer in 1..20", lambda v: 1 <= v <= 20),
     "n_atoms": ("an integer >= 2", lambda v: v >= 2),
     "n_quantiles": ("an integer >= 1", lambda v: v >= 1),
     "top_quantiles_to_drop": (">= 0", lambda v: v >= 0),
