@@ -40,7 +40,6 @@ import yaml
 
 from pdsac_learner.atomic import write_text_atomic
 
-OUTCOME_ARRIVED, OUTCOME_ABORTED = 1, 4  # hydrone_msgs/EpisodeStats constants
 EPISODE_FIELDS = ("wall_time", "learner_updates", "actor_id", "role", "policy_version",
                   "episode", "episode_return", "steps", "outcome", "success", "final_distance",
                   "duration", "goal_x", "goal_y", "goal_z")
@@ -444,7 +443,7 @@ class Learner:
     def on_episode(self, msg) -> None:
         if msg.actor_id not in self.known_actors:
             return
-        success = msg.outcome == OUTCOME_ARRIVED
+        success = msg.outcome == type(msg).OUTCOME_ARRIVED  # the message's own constants
         row = {"wall_time": f"{time.time():.3f}", "learner_updates": self.agent.updates,
                "actor_id": msg.actor_id, "role": msg.role, "policy_version": msg.policy_version,
                "episode": msg.episode, "episode_return": f"{msg.episode_return:.3f}",
@@ -454,7 +453,7 @@ class Learner:
                "goal_z": f"{msg.goal.z:.3f}"}
         with self.lock:
             self.episodes_csv.write(row)
-            if msg.role != "evaluate" or msg.outcome == OUTCOME_ABORTED:
+            if msg.role != "evaluate" or msg.outcome == type(msg).OUTCOME_ABORTED:
                 return
             self.eval_returns.append(float(msg.episode_return))
             self.eval_successes.append(success)
