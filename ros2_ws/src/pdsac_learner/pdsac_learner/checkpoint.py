@@ -12,6 +12,8 @@ API:
         (its "config" rebuilds a matching Agent, its "extra" holds the caller's counters).
     agent_from_checkpoint(path, mirror=None) -> (Agent, dict): a checkpoint trained with
         mirror_augment > 0 needs the task's mirror (NavTask.mirror()) to rebuild its Agent.
+    agent_from_payload(payload, path, mirror=None) -> Agent: the same for a payload already read
+        (a caller that looks at the architecture first reads the file once).
     CheckpointError(ValueError): the one-line error for every unreadable, truncated, foreign or
         mismatching file.
 
@@ -123,14 +125,19 @@ def _load_into(agent, payload: dict, path: Path, restore_rng: bool) -> None:
 
 def agent_from_checkpoint(path: str | Path, mirror=None):
     """A new Agent built from the checkpoint's own config, with its state loaded."""
+    payload = load_checkpoint(path)
+    return agent_from_payload(payload, path, mirror), payload
+
+
+def agent_from_payload(payload: dict, path: str | Path, mirror=None):
+    """agent_from_checkpoint for a payload already read by load_checkpoint (path: for errors)."""
     from pdsac_learner.sac import Agent
 
-    payload = load_checkpoint(path)
     arch, cfg = payload["architecture"], payload["config"]
     if float(cfg.get("mirror_augment", 0.0)) > 0.0 and mirror is None:
         raise CheckpointError(f"checkpoint {path} was trained with mirror_augment "
                               f"{cfg['mirror_augment']}: pass the task's mirror "
                               f"(NavTask.mirror()) to rebuild its agent")
     agent = Agent(cfg, arch["obs_dim"], arch["act_dim"], mirror=mirror)
-    _load_into(agent, payload, Path(path), restore_rng=True)  # the file is read once
-    return agent, payload
+    _load_into(agent, payload, Path(path), restore_rng=True)
+    return agent

@@ -19,7 +19,7 @@ import sys
 import numpy as np
 import torch
 
-from pdsac_learner.checkpoint import CheckpointError, agent_from_checkpoint, load_checkpoint
+from pdsac_learner.checkpoint import CheckpointError, agent_from_payload, load_checkpoint
 from pdsac_learner.evaluate import EvaluationError, load_trajectories, make_task
 
 
@@ -55,13 +55,14 @@ def observation(task, traj, step: int) -> np.ndarray:
 def run(args) -> str:
     if args.size < 2:
         raise GridError(f"--size must be >= 2, got {args.size}")
-    obs_dim = load_checkpoint(args.checkpoint)["architecture"]["obs_dim"]
+    payload = load_checkpoint(args.checkpoint)  # read once: its obs_dim picks the task
+    obs_dim = payload["architecture"]["obs_dim"]
     task = make_task(args.world)
     if obs_dim == task.obs_dim + 3:  # trained with include_prev_action
         task = make_task(args.world, {"include_prev_action": True})
     if obs_dim != task.obs_dim:
         raise GridError(f"checkpoint observes {obs_dim} values, {args.world}'s task {task.obs_dim}")
-    agent, _ = agent_from_checkpoint(args.checkpoint, mirror=task.mirror())
+    agent = agent_from_payload(payload, args.checkpoint, mirror=task.mirror())
     try:
         trajectories = load_trajectories(args.trajectories)
     except (OSError, KeyError, ValueError) as err:

@@ -6,6 +6,7 @@ import torch
 from pdsac_learner.checkpoint import (
     CheckpointError,
     agent_from_checkpoint,
+    agent_from_payload,
     load_checkpoint,
     save_checkpoint,
 )
@@ -83,7 +84,8 @@ def test_agent_from_checkpoint_rebuilds_the_agent(tmp_path):
     obs = np.ones((2, OBS), np.float32)
     np.testing.assert_array_equal(rebuilt.act(obs, True), agent.act(obs, True))
     assert rebuilt.architecture() == payload["architecture"]
-
+    from_payload = agent_from_payload(load_checkpoint(tmp_path / "c.pt"), tmp_path / "c.pt")
+    np.testing.assert_array_equal(from_payload.act(obs, True), agent.act(obs, True))
 
 
 def test_agent_from_checkpoint_of_a_mirror_trained_agent(tmp_path):
