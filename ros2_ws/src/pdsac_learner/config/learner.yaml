@@ -20,7 +20,8 @@
     # for the 20-minute main job on 2 cores (scripts/train.sh); the method presets stay as is.
     actor_hidden: [256, 256]    # the authors' code size; ~1.5x the update rate of 3 x 256
     critic_hidden: [256, 256]   # the authors' code size
-    n_step: 5                   # n-step returns (gamma^k bootstrap; the authors stored 5)
+    n_step: 10                  # n-step returns (gamma^k bootstrap; the authors stored 5):
+                                # env 2 went from 75 % at best to 100 % from 70k updates
     init_alpha: 0.05            # temperature start: at 1.0 the entropy bonus (~2/step) swamps
                                 # the sparse 200 / -20 rewards for the first ~5k updates
     tau: 0.005                  # Polyak factor (standard SAC; 0.001 is slow for a short run)
