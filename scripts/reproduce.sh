@@ -30,8 +30,8 @@ metrics.csv, episodes.csv, logs), eval/<world>/<method>/ (eval_<world>.json/.csv
 figures/ (curves_<world>, trajectories_<world>: PNG + PDF), results.md, results.csv,
 timing.csv (wall-clock seconds of every training and evaluation).
 
-Time on the 2-core development machine (measured: 10,000 updates in env1 took 257-287 s of
-training and 7-10 s of evaluation per method, about 36 updates/s plus ~1 min of start-up):
+Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
+training and 6-15 s of evaluation per method, about 36 updates/s plus ~1 min of start-up):
 small about 2 min a run, medium about 15 min, paper about 4 h. The default (12 runs: four
 methods on three worlds) takes about 30 min (small), 3-4 h (medium), 2 days (paper).
 EOF
