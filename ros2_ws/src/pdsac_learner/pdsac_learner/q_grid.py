@@ -5,10 +5,10 @@
 
 The state is rebuilt from the trajectory (the scan, pose and goal of that step) with the same
 NavTask.observe the policy saw. Prints the policy's deterministic action and its Q, then the
-lower twin's expected Q for linear (rows) x yaw (columns) actions in [-1, 1], the vertical action
-held at the policy's. A flat grid means the critic cannot tell the actions apart there (no
-gradient for the actor); a grid whose maximum is far from the policy's action means the actor
-lags the critic. Bad input: one line on stderr, exit 2.
+Q that the actor maximises (Agent.policy_q: the lower twin's expected Q) for linear (rows) x yaw
+(columns) actions in [-1, 1], the vertical action held at the policy's. A flat grid means the
+critic cannot tell the actions apart there (no gradient for the actor); a grid whose maximum is
+far from the policy's action means the actor lags the critic. Bad input: one line on stderr, exit 2.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ def q_grid(agent, obs: np.ndarray, size: int = 9) -> tuple[np.ndarray, np.ndarra
         grid = np.array([[lin, yaw, action[2]] for lin in levels for yaw in levels], np.float32)
         acts = torch.as_tensor(np.vstack([grid, action[None]]))
         out = agent.critic(x.expand(len(acts), -1), acts)
-        q = agent.q_values(out).min(0).values.numpy()
+        q = agent.policy_q(out).numpy()  # the Q the actor ascends
     return levels, q[:-1].reshape(size, size), action, float(q[-1])
 
 

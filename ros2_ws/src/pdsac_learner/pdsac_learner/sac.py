@@ -117,7 +117,8 @@ class Agent:
             return dist.expected_value(out, self.support)
         return out.mean(-1)
 
-    def _policy_q(self, out: torch.Tensor) -> torch.Tensor:
+    def policy_q(self, out: torch.Tensor) -> torch.Tensor:
+        """The Q the actor maximises, [B]: the lower twin's expected Q, or TQC's mean below."""
         if self.kind == "quantile" and self.drop > 0:
             return out.mean((0, 2))  # TQC: mean over all quantiles of all members
         return self.q_values(out).min(0).values
@@ -202,7 +203,7 @@ class Agent:
         # actor (critic weights frozen: their gradients are not needed here)
         self.critic.requires_grad_(False)
         new_actions, log_prob = self.policy.sample(obs)
-        q = self._policy_q(self.critic(obs, new_actions))
+        q = self.policy_q(self.critic(obs, new_actions))
         actor_loss = (alpha * log_prob - q).mean()
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
