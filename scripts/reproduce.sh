@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces the paper's comparison: trains each method on each world for the same number of
 # learner updates (scripts/train.sh), evaluates each final policy on the paper's protocol
-# (pdsac_learner.evaluate: 4 fixed targets x 25 trials), then writes results.md / results.csv
-# next to the paper's numbers and the figures (pdsac_learner.paper_results).
+# (pdsac_learner.evaluate: 4 fixed targets x 25 trials) and every kept checkpoint of the run
+# (pdsac_learner.eval_run), then writes results.md / results.csv next to the paper's numbers,
+# the ordering of the methods at each update count, and the figures (pdsac_learner.paper_results).
 # Re-running the same command continues: finished runs and evaluations are kept.
 set -euo pipefail
 
@@ -26,8 +27,10 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
   -h, --help           this text
 
 Layout of the results folder: runs/<world>/<method>/ (train.sh run directories: checkpoints,
-metrics.csv, episodes.csv, logs), eval/<world>/<method>/ (eval_<world>.json/.csv, trajectories),
-figures/ (curves_<world>, trajectories_<world>: PNG + PDF), results.md, results.csv,
+metrics.csv, episodes.csv, logs; eval/checkpoints_<world>.csv: every kept checkpoint on the
+protocol), eval/<world>/<method>/ (eval_<world>.json/.csv, trajectories), figures/
+(curves_<world>, trajectories_<world>: PNG + PDF), results.md (the table, and the paper's
+ordering PDSAC-P >= PDSAC > SAC-P >= SAC checked at each update count), results.csv,
 timing.csv (wall-clock seconds of every training and evaluation).
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
@@ -127,13 +130,24 @@ for world in "${WORLD_LIST[@]}"; do
     fi
     if [ -f "$eval_dir/eval_$world.json" ] && [ "$eval_dir/eval_$world.json" -nt "$ckpt" ]; then
       echo "reproduce.sh: [$n/$total] $method on $world: evaluated already"
-      continue
+    else
+      echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
+      start=$SECONDS
+      python -m pdsac_learner.evaluate --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
+        --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
+      echo "$world,$method,evaluate,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
     fi
-    echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
-    start=$SECONDS
-    python -m pdsac_learner.evaluate --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
-      --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
-    echo "$world,$method,evaluate,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
+    # Every kept checkpoint on the same protocol: the ordering at equal updates along the way.
+    per_ckpt="$run/eval/checkpoints_$world.csv"
+    if [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; then
+      echo "reproduce.sh: [$n/$total] $method on $world: checkpoints evaluated already"
+    else
+      echo "reproduce.sh: [$n/$total] evaluating every checkpoint of $method on $world"
+      start=$SECONDS
+      python -m pdsac_learner.eval_run "$run" --world "$world" --trials-per-target "$TRIALS" \
+        --seed "$SEED" --no-plot
+      echo "$world,$method,checkpoints,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
+    fi
   done
 done
 

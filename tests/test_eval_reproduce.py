@@ -13,7 +13,14 @@ import torch
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import make_task
-from pdsac_learner.paper_results import PAPER_RESULTS, markdown_table, paper_name
+from pdsac_learner.paper_results import (
+    PAPER_RESULTS,
+    collect_by_updates,
+    markdown_table,
+    ordering_table,
+    ordering_verdict,
+    paper_name,
+)
 from pdsac_learner.sac import Agent
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -64,14 +71,22 @@ def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
     for name in ("curves_env1", "trajectories_env1"):
         for ext in ("png", "pdf"):
             assert (tmp_path / "figures" / f"{name}.{ext}").stat().st_size > 1000
+    # Every checkpoint scored too, and the ordering section built from them.
+    for method in ("sac", "pdsac-p"):
+        per_ckpt = list(csv.DictReader(open(
+            tmp_path / "runs" / "env1" / method / "eval" / "checkpoints_env1.csv")))
+        assert [(r["updates"], float(r["collision_rate"])) for r in per_ckpt] == [("5", 100.0)]
+    assert "## The paper's ordering at equal updates" in md
+    assert "| env1 | 5 | 0 | - | - | 0 | - |" in md  # SAC vs PDSAC-P: no pair of the claim
     timing = list(csv.DictReader(open(tmp_path / "timing.csv")))
-    assert [t["stage"] for t in timing] == ["evaluate", "evaluate"]
+    assert [t["stage"] for t in timing] == ["evaluate", "checkpoints"] * 2
     # A second run keeps what is done.
     again = subprocess.run(
         ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
          "--trials-per-target", "1", "--out", str(tmp_path)],
         capture_output=True, text=True, timeout=120, cwd=ROOT)
     assert again.returncode == 0 and "evaluated already" in again.stdout
+    assert "checkpoints evaluated already" in again.stdout
 
 
 @pytest.mark.parametrize("args, message", [
@@ -96,3 +111,40 @@ def test_markdown_table_marks_missing_numbers():
            "collision_rate": 90.0, "timeout_rate": 0.0, "mean_time_to_goal": None}
     assert "| custom | PDSAC | - | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - |" in (
         markdown_table([row]))
+
+
+def test_ordering_verdict_checks_each_relation_of_the_claim():
+    assert ordering_verdict({"pdsac-p": 100, "pdsac": 75, "sac-p": 50, "sac": 50}) == "holds"
+    # PDSAC > SAC-P is strict; the two >= relations allow ties.
+    assert ordering_verdict({"pdsac-p": 75, "pdsac": 75, "sac-p": 75, "sac": 75}) == (
+        "PDSAC > SAC-P fails (75 vs 75)")
+    assert ordering_verdict({"pdsac-p": 50, "pdsac": 75, "sac-p": 0, "sac": 25}) == (
+        "PDSAC-P >= PDSAC fails (50 vs 75); SAC-P >= SAC fails (0 vs 25)")
+    assert ordering_verdict({"pdsac": 50, "sac-p": 25}) == "holds"  # only the pair present
+    assert ordering_verdict({"sac": 50, "pdsac-p": 25}) == "-"  # no pair of the claim
+
+
+def test_ordering_table_from_checkpoint_evaluations_and_final_rows(tmp_path):
+    def per_checkpoint(world, method, rows, name=None):
+        folder = tmp_path / "runs" / world / method / "eval"
+        folder.mkdir(parents=True, exist_ok=True)
+        with open(folder / f"checkpoints_{name or world}.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["checkpoint", "updates", "success_rate"])
+            w.writerows([[f"ckpt_{u:09d}.pt", u, s] for u, s in rows])
+
+    per_checkpoint("env3", "pdsac-p", [(10000, 75.0), (20000, 50.0)])
+    per_checkpoint("env3", "pdsac", [(10000, 25.0), (20000, 50.0)])
+    per_checkpoint("env3", "pdsac", [(10000, 100.0)], name="other_world")  # not env3: skipped
+    per_checkpoint("env1", "sac", [(10000, 50.0)])
+    final = [{"world": "env3", "method": "pdsac", "updates": 20000, "success_rate": 25.0},
+             {"world": "env3", "method": "sac-p", "updates": 20000, "success_rate": 0.0}]
+    by_updates = collect_by_updates(tmp_path, final)
+    assert by_updates == {("env1", 10000): {"sac": 50.0},
+                          ("env3", 10000): {"pdsac-p": 75.0, "pdsac": 25.0},
+                          ("env3", 20000): {"pdsac-p": 50.0, "pdsac": 25.0, "sac-p": 0.0}}
+    table = ordering_table(by_updates).splitlines()
+    assert table[0] == "| world | updates | SAC | SAC-P | PDSAC | PDSAC-P | PDSAC-P >= PDSAC > SAC-P >= SAC |"
+    assert table[2:] == ["| env1 | 10000 | 50 | - | - | - | - |",
+                         "| env3 | 10000 | - | - | 25 | 75 | holds |",
+                         "| env3 | 20000 | - | 0 | 25 | 50 | holds |"]

@@ -2,6 +2,8 @@
 
     python -m pdsac_learner.paper_results results/NAME     (scripts/reproduce.sh runs it)
 writes results/NAME/results.md and results.csv and the figures in results/NAME/figures.
+results.md also checks the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success, at
+every update count where the runs were scored (their checkpoints, pdsac_learner.eval_run).
 
 Each entry is (success rate %, mean episode reward, std of episode reward) over the paper's
 100 trials (25 per fixed target) with the deterministic policy and the 200 / -20 / 0 reward.
@@ -123,6 +125,61 @@ def markdown_table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# --- the paper's ordering at equal updates --------------------------------------------------
+# Its claim: PDSAC-P >= PDSAC > SAC-P >= SAC (success rate). Each pair is (better, worse, strict).
+ORDERING = (("pdsac-p", "pdsac", False), ("pdsac", "sac-p", True), ("sac-p", "sac", False))
+
+
+def ordering_verdict(success: dict[str, float]) -> str:
+    """Whether the paper's ordering holds among the methods in success ({method: %}): "holds",
+    or the relations that fail, with their numbers; "-" where no pair can be compared."""
+    failed, compared = [], 0
+    for better, worse, strict in ORDERING:
+        if better not in success or worse not in success:
+            continue
+        compared += 1
+        a, b = success[better], success[worse]
+        if (a <= b) if strict else (a < b):
+            sign = ">" if strict else ">="
+            failed.append(f"{paper_name(better)} {sign} {paper_name(worse)} fails "
+                          f"({a:.0f} vs {b:.0f})")
+    if not compared:
+        return "-"
+    return "; ".join(failed) if failed else "holds"
+
+
+def collect_by_updates(results_dir: str | Path, rows: list[dict]) -> dict[tuple, dict]:
+    """{(world, updates): {method: success %}} from every run's per-checkpoint evaluation
+    (runs/<world>/<method>/eval/checkpoints_<world>.csv, pdsac_learner.eval_run) and from the
+    final rows (which win where both exist, as they may use the ROS back end)."""
+    table: dict[tuple, dict] = {}
+    root = Path(results_dir)
+    for path in sorted(root.glob("runs/*/*/eval/checkpoints_*.csv")):
+        world, method = path.parents[2].name, path.parents[1].name
+        if path.stem != f"checkpoints_{world}":
+            continue  # a run scored on another world file
+        with path.open(newline="") as f:
+            for r in csv.DictReader(f):
+                table.setdefault((world, int(r["updates"])), {})[method] = float(
+                    r["success_rate"])
+    for r in rows:
+        if r["updates"] is not None:
+            table.setdefault((r["world"], int(r["updates"])), {})[r["method"]] = r[
+                "success_rate"]
+    return dict(sorted(table.items(), key=lambda kv: (_order(kv[0][0], "")[:2], kv[0][1])))
+
+
+def ordering_table(by_updates: dict[tuple, dict]) -> str:
+    """Success % of every method at each update count, and whether the paper's order holds."""
+    lines = ["| world | updates | " + " | ".join(PAPER_NAMES[m] for m in METHODS) +
+             " | PDSAC-P >= PDSAC > SAC-P >= SAC |",
+             "|---|---:|" + "---:|" * len(METHODS) + "---|"]
+    for (world, updates), success in by_updates.items():
+        cells = " | ".join(_num(success.get(m), ".0f") for m in METHODS)
+        lines.append(f"| {world} | {updates} | {cells} | {ordering_verdict(success)} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -> list[Path]:
     """results.md (table + how it was made) and results.csv in results_dir."""
     out = Path(results_dir)
@@ -136,6 +193,12 @@ def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -
     md += ["The paper's protocol: the world's four fixed targets, 25 trials each, deterministic "
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
            "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "", markdown_table(rows)]
+    by_updates = collect_by_updates(out, rows)
+    if by_updates:
+        md += ["## The paper's ordering at equal updates", "",
+               "Success % on the same protocol at every update count with a checkpoint "
+               "(runs/<world>/<method>/eval/checkpoints_<world>.csv, pdsac_learner.eval_run) "
+               "or a row above.", "", ordering_table(by_updates)]
     paths = [out / "results.md", out / "results.csv"]
     write_text_atomic(paths[0], "\n".join(md))
     write_text_atomic(paths[1], buf.getvalue())
@@ -190,6 +253,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
     print(markdown_table(rows), end="")
+    by_updates = collect_by_updates(root, rows)
+    if by_updates:
+        print(ordering_table(by_updates), end="")
     for path in paths:
         print(path)
     return 0
