@@ -26,7 +26,9 @@ if [ ! -x .venv/bin/python ]; then
   "$python_bin" -m venv .venv || die "could not create .venv with $python_bin"
 fi
 lock_hash=$(sha256sum requirements.lock | cut -d' ' -f1)
-if [ "$(cat "$state/lock.sha" 2>/dev/null)" != "$lock_hash" ]; then
+# The stamp lives in the venv, so a deleted or recreated .venv is always refilled.
+lock_stamp=.venv/hydrone-lock.sha
+if [ "$(cat "$lock_stamp" 2>/dev/null)" != "$lock_hash" ]; then
   echo "bootstrap: installing the pinned packages of requirements.lock (about a minute)"
   log="$state/pip-install.log"
   # Plain pip on purpose: it finds the local CPU build of torch 2.13.0 (uv/poetry would not).
@@ -34,7 +36,7 @@ if [ "$(cat "$state/lock.sha" 2>/dev/null)" != "$lock_hash" ]; then
     why=$(grep -m1 -E '^ERROR' "$log" || tail -n 1 "$log")
     die "package install failed: ${why} (full log: $log)"
   fi
-  echo "$lock_hash" >"$state/lock.sha"
+  echo "$lock_hash" >"$lock_stamp"
 fi
 
 # The rest runs inside the project environment.

@@ -4,6 +4,7 @@ the packages follow the ROS conventions, and hydrone_msgs serializes straight fr
 from __future__ import annotations
 
 import array
+import shutil
 import subprocess
 import time
 import xml.etree.ElementTree as ET
@@ -55,6 +56,25 @@ def test_bootstrap_reports_an_unavailable_package_in_one_line(tmp_path):
     errors = [line for line in out.stderr.splitlines() if line.startswith("bootstrap:")]
     assert len(errors) == 1 and "no-such-package-hydrone-xyz" in errors[0], out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_bootstrap_refills_a_recreated_venv(tmp_path):
+    # The lock's stamp must go with the venv: a deleted .venv is refilled, not trusted.
+    work = tmp_path / "repo"
+    (work / "scripts").mkdir(parents=True)
+    for name in ("bootstrap.sh", "env.sh"):
+        (work / "scripts" / name).write_bytes((ROOT / "scripts" / name).read_bytes())
+    (work / "requirements.lock").write_text("# nothing pinned\n")
+
+    def bootstrap() -> str:  # it stops later (no colcon in this venv); the pip step is ours
+        return subprocess.run(["bash", "scripts/bootstrap.sh"], cwd=work, capture_output=True,
+                              text=True, timeout=300).stdout
+
+    assert "installing the pinned packages" in bootstrap()
+    assert (work / ".venv" / "hydrone-lock.sha").is_file()
+    assert "installing the pinned packages" not in bootstrap()
+    shutil.rmtree(work / ".venv")
+    assert "installing the pinned packages" in bootstrap()
 
 
 @pytest.mark.parametrize("pkg", PY_PACKAGES)
