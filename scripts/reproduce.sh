@@ -120,6 +120,12 @@ for world in "${WORLD_LIST[@]}"; do
       echo "reproduce.sh: [$n/$total] $method on $world: trained already ($(basename "$ckpt"))"
     else
       resume=(); [ -n "$ckpt" ] && resume=(--resume)
+      if [ -z "$ckpt" ] && { [ -e "$run/metrics.csv" ] || [ -e "$run/episodes.csv" ]; }; then
+        # Stopped before its first checkpoint: nothing to resume; keep it aside, start over.
+        aside="$run.incomplete-$(date +%Y%m%d-%H%M%S)"
+        mv "$run" "$aside"
+        echo "reproduce.sh: [$n/$total] $method on $world had no checkpoint yet; moved to $aside"
+      fi
       echo "reproduce.sh: [$n/$total] training $method on $world for $UPDATES updates"
       start=$SECONDS
       scripts/train.sh --method "$method" --world "$world" --updates "$UPDATES" --out "$run" \

@@ -106,6 +106,10 @@ OUT="${OUT:-runs/$METHOD-$(basename "${WORLD%.yaml}")-$(date +%Y%m%d-%H%M%S)}"
 if ! $RESUME && [ -d "$OUT/checkpoints" ] && [ -n "$(ls -A "$OUT/checkpoints" 2>/dev/null)" ]; then
   die "$OUT already holds a run; pass --resume to continue it or choose another --out"
 fi
+if ! $RESUME && { [ -e "$OUT/metrics.csv" ] || [ -e "$OUT/episodes.csv" ]; }; then
+  # A run stopped before its first checkpoint: its logs would mix with this run's.
+  die "$OUT holds the logs of an earlier run but no checkpoint to resume; remove it or choose another --out"
+fi
 mkdir -p "$OUT/logs"
 OUT="$(cd "$OUT" && pwd)"
 

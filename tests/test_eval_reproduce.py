@@ -89,6 +89,21 @@ def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
     assert "checkpoints evaluated already" in again.stdout
 
 
+def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
+    run = tmp_path / "runs" / "env1" / "sac"
+    (run / "logs").mkdir(parents=True)
+    (run / "episodes.csv").write_text("wall_time,learner_updates\n1.0,0\n")
+    # The bogus train.sh argument stops the pipeline right after the move, before training.
+    proc = subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+         "--out", str(tmp_path), "--train-arg", "--bogus"],
+        capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert proc.returncode != 0 and "unknown argument '--bogus'" in proc.stderr
+    aside = [p for p in run.parent.iterdir() if p.name.startswith("sac.incomplete-")]
+    assert len(aside) == 1 and f"had no checkpoint yet; moved to {aside[0]}" in proc.stdout
+    assert (aside[0] / "episodes.csv").read_text() == "wall_time,learner_updates\n1.0,0\n"
+
+
 @pytest.mark.parametrize("args, message", [
     (["--budget", "huge"], "unknown budget 'huge'"),
     (["--methods", "sac,dqn"], "unknown method 'dqn'"),

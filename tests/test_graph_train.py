@@ -48,6 +48,25 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                                      text=True, timeout=30).stdout
 
 
+def test_train_sh_refuses_to_mix_with_an_earlier_run(tmp_path):
+    out = tmp_path / "run"
+    (out / "checkpoints").mkdir(parents=True)
+    logs = "wall_time,updates\n1.0,100\n"
+    (out / "metrics.csv").write_text(logs)
+
+    def refused() -> str:
+        done = subprocess.run(["bash", str(TRAIN_SH), "--out", str(out)], capture_output=True,
+                              text=True, timeout=30)
+        assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+        return done.stderr
+
+    # Stopped before its first checkpoint: a new run would append to its logs.
+    assert "holds the logs of an earlier run but no checkpoint to resume" in refused()
+    (out / "checkpoints" / "ckpt_000000100.pt").write_bytes(b"x")
+    assert "already holds a run; pass --resume" in refused()
+    assert (out / "metrics.csv").read_text() == logs  # untouched
+
+
 def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     """The explorer runs 3 envs through its sim's batched lockstep (the evaluator one). 600
     updates: the 3 envs fill the replay fast, and explorer episodes with weights must follow."""
