@@ -34,9 +34,10 @@ ordering PDSAC-P >= PDSAC > SAC-P >= SAC checked at each update count), results.
 timing.csv (wall-clock seconds of every training and evaluation).
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
-training and 6-15 s of evaluation per method, about 36 updates/s plus ~1 min of start-up):
-small about 2 min a run, medium about 15 min, paper about 4 h. The default (12 runs: four
-methods on three worlds) takes about 30 min (small), 3-4 h (medium), 2 days (paper).
+training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
+training and about 1 min of evaluation per run): small about 2 min a run, medium about 14 min,
+paper about 4 h. The default (12 runs: four methods on three worlds) takes about 30 min
+(small), 3 h (medium), 2 days (paper).
 EOF
 }
 
