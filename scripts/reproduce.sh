@@ -104,6 +104,12 @@ newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update
   [ -n "$f" ] && echo "$f"
 }
 checkpoint_updates() { local b; b=$(basename "$1" .pt); echo $((10#${b#ckpt_})); }
+timed() {  # timed STAGE UPDATES CMD...: runs CMD, appends its wall-clock seconds to timing.csv
+  local stage="$1" updates="$2" start=$SECONDS
+  shift 2
+  "$@"
+  echo "$world,$method,$stage,$updates,$((SECONDS - start))" >>"$TIMING"
+}
 
 on_signal() { trap '' INT TERM; echo "reproduce.sh: interrupted; rerun the same command to continue" >&2; exit 130; }
 trap on_signal INT TERM
@@ -128,10 +134,8 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: [$n/$total] $method on $world had no checkpoint yet; moved to $aside"
       fi
       echo "reproduce.sh: [$n/$total] training $method on $world for $UPDATES updates"
-      start=$SECONDS
-      scripts/train.sh --method "$method" --world "$world" --updates "$UPDATES" --out "$run" \
-        --no-final-eval "${resume[@]}" "${TRAIN_ARGS[@]}"
-      echo "$world,$method,train,$UPDATES,$((SECONDS - start))" >>"$TIMING"
+      timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
+        --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" "${TRAIN_ARGS[@]}"
       ckpt=$(newest_checkpoint "$run" || true)
       [ -n "$ckpt" ] || die "$method on $world left no checkpoint in $run/checkpoints"
     fi
@@ -139,10 +143,9 @@ for world in "${WORLD_LIST[@]}"; do
       echo "reproduce.sh: [$n/$total] $method on $world: evaluated already"
     else
       echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
-      start=$SECONDS
-      python -m pdsac_learner.evaluate --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
-        --trials-per-target "$TRIALS" --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
-      echo "$world,$method,evaluate,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
+      timed evaluate "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluate \
+        --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" --trials-per-target "$TRIALS" \
+        --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
     fi
     # Every kept checkpoint on the same protocol: the ordering at equal updates along the way.
     per_ckpt="$run/eval/checkpoints_$world.csv"
@@ -150,10 +153,8 @@ for world in "${WORLD_LIST[@]}"; do
       echo "reproduce.sh: [$n/$total] $method on $world: checkpoints evaluated already"
     else
       echo "reproduce.sh: [$n/$total] evaluating every checkpoint of $method on $world"
-      start=$SECONDS
-      python -m pdsac_learner.eval_run "$run" --world "$world" --trials-per-target "$TRIALS" \
-        --seed "$SEED" --no-plot
-      echo "$world,$method,checkpoints,$(checkpoint_updates "$ckpt"),$((SECONDS - start))" >>"$TIMING"
+      timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.eval_run "$run" \
+        --world "$world" --trials-per-target "$TRIALS" --seed "$SEED" --no-plot
     fi
   done
 done

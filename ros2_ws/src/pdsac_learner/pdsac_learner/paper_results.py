@@ -180,8 +180,10 @@ def ordering_table(by_updates: dict[tuple, dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -> list[Path]:
-    """results.md (table + how it was made) and results.csv in results_dir."""
+def write_report(results_dir: str | Path, rows: list[dict], by_updates: dict[tuple, dict],
+                 command: str = "") -> list[Path]:
+    """results.md (table, ordering by updates (collect_by_updates), how it was made) and
+    results.csv in results_dir."""
     out = Path(results_dir)
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=CSV_FIELDS, extrasaction="ignore")
@@ -193,7 +195,6 @@ def write_report(results_dir: str | Path, rows: list[dict], command: str = "") -
     md += ["The paper's protocol: the world's four fixed targets, 25 trials each, deterministic "
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
            "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "", markdown_table(rows)]
-    by_updates = collect_by_updates(out, rows)
     if by_updates:
         md += ["## The paper's ordering at equal updates", "",
                "Success % on the same protocol at every update count with a checkpoint "
@@ -246,14 +247,14 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         rows = collect(root)
-        paths = write_report(root, rows, args.command)
+        by_updates = collect_by_updates(root, rows)
+        paths = write_report(root, rows, by_updates, args.command)
         if not args.no_figures:
             paths += write_figures(root)
     except (OSError, ValueError, KeyError) as err:
         print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
     print(markdown_table(rows), end="")
-    by_updates = collect_by_updates(root, rows)
     if by_updates:
         print(ordering_table(by_updates), end="")
     for path in paths:
