@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Reproduces the paper's comparison: trains each method on each world for the same number of
-# learner updates (scripts/train.sh), evaluates each final policy on the paper's protocol
+# Reproduces the paper's comparison: trains each method on each world, once per seed, for the
+# same number of learner updates (scripts/train.sh), evaluates each final policy on the paper's protocol
 # (pdsac_learner.evaluate: 4 fixed targets x 25 trials) and every kept checkpoint of the run
 # (pdsac_learner.eval_run), then writes results.md / results.csv next to the paper's numbers,
 # the ordering of the methods at each update count, and the figures (pdsac_learner.paper_results).
@@ -18,26 +18,30 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
   --updates N          learner updates per run (overrides --budget)
   --worlds LIST        comma-separated worlds                         (default env1,env2,env3)
   --methods LIST       comma-separated methods               (default sac,sac-p,pdsac,pdsac-p)
+  --seeds LIST         comma-separated training seeds, one run per method, world and seed
+                       (train.sh --seed)                                    (default 0)
   --out DIR            results folder                     (default results/<budget>)
   --trials-per-target N  evaluation trials per target                    (default 25)
-  --seed S             evaluation seed                                      (default 0)
+  --eval-seed S        evaluation seed (the same for every run)             (default 0)
   --backend B          evaluation back end: inprocess | ros            (default inprocess)
   --train-arg ARG      extra argument for scripts/train.sh (repeatable), e.g.
                        --train-arg --param --train-arg replay_ratio:=0.5
   -h, --help           this text
 
-Layout of the results folder: runs/<world>/<method>/ (train.sh run directories: checkpoints,
-metrics.csv, episodes.csv, logs; eval/checkpoints_<world>.csv: every kept checkpoint on the
-protocol), eval/<world>/<method>/ (eval_<world>.json/.csv, trajectories), figures/
-(curves_<world>, trajectories_<world>: PNG + PDF), results.md (the table, and the paper's
-ordering PDSAC-P >= PDSAC > SAC-P >= SAC checked at each update count), results.csv,
-timing.csv (wall-clock seconds of every training and evaluation).
+Layout of the results folder: runs/<world>/<method>/seed<N>/ (train.sh run directories:
+checkpoints, metrics.csv, episodes.csv, logs; eval/checkpoints_<world>.csv: every kept
+checkpoint on the protocol), eval/<world>/<method>/seed<N>/ (eval_<world>.json/.csv,
+trajectories), figures/ (curves_<world>: the mean over seeds with a min-max band;
+trajectories_<world>: PNG + PDF), results.md (the table over seeds, and the paper's ordering
+PDSAC-P >= PDSAC > SAC-P >= SAC checked on the means at each update count), results.csv (one
+row per world, method and update count), results_by_seed.csv, timing.csv (wall-clock seconds
+of every training and evaluation).
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
 training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
 training and about 1 min of evaluation per run): small about 2 min a run, medium about 14 min,
-paper about 4 h. The default (12 runs: four methods on three worlds) takes about 30 min
-(small), 3 h (medium), 2 days (paper).
+paper about 4 h. The default (12 runs: four methods on three worlds, one seed) takes about
+30 min (small), 3 h (medium), 2 days (paper); each further seed as long again.
 EOF
 }
 
@@ -45,7 +49,7 @@ die() { echo "reproduce.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
-TRIALS=25 SEED=0 BACKEND=inprocess TRAIN_ARGS=()
+TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=()
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 
@@ -58,7 +62,9 @@ while [ $# -gt 0 ]; do
     --methods) need_value "$@"; METHODS="$2"; shift 2 ;;
     --out) need_value "$@"; OUT="$2"; shift 2 ;;
     --trials-per-target) need_value "$@"; TRIALS="$2"; shift 2 ;;
-    --seed) need_value "$@"; SEED="$2"; shift 2 ;;
+    --seeds) need_value "$@"; SEEDS="$2"; shift 2 ;;
+    --eval-seed) need_value "$@"; EVAL_SEED="$2"; shift 2 ;;
+    --seed) die "--seed is ambiguous: --seeds LIST (training) or --eval-seed S (evaluation)" ;;
     --backend) need_value "$@"; BACKEND="$2"; shift 2 ;;
     --train-arg) need_value "$@"; TRAIN_ARGS+=("$2"); shift 2 ;;
     *) die "unknown argument '$1' (see --help)" ;;
@@ -74,12 +80,20 @@ esac
 UPDATES="${UPDATES:-$BUDGET_UPDATES}"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
 is_uint "$TRIALS" && [ "$TRIALS" -ge 1 ] || die "--trials-per-target must be an integer >= 1"
-is_uint "$SEED" || die "--seed must be a non-negative integer, got '$SEED'"
+is_uint "$EVAL_SEED" || die "--eval-seed must be a non-negative integer, got '$EVAL_SEED'"
 case "$BACKEND" in inprocess|ros) ;; *) die "unknown backend '$BACKEND' (inprocess or ros)" ;; esac
 IFS=, read -r -a WORLD_LIST <<<"$WORLDS"
 IFS=, read -r -a METHOD_LIST <<<"$METHODS"
 [ ${#WORLD_LIST[@]} -ge 1 ] || die "--worlds is empty"
 [ ${#METHOD_LIST[@]} -ge 1 ] || die "--methods is empty"
+IFS=, read -r -a SEED_LIST <<<"$SEEDS"
+[ ${#SEED_LIST[@]} -ge 1 ] || die "--seeds is empty"
+for s in "${SEED_LIST[@]}"; do
+  is_uint "$s" || die "--seeds wants non-negative integers, got '$s'"
+done
+for a in "${TRAIN_ARGS[@]}"; do  # the run folders are named after the seeds
+  [[ "$a" == seed:=* ]] && die "give training seeds with --seeds, not --train-arg $a"
+done
 for m in "${METHOD_LIST[@]}"; do
   case "$m" in sac|sac-p|pdsac|pdsac-p) ;; *) die "unknown method '$m' (sac, sac-p, pdsac, pdsac-p)" ;; esac
 done
@@ -89,14 +103,21 @@ done
 [ -x "$ROOT/scripts/train.sh" ] || die "scripts/train.sh is missing"
 
 OUT="${OUT:-results/$BUDGET}"
+for old in "$OUT"/runs/*/*/checkpoints "$OUT"/eval/*/*/eval_*.json; do
+  # Folders of the one-seed layout (before seed<N>/): mixing them in would hide those runs.
+  [ -e "$old" ] && die "$(dirname "$old") is in the one-seed layout; move its contents into $(dirname "$old")/seed0 (the seed it was trained with)"
+done
+if [ -f "$OUT/timing.csv" ] && [ "$(head -n 1 "$OUT/timing.csv")" != "world,method,seed,stage,updates,seconds" ]; then
+  die "$OUT/timing.csv has no seed column (an earlier version wrote it); rename it to keep it"
+fi
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"
 cd "$ROOT"
 # shellcheck disable=SC1091
 . scripts/env.sh
 TIMING="$OUT/timing.csv"
-[ -f "$TIMING" ] || echo "world,method,stage,updates,seconds" >"$TIMING"
-COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --trials-per-target $TRIALS --seed $SEED --backend $BACKEND"
+[ -f "$TIMING" ] || echo "world,method,seed,stage,updates,seconds" >"$TIMING"
+COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --seeds $SEEDS --trials-per-target $TRIALS --eval-seed $EVAL_SEED --backend $BACKEND"
 
 newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
   local f
@@ -108,54 +129,61 @@ timed() {  # timed STAGE UPDATES CMD...: runs CMD, appends its wall-clock second
   local stage="$1" updates="$2" start=$SECONDS
   shift 2
   "$@"
-  echo "$world,$method,$stage,$updates,$((SECONDS - start))" >>"$TIMING"
+  echo "$world,$method,$seed,$stage,$updates,$((SECONDS - start))" >>"$TIMING"
 }
 
 on_signal() { trap '' INT TERM; echo "reproduce.sh: interrupted; rerun the same command to continue" >&2; exit 130; }
 trap on_signal INT TERM
 
-total=$(( ${#WORLD_LIST[@]} * ${#METHOD_LIST[@]} ))
+total=$(( ${#WORLD_LIST[@]} * ${#SEED_LIST[@]} * ${#METHOD_LIST[@]} ))
 n=0
-echo "reproduce.sh: ${METHOD_LIST[*]} on ${WORLD_LIST[*]}, $UPDATES updates each, results in $OUT"
+echo "reproduce.sh: ${METHOD_LIST[*]} on ${WORLD_LIST[*]}, seeds ${SEED_LIST[*]}, $UPDATES updates each, results in $OUT"
+# World by world, and within a world seed by seed: each seed's comparison of the methods is
+# complete before the next seed starts.
 for world in "${WORLD_LIST[@]}"; do
-  for method in "${METHOD_LIST[@]}"; do
-    n=$((n + 1))
-    run="$OUT/runs/$world/$method"
-    eval_dir="$OUT/eval/$world/$method"
-    ckpt=$(newest_checkpoint "$run" || true)
-    if [ -n "$ckpt" ] && [ "$(checkpoint_updates "$ckpt")" -ge "$UPDATES" ]; then
-      echo "reproduce.sh: [$n/$total] $method on $world: trained already ($(basename "$ckpt"))"
-    else
-      resume=(); [ -n "$ckpt" ] && resume=(--resume)
-      if [ -z "$ckpt" ] && { [ -e "$run/metrics.csv" ] || [ -e "$run/episodes.csv" ]; }; then
-        # Stopped before its first checkpoint: nothing to resume; keep it aside, start over.
-        aside="$run.incomplete-$(date +%Y%m%d-%H%M%S)"
-        mv "$run" "$aside"
-        echo "reproduce.sh: [$n/$total] $method on $world had no checkpoint yet; moved to $aside"
-      fi
-      echo "reproduce.sh: [$n/$total] training $method on $world for $UPDATES updates"
-      timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
-        --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" "${TRAIN_ARGS[@]}"
+  for seed in "${SEED_LIST[@]}"; do
+    for method in "${METHOD_LIST[@]}"; do
+      n=$((n + 1))
+      what="[$n/$total] $method on $world, seed $seed"
+      run="$OUT/runs/$world/$method/seed$seed"
+      eval_dir="$OUT/eval/$world/$method/seed$seed"
       ckpt=$(newest_checkpoint "$run" || true)
-      [ -n "$ckpt" ] || die "$method on $world left no checkpoint in $run/checkpoints"
-    fi
-    if [ -f "$eval_dir/eval_$world.json" ] && [ "$eval_dir/eval_$world.json" -nt "$ckpt" ]; then
-      echo "reproduce.sh: [$n/$total] $method on $world: evaluated already"
-    else
-      echo "reproduce.sh: [$n/$total] evaluating $method on $world ($(basename "$ckpt"))"
-      timed evaluate "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluate \
-        --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" --trials-per-target "$TRIALS" \
-        --seed "$SEED" --out "$eval_dir" --label "$method" --no-plot
-    fi
-    # Every kept checkpoint on the same protocol: the ordering at equal updates along the way.
-    per_ckpt="$run/eval/checkpoints_$world.csv"
-    if [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; then
-      echo "reproduce.sh: [$n/$total] $method on $world: checkpoints evaluated already"
-    else
-      echo "reproduce.sh: [$n/$total] evaluating every checkpoint of $method on $world"
-      timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.eval_run "$run" \
-        --world "$world" --trials-per-target "$TRIALS" --seed "$SEED" --no-plot
-    fi
+      if [ -n "$ckpt" ] && [ "$(checkpoint_updates "$ckpt")" -ge "$UPDATES" ]; then
+        echo "reproduce.sh: $what: trained already ($(basename "$ckpt"))"
+      else
+        resume=(); [ -n "$ckpt" ] && resume=(--resume)
+        if [ -z "$ckpt" ] && { [ -e "$run/metrics.csv" ] || [ -e "$run/episodes.csv" ]; }; then
+          # Stopped before its first checkpoint: nothing to resume; keep it aside, start over.
+          aside="$run.incomplete-$(date +%Y%m%d-%H%M%S)"
+          mv "$run" "$aside"
+          echo "reproduce.sh: $what had no checkpoint yet; moved to $aside"
+        fi
+        echo "reproduce.sh: $what: training for $UPDATES updates"
+        timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
+          --seed "$seed" --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" \
+          "${TRAIN_ARGS[@]}"
+        ckpt=$(newest_checkpoint "$run" || true)
+        [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
+      fi
+      if [ -f "$eval_dir/eval_$world.json" ] && [ "$eval_dir/eval_$world.json" -nt "$ckpt" ]; then
+        echo "reproduce.sh: $what: evaluated already"
+      else
+        echo "reproduce.sh: $what: evaluating $(basename "$ckpt")"
+        timed evaluate "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluate \
+          --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
+          --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --out "$eval_dir" --label "$method" \
+          --no-plot
+      fi
+      # Every kept checkpoint on the same protocol: the ordering at equal updates along the way.
+      per_ckpt="$run/eval/checkpoints_$world.csv"
+      if [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; then
+        echo "reproduce.sh: $what: checkpoints evaluated already"
+      else
+        echo "reproduce.sh: $what: evaluating every checkpoint"
+        timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.eval_run \
+          "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot
+      fi
+    done
   done
 done
 

@@ -20,6 +20,9 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
                        (the sim gets n_envs N; the evaluator always runs 1)     (default 1)
   --out DIR            run directory (default runs/<method>-<world>-<time>)
   --resume             continue the run in --out from its newest checkpoint
+  --seed S             seed of the learner and the actors (actor i: S + i; each reseeds its
+                       sim)  (default: the YAML's, 0); the same as --param seed:=S
+                       --actor-param seed:=S
   --learner-domain D   ROS domain of the learner (default 10)
   --sim-domain-base B  actor i and its sim use domain B+i (default 11)
   --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
@@ -40,7 +43,7 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
-LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
+SEED="" LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
 # 1 env per explorer by default: at replay ratio 0.25 the learner needs ~150 env steps/s, which
 # 4 single-env explorers exceed, so more envs would only take CPU from the learner.
 ENVS_PER_ACTOR=1
@@ -66,6 +69,7 @@ while [ $# -gt 0 ]; do
     --envs-per-actor) need_value "$@"; ENVS_PER_ACTOR="$2"; shift 2 ;;
     --out) need_value "$@"; OUT="$2"; shift 2 ;;
     --resume) RESUME=true; shift ;;
+    --seed) need_value "$@"; SEED="$2"; shift 2 ;;
     --learner-domain) need_value "$@"; LEARNER_DOMAIN="$2"; shift 2 ;;
     --sim-domain-base) need_value "$@"; SIM_BASE="$2"; shift 2 ;;
     --param) need_value "$@"; check_param "$1" "$2"; LEARNER_PARAMS+=("$2"); shift 2 ;;
@@ -92,6 +96,11 @@ UPDATES="${UPDATES:-$DEFAULT_UPDATES}"
 is_uint "$ENVS_PER_ACTOR" && [ "$ENVS_PER_ACTOR" -ge 1 ] || die "--envs-per-actor must be an integer >= 1, got '$ENVS_PER_ACTOR'"
 is_uint "$NICE" && [ "$NICE" -le 19 ] || die "--nice must be an integer in 0..19, got '$NICE'"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
+if [ -n "$SEED" ]; then  # first, so that an explicit --param / --actor-param seed:= wins
+  is_uint "$SEED" || die "--seed must be a non-negative integer, got '$SEED'"
+  LEARNER_PARAMS=("seed:=$SEED" "${LEARNER_PARAMS[@]}")
+  ACTOR_PARAMS=("seed:=$SEED" "${ACTOR_PARAMS[@]}")
+fi
 is_uint "$LEARNER_DOMAIN" && [ "$LEARNER_DOMAIN" -le 232 ] || die "--learner-domain must be in 0..232"
 is_uint "$SIM_BASE" && [ $((SIM_BASE + ACTORS - 1)) -le 232 ] || die "--sim-domain-base + actors must stay in 0..232"
 if [ "$LEARNER_DOMAIN" -ge "$SIM_BASE" ] && [ "$LEARNER_DOMAIN" -lt $((SIM_BASE + ACTORS)) ]; then

@@ -16,6 +16,7 @@ from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import evaluate, load_trajectories, main, make_task, write_results
 from pdsac_learner.plots import (
+    mean_curve,
     moving_average,
     plot_training_curves,
     plot_trajectories,
@@ -133,6 +134,19 @@ def test_training_curves_from_episodes_csv(tmp_path):
     assert len(updates) == 300 and returns.max() == 200.0 and 999.0 not in returns
     paths = plot_training_curves(runs, tmp_path / "fig3", title="env1")
     assert [p.suffix for p in paths] == [".png", ".pdf"]
+    _png_ok(paths[0])
+
+
+def test_seeds_of_a_method_give_a_mean_curve_and_band(tmp_path):
+    flat = (np.arange(0, 101, 10.0), np.zeros(11))
+    rising = (np.arange(50, 201, 10.0), np.arange(50, 201, 10.0))  # returns = updates
+    grid, mean, low, high = mean_curve([flat, rising], window=1, points=6)
+    # Only the updates both runs cover: 50 to 100.
+    assert grid.tolist() == [50.0, 60.0, 70.0, 80.0, 90.0, 100.0]
+    assert np.allclose(mean, grid / 2) and np.allclose(low, 0) and np.allclose(high, grid)
+    assert all(a.size == 0 for a in mean_curve([(np.zeros(0), np.zeros(0))]))
+    paths = plot_training_curves({"SAC": [flat, rising], "PDSAC": [rising]},
+                                 tmp_path / "seeds", title="env2")
     _png_ok(paths[0])
 
 

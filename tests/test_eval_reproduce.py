@@ -5,9 +5,11 @@ to evaluation, the table and the figures)."""
 from __future__ import annotations
 
 import csv
+import math
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 from pdsac_learner.checkpoint import save_checkpoint
@@ -15,6 +17,7 @@ from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import make_task
 from pdsac_learner.paper_results import (
     PAPER_RESULTS,
+    aggregate,
     collect_by_updates,
     markdown_table,
     ordering_table,
@@ -27,12 +30,14 @@ ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "reproduce.sh"
 
 
-def _climbing_checkpoint(path: Path, method: str) -> None:
+def _climbing_checkpoint(path: Path, method: str, climb: float = 5.0) -> None:
+    """climb 5: tanh(mean) ~ (0, 0, 1), into the ceiling in 31 steps; climb 0: hovers (times
+    out)."""
     cfg = load_config(method, overrides={"actor_hidden": [16], "critic_hidden": [16]})
     agent = Agent(cfg, make_task("env1").obs_dim, 3)
-    with torch.no_grad():  # tanh(mean) ~ (0, 0, 1): climbs into the ceiling in 31 steps
+    with torch.no_grad():
         agent.policy.net[-1].weight.zero_()
-        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, climb, 0.0, 0.0, 0.0]))
     agent.updates = 5  # as if trained for 5 updates
     save_checkpoint(path, agent)
 
@@ -45,52 +50,71 @@ def test_paper_numbers_are_the_tables():
 
 
 def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
-    for method in ("sac", "pdsac-p"):
-        run = tmp_path / "runs" / "env1" / method
+    """SAC with two seeds (seed 0 climbs into the ceiling, seed 1 hovers until the timeout),
+    PDSAC-P with one (climbs): the table pools the seeds."""
+    runs = [("sac", 0, 5.0), ("sac", 1, 0.0), ("pdsac-p", 0, 5.0)]
+    for method, seed, climb in runs:
+        run = tmp_path / "runs" / "env1" / method / f"seed{seed}"
         (run / "checkpoints").mkdir(parents=True)
-        _climbing_checkpoint(run / "checkpoints" / "ckpt_000000005.pt", method)
+        _climbing_checkpoint(run / "checkpoints" / "ckpt_000000005.pt", method, climb)
         with open(run / "episodes.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["learner_updates", "role", "episode_return", "outcome"])
-            w.writerows([[i, "evaluate", -20.0, 2] for i in range(5)])
-    proc = subprocess.run(
-        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac,pdsac-p",
-         "--trials-per-target", "1", "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=150, cwd=ROOT)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-    assert proc.stdout.count("trained already") == 2
+            w.writerows([[i, "evaluate", -20.0 * (1 - seed), 2] for i in range(5)])
+    def reproduce(methods, seeds):
+        proc = subprocess.run(
+            ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", methods,
+             "--seeds", seeds, "--trials-per-target", "1", "--out", str(tmp_path)],
+            capture_output=True, text=True, timeout=150, cwd=ROOT)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        return proc.stdout
+
+    assert reproduce("pdsac-p", "0").count("trained already") == 1
+    out = reproduce("sac", "0,1")
+    assert "[2/2] sac on env1, seed 1: trained already" in out
     with open(tmp_path / "results.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    assert [(r["world"], r["method"]) for r in rows] == [("env1", "sac"), ("env1", "pdsac-p")]
-    assert all(float(r["collision_rate"]) == 100.0 and r["trials"] == "4" for r in rows)
+    assert [(r["world"], r["method"], r["seeds"]) for r in rows] == [
+        ("env1", "sac", "0;1"), ("env1", "pdsac-p", "0")]
+    sac, pdsac_p = rows
+    assert (sac["trials"], float(sac["collision_rate"]), float(sac["timeout_rate"])) == (
+        "8", 50.0, 50.0)
+    # Pooled over the 8 trials: four -20 and four 0 rewards.
+    assert float(sac["reward_mean"]) == -10.0
+    assert math.isclose(float(sac["reward_std"]), math.sqrt(800 / 7), rel_tol=1e-6)
+    assert (pdsac_p["trials"], float(pdsac_p["collision_rate"])) == ("4", 100.0)
     assert [float(r["paper_success_rate"]) for r in rows] == [50.0, 100.0]
     assert [r["updates"] for r in rows] == ["5", "5"]
+    with open(tmp_path / "results_by_seed.csv", newline="") as f:
+        by_seed = list(csv.DictReader(f))
+    assert [(r["method"], r["seed"], float(r["timeout_rate"])) for r in by_seed] == [
+        ("sac", "0", 0.0), ("sac", "1", 100.0), ("pdsac-p", "0", 0.0)]
     md = (tmp_path / "results.md").read_text()
-    assert "| env1 | PDSAC-P | 5 | 0.00 | 100.00 | -20.00 +- 0.00 | 200.00 +- 0.00 |" in md
-    assert "scripts/reproduce.sh --budget small --updates 5" in md
+    assert "| env1 | PDSAC-P | 5 | 0 | 0.00 | 100.00 | -20.00 +- 0.00 | 200.00 +- 0.00 |" in md
+    assert "| env1 | SAC | 5 | 0, 1 | 0.00 (0, 0) | 50.00 | -10.00 +- 10.69 |" in md
+    assert "scripts/reproduce.sh --budget small --updates 5 --worlds env1 --methods sac " \
+        "--seeds 0,1" in md
     for name in ("curves_env1", "trajectories_env1"):
         for ext in ("png", "pdf"):
             assert (tmp_path / "figures" / f"{name}.{ext}").stat().st_size > 1000
     # Every checkpoint scored too, and the ordering section built from them.
-    for method in ("sac", "pdsac-p"):
-        per_ckpt = list(csv.DictReader(open(
-            tmp_path / "runs" / "env1" / method / "eval" / "checkpoints_env1.csv")))
-        assert [(r["updates"], float(r["collision_rate"])) for r in per_ckpt] == [("5", 100.0)]
+    for method, seed, climb in runs:
+        per_ckpt = list(csv.DictReader(open(tmp_path / "runs" / "env1" / method /
+                                            f"seed{seed}" / "eval" / "checkpoints_env1.csv")))
+        assert [(r["updates"], float(r["collision_rate"])) for r in per_ckpt] == [
+            ("5", 100.0 if climb else 0.0)]
     assert "## The paper's ordering at equal updates" in md
-    assert "| env1 | 5 | 0 | - | - | 0 | - |" in md  # SAC vs PDSAC-P: no pair of the claim
+    assert "| env1 | 5 | 0 (0, 0) | - | - | 0 | - |" in md  # SAC vs PDSAC-P: no pair of the claim
     timing = list(csv.DictReader(open(tmp_path / "timing.csv")))
-    assert [t["stage"] for t in timing] == ["evaluate", "checkpoints"] * 2
-    # A second run keeps what is done.
-    again = subprocess.run(
-        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
-         "--trials-per-target", "1", "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=120, cwd=ROOT)
-    assert again.returncode == 0 and "evaluated already" in again.stdout
-    assert "checkpoints evaluated already" in again.stdout
+    assert [(t["method"], t["seed"], t["stage"]) for t in timing] == [
+        (m, str(s), stage) for m, s, _ in (runs[2], *runs[:2])
+        for stage in ("evaluate", "checkpoints")]
+    # A second run keeps what is done: final and per-checkpoint scores of both seeds.
+    assert reproduce("sac", "0,1").count("evaluated already") == 4
 
 
 def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
-    run = tmp_path / "runs" / "env1" / "sac"
+    run = tmp_path / "runs" / "env1" / "sac" / "seed0"
     (run / "logs").mkdir(parents=True)
     (run / "episodes.csv").write_text("wall_time,learner_updates\n1.0,0\n")
     # The bogus train.sh argument stops the pipeline right after the move, before training.
@@ -99,7 +123,7 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
          "--out", str(tmp_path), "--train-arg", "--bogus"],
         capture_output=True, text=True, timeout=60, cwd=ROOT)
     assert proc.returncode != 0 and "unknown argument '--bogus'" in proc.stderr
-    aside = [p for p in run.parent.iterdir() if p.name.startswith("sac.incomplete-")]
+    aside = [p for p in run.parent.iterdir() if p.name.startswith("seed0.incomplete-")]
     assert len(aside) == 1 and f"had no checkpoint yet; moved to {aside[0]}" in proc.stdout
     assert (aside[0] / "episodes.csv").read_text() == "wall_time,learner_updates\n1.0,0\n"
 
@@ -109,6 +133,9 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
     (["--methods", "sac,dqn"], "unknown method 'dqn'"),
     (["--worlds", "env4"], "unknown world 'env4'"),
     (["--updates", "x"], "--updates must be an integer"),
+    (["--seeds", "0,one"], "--seeds wants non-negative integers, got 'one'"),
+    (["--seed", "1"], "--seed is ambiguous: --seeds LIST (training) or --eval-seed S"),
+    (["--train-arg", "--param", "--train-arg", "seed:=3"], "give training seeds with --seeds"),
 ])
 def test_reproduce_bad_arguments(args, message, tmp_path):
     proc = subprocess.run(["bash", str(SCRIPT), *args, "--out", str(tmp_path / "r")],
@@ -119,13 +146,49 @@ def test_reproduce_bad_arguments(args, message, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+def test_reproduce_refuses_the_one_seed_layout(tmp_path):
+    """Runs of runs/<world>/<method>/ (before seed<N>/) would be left out of the table."""
+    (tmp_path / "runs" / "env2" / "pdsac" / "checkpoints").mkdir(parents=True)
+    proc = subprocess.run(["bash", str(SCRIPT), "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=30, cwd=ROOT)
+    assert proc.returncode == 2 and proc.stderr.strip() == (
+        f"reproduce.sh: {tmp_path}/runs/env2/pdsac is in the one-seed layout; move its contents "
+        f"into {tmp_path}/runs/env2/pdsac/seed0 (the seed it was trained with)")
+    assert not (tmp_path / "timing.csv").exists()
+
+
 def test_markdown_table_marks_missing_numbers():
     row = {"world": "custom", "method": "pdsac", "paper_method": "PDSAC", "updates": None,
-           "success_rate": 10.0, "paper_success_rate": None, "reward_mean": 2.0,
-           "reward_std": 60.0, "paper_reward_mean": None, "paper_reward_std": None,
-           "collision_rate": 90.0, "timeout_rate": 0.0, "mean_time_to_goal": None}
-    assert "| custom | PDSAC | - | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - |" in (
+           "seeds": [4], "success_by_seed": [10.0], "paper_success_rate": None,
+           "reward_mean": 2.0, "reward_std": 60.0, "paper_reward_mean": None,
+           "paper_reward_std": None, "collision_rate": 90.0, "timeout_rate": 0.0,
+           "mean_time_to_goal": None}
+    assert "| custom | PDSAC | - | 4 | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - |" in (
         markdown_table([row]))
+
+
+def test_aggregate_pools_the_seeds_of_a_method():
+    def row(seed, rewards, success, arrived, time_to_goal, method="pdsac", updates=100):
+        r = np.array(rewards, float)
+        return {"world": "env2", "method": method, "seed": seed, "updates": updates,
+                "trials": len(r), "success_rate": success, "reward_mean": r.mean(),
+                "reward_std": r.std(ddof=1), "collision_rate": 100 - success,
+                "timeout_rate": 0.0, "arrived": arrived, "mean_time_to_goal": time_to_goal}
+
+    a, b = [200, 200, -20, 200], [-20, -20, -20, 200]
+    rows = [row(0, a, 75.0, 3, 10.0), row(1, b, 25.0, 1, 30.0),
+            row(0, [-20] * 4, 0.0, 0, None, updates=50), row(2, [0] * 4, 0.0, 0, None, "sac")]
+    table = aggregate(rows)
+    assert [(r["method"], r["updates"], r["seeds"]) for r in table] == [
+        ("sac", 100, [2]), ("pdsac", 50, [0]), ("pdsac", 100, [0, 1])]
+    pdsac = table[2]
+    assert pdsac["success_rate"] == 50.0 and pdsac["success_by_seed"] == [75.0, 25.0]
+    assert pdsac["trials"] == 8 and pdsac["collision_rate"] == 50.0
+    assert math.isclose(pdsac["reward_mean"], np.mean(a + b))
+    assert math.isclose(pdsac["reward_std"], np.std(a + b, ddof=1))
+    assert pdsac["mean_time_to_goal"] == 15.0  # (3 x 10 + 1 x 30) / 4 arrivals
+    assert pdsac["paper_success_rate"] == 81.81
+    assert table[1]["mean_time_to_goal"] is None
 
 
 def test_ordering_verdict_checks_each_relation_of_the_claim():
@@ -140,8 +203,8 @@ def test_ordering_verdict_checks_each_relation_of_the_claim():
 
 
 def test_ordering_table_from_checkpoint_evaluations_and_final_rows(tmp_path):
-    def per_checkpoint(world, method, rows, name=None):
-        folder = tmp_path / "runs" / world / method / "eval"
+    def per_checkpoint(world, method, rows, name=None, seed="seed0"):
+        folder = tmp_path / "runs" / world / method / seed / "eval"
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / f"checkpoints_{name or world}.csv", "w", newline="") as f:
             w = csv.writer(f)
@@ -152,14 +215,23 @@ def test_ordering_table_from_checkpoint_evaluations_and_final_rows(tmp_path):
     per_checkpoint("env3", "pdsac", [(10000, 25.0), (20000, 50.0)])
     per_checkpoint("env3", "pdsac", [(10000, 100.0)], name="other_world")  # not env3: skipped
     per_checkpoint("env1", "sac", [(10000, 50.0)])
-    final = [{"world": "env3", "method": "pdsac", "updates": 20000, "success_rate": 25.0},
-             {"world": "env3", "method": "sac-p", "updates": 20000, "success_rate": 0.0}]
+    per_checkpoint("env3", "pdsac", [(10000, 75.0)], seed="seed2")
+    per_checkpoint("env3", "pdsac", [(10000, 0.0)], seed="seed1.incomplete-1")  # set aside
+    final = [{"world": "env3", "method": "pdsac", "seed": 0, "updates": 20000,
+              "success_rate": 25.0},
+             {"world": "env3", "method": "sac-p", "seed": 0, "updates": 20000,
+              "success_rate": 0.0}]
     by_updates = collect_by_updates(tmp_path, final)
-    assert by_updates == {("env1", 10000): {"sac": 50.0},
-                          ("env3", 10000): {"pdsac-p": 75.0, "pdsac": 25.0},
-                          ("env3", 20000): {"pdsac-p": 50.0, "pdsac": 25.0, "sac-p": 0.0}}
+    assert by_updates == {("env1", 10000): {"sac": {0: 50.0}},
+                          ("env3", 10000): {"pdsac-p": {0: 75.0}, "pdsac": {0: 25.0, 2: 75.0}},
+                          ("env3", 20000): {"pdsac-p": {0: 50.0}, "pdsac": {0: 25.0},
+                                            "sac-p": {0: 0.0}}}
     table = ordering_table(by_updates).splitlines()
     assert table[0] == "| world | updates | SAC | SAC-P | PDSAC | PDSAC-P | PDSAC-P >= PDSAC > SAC-P >= SAC |"
+    # The verdict compares the means over seeds (PDSAC: 50 from 25 and 75).
     assert table[2:] == ["| env1 | 10000 | 50 | - | - | - | - |",
-                         "| env3 | 10000 | - | - | 25 | 75 | holds |",
+                         "| env3 | 10000 | - | - | 50 (25, 75) | 75 | holds |",
                          "| env3 | 20000 | - | 0 | 25 | 50 | holds |"]
+    by_updates[("env3", 10000)]["pdsac-p"][1] = 0.0  # PDSAC-P 37.5 (75, 0) < PDSAC 50
+    assert ordering_table(by_updates).splitlines()[3] == (
+        "| env3 | 10000 | - | - | 50 (25, 75) | 38 (75, 0) | PDSAC-P >= PDSAC fails (38 vs 50) |")

@@ -1,6 +1,7 @@
 """The distributed graph end to end through scripts/train.sh: a short run to max_updates, and the
 fault drills (kill -9 of an actor, a sim and the learner; Ctrl-C) with no orphans left."""
 
+import json
 import os
 import signal
 import subprocess
@@ -37,6 +38,7 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                           (["--updates", "-5"], "--updates"),
                           (["--world", "env9"], "unknown world"),
                           (["--envs-per-actor", "0"], "--envs-per-actor"),
+                          (["--seed", "x"], "--seed must be a non-negative integer"),
                           (["--bogus"], "unknown argument"),
                           (["--sim-param", "shaping:=fast"], "shaping must be"),
                           (["--sim-param", "z_min:=9.0"], "z_min must be below z_max")):
@@ -70,8 +72,8 @@ def test_train_sh_refuses_to_mix_with_an_earlier_run(tmp_path):
 def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     """The explorer runs 3 envs through its sim's batched lockstep (the evaluator one). 600
     updates: the 3 envs fill the replay fast, and explorer episodes with weights must follow."""
-    train = procs.start(train_args(run_dir, ros_domain, 2, 600, "--envs-per-actor", "3"),
-                        env=ros_env)
+    train = procs.start(train_args(run_dir, ros_domain, 2, 600, "--envs-per-actor", "3",
+                                   "--seed", "3"), env=ros_env)
     output, _ = train.communicate(timeout=170)
     assert train.returncode == 0, output[-3000:]
     rows = metrics(run_dir)
@@ -106,6 +108,10 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     assert "1 env(s)" in (logs / "actor0.log").read_text()
     assert "stopped at 600 updates" in (run_dir / "logs" / "learner.log").read_text()
     assert run_processes(run_dir) == []  # every sim and actor is gone too
+    # --seed 3 seeded the learner and both actors (actor i uses 3 + i).
+    assert json.loads((run_dir / "config.json").read_text())["learner"]["seed"] == 3
+    for i in (0, 1):
+        assert "-p seed:=3" in (logs / f"actor{i}.log").read_text().splitlines()[0]
 
 
 def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):

@@ -1,8 +1,8 @@
 """The paper's evaluation numbers (its Tables I-III), as data, and ours side by side.
 
     python -m pdsac_learner.paper_results results/NAME     (scripts/reproduce.sh runs it)
-writes results/NAME/results.md and results.csv and the figures in results/NAME/figures.
-results.md also checks the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success, at
+writes results/NAME/results.md, results.csv (one row per world, method and update count, over
+its seeds), results_by_seed.csv and the figures in results/NAME/figures. results.md also checks the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success, at
 every update count where the runs were scored (their checkpoints, pdsac_learner.eval_run).
 
 Each entry is (success rate %, mean episode reward, std of episode reward) over the paper's
@@ -16,6 +16,7 @@ import argparse
 import csv
 import io
 import json
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,12 +69,15 @@ def paper_row(world: str, method: str) -> PaperRow | None:
 
 
 # --- our results next to the paper's ------------------------------------------------------
-# A results folder (scripts/reproduce.sh) holds runs/<world>/<method>/ (train.sh run dirs) and
-# eval/<world>/<method>/eval_<world>.json (pdsac_learner.evaluate outputs).
+# A results folder (scripts/reproduce.sh) holds runs/<world>/<method>/seed<N>/ (train.sh run
+# dirs) and eval/<world>/<method>/seed<N>/eval_<world>.json (pdsac_learner.evaluate outputs).
 
-CSV_FIELDS = ("world", "method", "paper_method", "trials", "success_rate", "reward_mean",
-              "reward_std", "collision_rate", "timeout_rate", "mean_time_to_goal", "updates",
-              "paper_success_rate", "paper_reward_mean", "paper_reward_std", "checkpoint")
+SEED_FIELDS = ("world", "method", "paper_method", "seed", "trials", "success_rate",
+               "reward_mean", "reward_std", "collision_rate", "timeout_rate",
+               "mean_time_to_goal", "arrived", "updates", "checkpoint")
+CSV_FIELDS = ("world", "method", "paper_method", "updates", "seeds", "trials", "success_rate",
+              "success_by_seed", "reward_mean", "reward_std", "collision_rate", "timeout_rate",
+              "mean_time_to_goal", "paper_success_rate", "paper_reward_mean", "paper_reward_std")
 
 
 def _order(world: str, method: str) -> tuple:
@@ -82,44 +86,118 @@ def _order(world: str, method: str) -> tuple:
     return (w, world, m, method)
 
 
+def seed_of(folder: Path) -> int | None:
+    """N of a seed<N> folder; None for anything else (e.g. seed0.incomplete-<time>)."""
+    name = folder.name
+    return int(name[4:]) if name.startswith("seed") and name[4:].isdigit() else None
+
+
+def one_seed_layout(results_dir: str | Path) -> list[Path]:
+    """Runs and evaluations of the one-seed layout that came before seed<N>/ folders."""
+    root = Path(results_dir)
+    return sorted([p.parent for p in root.glob("runs/*/*/checkpoints")] +
+                  [p.parent for p in root.glob("eval/*/*/eval_*.json")])
+
+
 def collect(results_dir: str | Path) -> list[dict]:
-    """One row per eval/<world>/<method>/eval_*.json, with the paper's numbers beside."""
+    """One row per eval/<world>/<method>/seed<N>/eval_*.json (one seed's evaluation)."""
+    stale = one_seed_layout(results_dir)
+    if stale:
+        raise ValueError(f"{stale[0]} is in the one-seed layout; move its contents into "
+                         f"{stale[0]}/seed0 (the seed it was trained with)")
     rows = []
-    for path in sorted(Path(results_dir).glob("eval/*/*/eval_*.json")):
+    for path in sorted(Path(results_dir).glob("eval/*/*/seed*/eval_*.json")):
+        seed = seed_of(path.parent)
+        if seed is None:
+            continue
         doc = json.loads(path.read_text())
-        world, method = path.parent.parent.name, path.parent.name
+        world, method = path.parents[2].name, path.parents[1].name
         s = doc["summary"]
-        paper = paper_row(world, method)
         rows.append({
-            "world": world, "method": method, "paper_method": paper_name(method),
+            "world": world, "method": method, "paper_method": paper_name(method), "seed": seed,
             **{k: s[k] for k in ("trials", "success_rate", "reward_mean", "reward_std",
                                  "collision_rate", "timeout_rate", "mean_time_to_goal")},
+            "arrived": s.get("arrived", round(s["success_rate"] * s["trials"] / 100)),
             "updates": doc.get("extra", {}).get("updates"),
+            "checkpoint": doc.get("extra", {}).get("checkpoint", ""),
+        })
+    rows.sort(key=lambda r: (*_order(r["world"], r["method"]), r["seed"]))
+    return rows
+
+
+def _pooled(rows: list[dict]) -> tuple[float, float]:
+    """Mean and sample std (ddof 1) of the episode reward over all trials of all rows, from
+    each row's count, mean and std (exact: the pooled sums of squares)."""
+    n = sum(r["trials"] for r in rows)
+    mean = sum(r["trials"] * r["reward_mean"] for r in rows) / n
+    ss = sum((r["trials"] - 1) * (r["reward_std"] ** 2 if r["trials"] > 1 else 0.0) +
+             r["trials"] * (r["reward_mean"] - mean) ** 2 for r in rows)
+    return mean, math.sqrt(ss / (n - 1)) if n > 1 else float("nan")
+
+
+def aggregate(rows: list[dict]) -> list[dict]:
+    """One row per world, method and update count over its seeds: success, collision and
+    timeout rates averaged over the seeds, the reward over all their trials, the time to goal
+    over all arrivals; with the paper's numbers beside."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["world"], r["method"], r["updates"]), []).append(r)
+    out = []
+    for (world, method, updates), group in groups.items():
+        mean, std = _pooled(group)
+        arrived = [(r["arrived"], r["mean_time_to_goal"]) for r in group
+                   if r["arrived"] and r["mean_time_to_goal"] is not None]
+        n_arrived = sum(a for a, _ in arrived)
+        paper = paper_row(world, method)
+        out.append({
+            "world": world, "method": method, "paper_method": paper_name(method),
+            "updates": updates, "seeds": [r["seed"] for r in group],
+            "trials": sum(r["trials"] for r in group),
+            "success_rate": _mean(r["success_rate"] for r in group),
+            "success_by_seed": [r["success_rate"] for r in group],
+            "reward_mean": mean, "reward_std": std,
+            "collision_rate": _mean(r["collision_rate"] for r in group),
+            "timeout_rate": _mean(r["timeout_rate"] for r in group),
+            "mean_time_to_goal": (sum(a * t for a, t in arrived) / n_arrived
+                                  if n_arrived else None),
             "paper_success_rate": paper.success_rate if paper else None,
             "paper_reward_mean": paper.reward_mean if paper else None,
             "paper_reward_std": paper.reward_std if paper else None,
-            "checkpoint": doc.get("extra", {}).get("checkpoint", ""),
         })
-    rows.sort(key=lambda r: _order(r["world"], r["method"]))
-    return rows
+    out.sort(key=lambda r: (*_order(r["world"], r["method"]), r["updates"] or 0))
+    return out
+
+
+def _mean(values) -> float:
+    values = list(values)
+    return sum(values) / len(values)
 
 
 def _num(value, fmt: str = ".2f") -> str:
     return "-" if value is None or value != value else format(value, fmt)
 
 
+def _success_cell(by_seed: list[float], fmt: str = ".2f") -> str:
+    """The mean over seeds, and with several seeds each seed's value: "62.50 (50, 75)"."""
+    if not by_seed:
+        return "-"
+    cell = format(_mean(by_seed), fmt)
+    return cell if len(by_seed) == 1 else f"{cell} ({', '.join(f'{v:.0f}' for v in by_seed)})"
+
+
 def markdown_table(rows: list[dict]) -> str:
-    """Ours and the paper's: success rate and mean +- std of the episode reward per method."""
-    lines = ["| world | method | updates | success % (ours) | success % (paper) | "
+    """Ours (aggregate rows) and the paper's: success rate and mean +- std of the reward."""
+    lines = ["| world | method | updates | seeds | success % (ours) | success % (paper) | "
              "reward (ours) | reward (paper) | collision % | timeout % | time to goal s |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         paper_reward = ("-" if r["paper_reward_mean"] is None else
                         f"{r['paper_reward_mean']:.2f} +- {r['paper_reward_std']:.2f}")
         lines.append(
             f"| {r['world']} | {r['paper_method']} | {_num(r['updates'], 'd')} | "
-            f"{_num(r['success_rate'])} | {_num(r['paper_success_rate'])} | "
-            f"{r['reward_mean']:.2f} +- {r['reward_std']:.2f} | {paper_reward} | "
+            f"{', '.join(str(s) for s in r['seeds'])} | {_success_cell(r['success_by_seed'])} | "
+            f"{_num(r['paper_success_rate'])} | "
+            f"{r['reward_mean']:.2f} +- {_num(r['reward_std'])} | {paper_reward} | "
             f"{_num(r['collision_rate'])} | {_num(r['timeout_rate'])} | "
             f"{_num(r['mean_time_to_goal'], '.1f')} |")
     return "\n".join(lines) + "\n"
@@ -149,66 +227,93 @@ def ordering_verdict(success: dict[str, float]) -> str:
 
 
 def collect_by_updates(results_dir: str | Path, rows: list[dict]) -> dict[tuple, dict]:
-    """{(world, updates): {method: success %}} from every run's per-checkpoint evaluation
-    (runs/<world>/<method>/eval/checkpoints_<world>.csv, pdsac_learner.eval_run) and from the
-    final rows (which win where both exist, as they may use the ROS back end)."""
+    """{(world, updates): {method: {seed: success %}}} from every run's per-checkpoint
+    evaluation (runs/<world>/<method>/seed<N>/eval/checkpoints_<world>.csv,
+    pdsac_learner.eval_run) and from the final per-seed rows of collect (which win where both
+    exist, as they may use the ROS back end)."""
     table: dict[tuple, dict] = {}
     root = Path(results_dir)
-    for path in sorted(root.glob("runs/*/*/eval/checkpoints_*.csv")):
-        world, method = path.parents[2].name, path.parents[1].name
-        if path.stem != f"checkpoints_{world}":
-            continue  # a run scored on another world file
+    for path in sorted(root.glob("runs/*/*/seed*/eval/checkpoints_*.csv")):
+        seed = seed_of(path.parents[1])
+        world, method = path.parents[3].name, path.parents[2].name
+        if seed is None or path.stem != f"checkpoints_{world}":
+            continue  # a run set aside, or scored on another world file
         with path.open(newline="") as f:
             for r in csv.DictReader(f):
-                table.setdefault((world, int(r["updates"])), {})[method] = float(
-                    r["success_rate"])
+                table.setdefault((world, int(r["updates"])), {}).setdefault(method, {})[
+                    seed] = float(r["success_rate"])
     for r in rows:
         if r["updates"] is not None:
-            table.setdefault((r["world"], int(r["updates"])), {})[r["method"]] = r[
-                "success_rate"]
+            table.setdefault((r["world"], int(r["updates"])), {}).setdefault(r["method"], {})[
+                r["seed"]] = r["success_rate"]
+    for cell in table.values():
+        for method, by_seed in cell.items():
+            cell[method] = dict(sorted(by_seed.items()))
     return dict(sorted(table.items(), key=lambda kv: (_order(kv[0][0], "")[:2], kv[0][1])))
 
 
 def ordering_table(by_updates: dict[tuple, dict]) -> str:
-    """Success % of every method at each update count, and whether the paper's order holds."""
+    """Success % of every method at each update count (the mean over its seeds, and each
+    seed's value where there are several) and whether the paper's order holds on the means."""
     lines = ["| world | updates | " + " | ".join(PAPER_NAMES[m] for m in METHODS) +
              " | PDSAC-P >= PDSAC > SAC-P >= SAC |",
              "|---|---:|" + "---:|" * len(METHODS) + "---|"]
     for (world, updates), success in by_updates.items():
-        cells = " | ".join(_num(success.get(m), ".0f") for m in METHODS)
-        lines.append(f"| {world} | {updates} | {cells} | {ordering_verdict(success)} |")
+        cells = " | ".join(_success_cell(list(success.get(m, {}).values()), ".0f")
+                           for m in METHODS)
+        means = {m: _mean(v.values()) for m, v in success.items() if v}
+        lines.append(f"| {world} | {updates} | {cells} | {ordering_verdict(means)} |")
     return "\n".join(lines) + "\n"
+
+
+def _csv_text(fields: tuple, rows: list[dict]) -> str:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({k: ";".join(map(str, v)) if isinstance(v, list) else v
+                         for k, v in r.items()})
+    return buf.getvalue()
 
 
 def write_report(results_dir: str | Path, rows: list[dict], by_updates: dict[tuple, dict],
                  command: str = "") -> list[Path]:
-    """results.md (table, ordering by updates (collect_by_updates), how it was made) and
-    results.csv in results_dir."""
+    """results.md (the table over seeds, the ordering by updates (collect_by_updates), how it
+    was made), results.csv (aggregate rows) and results_by_seed.csv (collect's rows)."""
     out = Path(results_dir)
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=CSV_FIELDS, extrasaction="ignore")
-    writer.writeheader()
-    writer.writerows(rows)
+    table = aggregate(rows)
     md = ["# Results next to the paper's", ""]
     if command:
         md += [f"Made by `{command}`.", ""]
     md += ["The paper's protocol: the world's four fixed targets, 25 trials each, deterministic "
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
-           "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "", markdown_table(rows)]
+           "With several seeds: success, collision and timeout % are the mean over the seeds "
+           "(each seed's success in brackets), the reward is over all their trials. "
+           "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "",
+           markdown_table(table)]
     if by_updates:
         md += ["## The paper's ordering at equal updates", "",
                "Success % on the same protocol at every update count with a checkpoint "
-               "(runs/<world>/<method>/eval/checkpoints_<world>.csv, pdsac_learner.eval_run) "
-               "or a row above.", "", ordering_table(by_updates)]
-    paths = [out / "results.md", out / "results.csv"]
+               "(runs/<world>/<method>/seed<N>/eval/checkpoints_<world>.csv, "
+               "pdsac_learner.eval_run) or a row above; the verdict compares the means over "
+               "seeds.", "", ordering_table(by_updates)]
+    paths = [out / "results.md", out / "results.csv", out / "results_by_seed.csv"]
     write_text_atomic(paths[0], "\n".join(md))
-    write_text_atomic(paths[1], buf.getvalue())
+    write_text_atomic(paths[1], _csv_text(CSV_FIELDS, table))
+    write_text_atomic(paths[2], _csv_text(SEED_FIELDS, rows))
     return paths
 
 
+def _seed_dirs(root: Path, pattern: str) -> list[Path]:
+    """Files matching <world>/<method>/seed<N>/<name> under root, by method then seed."""
+    found = [p for p in root.glob(pattern) if seed_of(p.parent) is not None]
+    return sorted(found, key=lambda p: (_order("", p.parents[1].name), seed_of(p.parent)))
+
+
 def write_figures(results_dir: str | Path) -> list[Path]:
-    """Per world: training curves (Fig. 3) of every method's run, trajectories (Fig. 4) of
-    every method's evaluation, in results_dir/figures."""
+    """Per world: training curves (Fig. 3) of every method (the mean over its seeds, with a
+    band), trajectories (Fig. 4) of every method's evaluation (its first seed), in
+    results_dir/figures."""
     from pdsac_learner.evaluate import load_trajectories
     from pdsac_learner.plots import plot_training_curves, plot_trajectories, read_eval_curve
 
@@ -217,18 +322,22 @@ def write_figures(results_dir: str | Path) -> list[Path]:
                     key=lambda w: _order(w, "")[:2])
     paths: list[Path] = []
     for world in worlds:
-        runs = sorted(root.glob(f"runs/{world}/*/episodes.csv"),
-                      key=lambda p: _order(world, p.parent.name))
-        if runs:
-            curves = {paper_name(p.parent.name): read_eval_curve(p) for p in runs}
+        curves: dict[str, list] = {}
+        for p in _seed_dirs(root, f"runs/{world}/*/seed*/episodes.csv"):
+            curves.setdefault(paper_name(p.parents[1].name), []).append(read_eval_curve(p))
+        if curves:
             paths += plot_training_curves(curves, root / "figures" / f"curves_{world}",
                                           title=f"{world}: evaluation agent")
-        evals = sorted(root.glob(f"eval/{world}/*/trajectories_*.npz"),
-                       key=lambda p: _order(world, p.parent.name))
-        if evals:
-            panels = {paper_name(p.parent.name): load_trajectories(p) for p in evals}
-            doc = json.loads(next(evals[0].parent.glob("eval_*.json")).read_text())
-            paths += plot_trajectories(panels, doc.get("extra", {}).get("world_arg") or world,
+        panels, world_arg = {}, world
+        for p in _seed_dirs(root, f"eval/{world}/*/seed*/trajectories_*.npz"):
+            name = paper_name(p.parents[1].name)
+            if name in panels:
+                continue  # the first seed's trajectories only
+            panels[name] = load_trajectories(p)
+            doc = json.loads(next(p.parent.glob("eval_*.json")).read_text())
+            world_arg = doc.get("extra", {}).get("world_arg") or world
+        if panels:
+            paths += plot_trajectories(panels, world_arg,
                                        root / "figures" / f"trajectories_{world}")
     return paths
 
@@ -237,7 +346,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="paper_results", description="results.md / results.csv (ours next to the "
         "paper's) and the figures of a scripts/reproduce.sh results folder")
-    parser.add_argument("results", help="results folder (runs/<world>/<method>, eval/...)")
+    parser.add_argument("results", help="results folder (runs/<world>/<method>/seed<N>, "
+                        "eval/...)")
     parser.add_argument("--no-figures", action="store_true")
     parser.add_argument("--command", default="", help="the command line to cite in results.md")
     args = parser.parse_args(argv)
@@ -254,7 +364,7 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, KeyError) as err:
         print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
-    print(markdown_table(rows), end="")
+    print(markdown_table(aggregate(rows)), end="")
     if by_updates:
         print(ordering_table(by_updates), end="")
     for path in paths:

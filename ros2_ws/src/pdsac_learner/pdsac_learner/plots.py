@@ -7,7 +7,8 @@
 
 - Training curves: moving average (window 100, trailing; shorter at the start) of the evaluation
   agent's episode reward (episodes.csv rows with role "evaluate") against thousands of learner
-  updates, one line per run / method, the paper's method names.
+  updates, one line per run / method, the paper's method names; several runs (seeds) of a
+  method: their mean, with a min-max band (mean_curve).
 - Trajectories: 3-D paths in blue, start in green, goals in red, obstacles in black (wire
   frames of the world file's walls, boxes and cylinders), one panel per method.
 Each figure is written as PNG and PDF (atomically: temp file + os.replace).
@@ -90,16 +91,42 @@ def _save(fig, out_base: str | Path) -> list[Path]:
     return paths
 
 
-def plot_training_curves(curves: Mapping[str, tuple[Sequence[float], Sequence[float]]],
-                         out_base: str | Path, title: str = "", window: int = 100) -> list[Path]:
-    """One line per label: moving average of the return against thousands of updates."""
+def mean_curve(curves: Sequence[tuple[Sequence[float], Sequence[float]]], window: int = 100,
+               points: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(updates, mean, min, max) over several runs (seeds) of one method: each run's moving
+    average interpolated onto a common grid that all runs cover (first to last shared update)."""
+    runs = [(np.asarray(u, float), moving_average(r, window)) for u, r in curves if len(u)]
+    if not runs:
+        empty = np.zeros(0)
+        return empty, empty, empty, empty
+    lo, hi = max(u[0] for u, _ in runs), min(u[-1] for u, _ in runs)
+    grid = np.linspace(lo, hi, points) if hi > lo else np.array([hi])
+    ys = np.stack([np.interp(grid, u, avg) for u, avg in runs])
+    return grid, ys.mean(axis=0), ys.min(axis=0), ys.max(axis=0)
+
+
+def plot_training_curves(curves: Mapping[str, tuple | Sequence[tuple]], out_base: str | Path,
+                         title: str = "", window: int = 100) -> list[Path]:
+    """One line per label: moving average of the return against thousands of updates. A label
+    may map to a list of (updates, returns) runs (seeds): their mean, with a min-max band."""
     fig, ax = plt.subplots(figsize=(6.0, 4.0))
-    for label, (updates, returns) in curves.items():
-        updates, returns = np.asarray(updates, float), np.asarray(returns, float)
-        if updates.size == 0:
+    for label, value in curves.items():
+        color = METHOD_COLORS.get(label)
+        if isinstance(value, tuple):  # one run
+            updates, returns = np.asarray(value[0], float), np.asarray(value[1], float)
+            if updates.size:
+                ax.plot(updates / 1000.0, moving_average(returns, window), label=label,
+                        color=color, linewidth=1.5)
             continue
-        ax.plot(updates / 1000.0, moving_average(returns, window), label=label,
-                color=METHOD_COLORS.get(label), linewidth=1.5)
+        grid, mean, low, high = mean_curve(value, window)
+        if grid.size == 0:
+            continue
+        n = sum(1 for u, _ in value if len(u))
+        ax.plot(grid / 1000.0, mean, label=f"{label} ({n} seeds)" if n > 1 else label,
+                color=color, linewidth=1.5)
+        if n > 1:
+            ax.fill_between(grid / 1000.0, low, high, color=ax.lines[-1].get_color(), alpha=0.2,
+                            linewidth=0)
     ax.set_xlabel("learner update steps (thousands)")
     ax.set_ylabel(f"episode reward (moving average, {window})")
     ax.set_title(title)
