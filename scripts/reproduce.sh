@@ -103,7 +103,8 @@ done
 [ -x "$ROOT/scripts/train.sh" ] || die "scripts/train.sh is missing"
 
 OUT="${OUT:-results/$BUDGET}"
-for old in "$OUT"/runs/*/*/checkpoints "$OUT"/eval/*/*/eval_*.json; do
+for old in "$OUT"/runs/*/{sac,sac-p,pdsac,pdsac-p}/checkpoints \
+           "$OUT"/eval/*/{sac,sac-p,pdsac,pdsac-p}/eval_*.json; do
   # Folders of the one-seed layout (before seed<N>/): mixing them in would hide those runs.
   [ -e "$old" ] && die "$(dirname "$old") is in the one-seed layout; move its contents into $(dirname "$old")/seed0 (the seed it was trained with)"
 done

@@ -148,6 +148,14 @@ def test_reproduce_bad_arguments(args, message, tmp_path):
 
 def test_reproduce_refuses_the_one_seed_layout(tmp_path):
     """Runs of runs/<world>/<method>/ (before seed<N>/) would be left out of the table."""
+    # A run set aside is no run of the table: the bogus train.sh argument stops the pipeline
+    # at the first training, past the layout check.
+    (tmp_path / "runs" / "env2" / "pdsac.incomplete-1" / "checkpoints").mkdir(parents=True)
+    proc = subprocess.run(["bash", str(SCRIPT), "--out", str(tmp_path), "--worlds", "env1",
+                           "--methods", "sac", "--train-arg", "--bogus"],
+                          capture_output=True, text=True, timeout=30, cwd=ROOT)
+    assert proc.returncode == 2 and "unknown argument '--bogus'" in proc.stderr
+    (tmp_path / "timing.csv").unlink()
     (tmp_path / "runs" / "env2" / "pdsac" / "checkpoints").mkdir(parents=True)
     proc = subprocess.run(["bash", str(SCRIPT), "--out", str(tmp_path)],
                           capture_output=True, text=True, timeout=30, cwd=ROOT)

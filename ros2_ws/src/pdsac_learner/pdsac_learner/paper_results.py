@@ -95,8 +95,9 @@ def seed_of(folder: Path) -> int | None:
 def one_seed_layout(results_dir: str | Path) -> list[Path]:
     """Runs and evaluations of the one-seed layout that came before seed<N>/ folders."""
     root = Path(results_dir)
-    return sorted([p.parent for p in root.glob("runs/*/*/checkpoints")] +
-                  [p.parent for p in root.glob("eval/*/*/eval_*.json")])
+    found = [p.parent for p in root.glob("runs/*/*/checkpoints")] + [
+        p.parent for p in root.glob("eval/*/*/eval_*.json")]
+    return sorted(p for p in found if p.name in METHODS)  # not runs set aside
 
 
 def collect(results_dir: str | Path) -> list[dict]:
