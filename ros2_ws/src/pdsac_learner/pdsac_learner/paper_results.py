@@ -2,7 +2,8 @@
 
     python -m pdsac_learner.paper_results results/NAME     (scripts/reproduce.sh runs it)
 writes results/NAME/results.md, results.csv (one row per world, method and update count, over
-its seeds), results_by_seed.csv and the figures in results/NAME/figures. results.md also checks the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success, at
+its seeds), results_by_seed.csv and the figures in results/NAME/figures. results.md also checks
+the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success (the means over seeds), at
 every update count where the runs were scored (their checkpoints, pdsac_learner.eval_run).
 
 Each entry is (success rate %, mean episode reward, std of episode reward) over the paper's
