@@ -242,4 +242,7 @@ def test_ordering_table_from_checkpoint_evaluations_and_final_rows(tmp_path):
                          "| env3 | 20000 | - | 0 | 25 | 50 | holds |"]
     by_updates[("env3", 10000)]["pdsac-p"][1] = 0.0  # PDSAC-P 37.5 (75, 0) < PDSAC 50
     assert ordering_table(by_updates).splitlines()[3] == (
-        "| env3 | 10000 | - | - | 50 (25, 75) | 38 (75, 0) | PDSAC-P >= PDSAC fails (38 vs 50) |")
+        "| env3 | 10000 | - | - | 50 (25, 75) | 37.5 (75, 0) | "
+        "PDSAC-P >= PDSAC fails (37.5 vs 50) |")
+    by_updates[("env3", 10000)]["pdsac"] = {0: 12.5, 1: 25.0}  # PDSAC > SAC-P: no SAC-P
+    assert "| 18.8 (12.5, 25) | 37.5 (75, 0) | holds |" in ordering_table(by_updates)

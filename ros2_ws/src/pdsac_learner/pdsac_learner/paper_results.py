@@ -179,12 +179,14 @@ def _num(value, fmt: str = ".2f") -> str:
     return "-" if value is None or value != value else format(value, fmt)
 
 
-def _success_cell(by_seed: list[float], fmt: str = ".2f") -> str:
-    """The mean over seeds, and with several seeds each seed's value: "62.50 (50, 75)"."""
+def _success_cell(by_seed: list[float], whole: bool = False) -> str:
+    """The mean over seeds (.2f, or _pct where whole), and with several seeds each seed's
+    value: "62.50 (50, 75)"."""
     if not by_seed:
         return "-"
-    cell = format(_mean(by_seed), fmt)
-    return cell if len(by_seed) == 1 else f"{cell} ({', '.join(f'{v:.0f}' for v in by_seed)})"
+    mean = _mean(by_seed)
+    cell = _pct(mean) if whole else f"{mean:.2f}"
+    return cell if len(by_seed) == 1 else f"{cell} ({', '.join(_pct(v) for v in by_seed)})"
 
 
 def markdown_table(rows: list[dict]) -> str:
@@ -210,6 +212,12 @@ def markdown_table(rows: list[dict]) -> str:
 ORDERING = (("pdsac-p", "pdsac", False), ("pdsac", "sac-p", True), ("sac-p", "sac", False))
 
 
+def _pct(value: float) -> str:
+    """A success % in the ordering table: one decimal where a mean over seeds needs it
+    (62.5), none where it is whole (50); .0f would round 62.5 to 62 and 37.5 to 38."""
+    return f"{value:.1f}".removesuffix(".0")
+
+
 def ordering_verdict(success: dict[str, float]) -> str:
     """Whether the paper's ordering holds among the methods in success ({method: %}): "holds",
     or the relations that fail, with their numbers; "-" where no pair can be compared."""
@@ -222,7 +230,7 @@ def ordering_verdict(success: dict[str, float]) -> str:
         if (a <= b) if strict else (a < b):
             sign = ">" if strict else ">="
             failed.append(f"{paper_name(better)} {sign} {paper_name(worse)} fails "
-                          f"({a:.0f} vs {b:.0f})")
+                          f"({_pct(a)} vs {_pct(b)})")
     if not compared:
         return "-"
     return "; ".join(failed) if failed else "holds"
@@ -261,7 +269,7 @@ def ordering_table(by_updates: dict[tuple, dict]) -> str:
              " | PDSAC-P >= PDSAC > SAC-P >= SAC |",
              "|---|---:|" + "---:|" * len(METHODS) + "---|"]
     for (world, updates), success in by_updates.items():
-        cells = " | ".join(_success_cell(list(success.get(m, {}).values()), ".0f")
+        cells = " | ".join(_success_cell(list(success.get(m, {}).values()), whole=True)
                            for m in METHODS)
         means = {m: _mean(v.values()) for m, v in success.items() if v}
         lines.append(f"| {world} | {updates} | {cells} | {ordering_verdict(means)} |")
