@@ -132,7 +132,7 @@ def plot_training_curves(curves: Mapping[str, tuple | Sequence[tuple]], out_base
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     if ax.lines:
-        ax.legend(loc="lower right")
+        ax.legend(loc="upper left")  # the curves rise to the right; bands fill the lower right
     return _save(fig, out_base)
 
 
