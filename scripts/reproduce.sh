@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the paper's comparison: trains each method on each world, once per seed, for the
 # same number of learner updates (scripts/train.sh), evaluates each final policy on the paper's
-# protocol (pdsac_learner.evaluate: 4 fixed targets x 25 trials) and every kept checkpoint of the run
-# (pdsac_learner.eval_run), then writes results.md / results.csv next to the paper's numbers,
+# protocol (pdsac_learner.evaluate: 4 fixed targets x 25 trials) and every kept checkpoint of the
+# run (pdsac_learner.eval_run), then writes results.md / results.csv next to the paper's numbers,
 # the ordering of the methods at each update count, and the figures (pdsac_learner.paper_results).
 # Re-running the same command continues: finished runs and evaluations are kept.
 set -euo pipefail
