@@ -14,7 +14,7 @@ import pytest
 import torch
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
-from pdsac_learner.evaluate import make_task
+from pdsac_learner.evaluate import TrialResult, make_task, summarize
 from pdsac_learner.paper_results import (
     PAPER_RESULTS,
     aggregate,
@@ -176,16 +176,18 @@ def test_markdown_table_marks_missing_numbers():
 
 
 def test_aggregate_pools_the_seeds_of_a_method():
-    def row(seed, rewards, success, arrived, time_to_goal, method="pdsac", updates=100):
-        r = np.array(rewards, float)
+    outcome = {200: "arrived", -20: "collision", 0: "timeout"}
+
+    def row(seed, rewards, time_to_goal=0.0, method="pdsac", updates=100):
+        """One seed's evaluation as collect gives it: its trials and their summary."""
+        results = [TrialResult(i, i % 4, 0.0, 0.0, 1.5, i, outcome[g], float(g), 10,
+                               time_to_goal, 0.1) for i, g in enumerate(rewards)]
         return {"world": "env2", "method": method, "seed": seed, "updates": updates,
-                "trials": len(r), "success_rate": success, "reward_mean": r.mean(),
-                "reward_std": r.std(ddof=1), "collision_rate": 100 - success,
-                "timeout_rate": 0.0, "arrived": arrived, "mean_time_to_goal": time_to_goal}
+                "results": results, **summarize(results)}
 
     a, b = [200, 200, -20, 200], [-20, -20, -20, 200]
-    rows = [row(0, a, 75.0, 3, 10.0), row(1, b, 25.0, 1, 30.0),
-            row(0, [-20] * 4, 0.0, 0, None, updates=50), row(2, [0] * 4, 0.0, 0, None, "sac")]
+    rows = [row(0, a, 10.0), row(1, b, 30.0), row(0, [-20] * 4, updates=50),
+            row(2, [0] * 4, method="sac")]
     table = aggregate(rows)
     assert [(r["method"], r["updates"], r["seeds"]) for r in table] == [
         ("sac", 100, [2]), ("pdsac", 50, [0]), ("pdsac", 100, [0, 1])]

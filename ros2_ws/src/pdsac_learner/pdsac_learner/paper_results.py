@@ -17,12 +17,13 @@ import argparse
 import csv
 import io
 import json
-import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from statistics import fmean
 
 from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.evaluate import TrialResult, summarize
 
 # User-facing method names (the ones scripts and configs take) and the paper's spelling.
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
@@ -122,57 +123,37 @@ def collect(results_dir: str | Path) -> list[dict]:
             "arrived": s.get("arrived", round(s["success_rate"] * s["trials"] / 100)),
             "updates": doc.get("extra", {}).get("updates"),
             "checkpoint": doc.get("extra", {}).get("checkpoint", ""),
+            "results": [TrialResult(**t) for t in doc["trials"]],  # for aggregate
         })
     rows.sort(key=lambda r: (*_order(r["world"], r["method"]), r["seed"]))
     return rows
 
 
-def _pooled(rows: list[dict]) -> tuple[float, float]:
-    """Mean and sample std (ddof 1) of the episode reward over all trials of all rows, from
-    each row's count, mean and std (exact: the pooled sums of squares)."""
-    n = sum(r["trials"] for r in rows)
-    mean = sum(r["trials"] * r["reward_mean"] for r in rows) / n
-    ss = sum((r["trials"] - 1) * (r["reward_std"] ** 2 if r["trials"] > 1 else 0.0) +
-             r["trials"] * (r["reward_mean"] - mean) ** 2 for r in rows)
-    return mean, math.sqrt(ss / (n - 1)) if n > 1 else float("nan")
-
-
 def aggregate(rows: list[dict]) -> list[dict]:
-    """One row per world, method and update count over its seeds: success, collision and
-    timeout rates averaged over the seeds, the reward over all their trials, the time to goal
-    over all arrivals; with the paper's numbers beside."""
+    """One row per world, method and update count over its seeds: the evaluation's own summary
+    (pdsac_learner.evaluate.summarize) of all their trials, each seed's success, and the
+    paper's numbers beside."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault((r["world"], r["method"], r["updates"]), []).append(r)
     out = []
     for (world, method, updates), group in groups.items():
-        mean, std = _pooled(group)
-        arrived = [(r["arrived"], r["mean_time_to_goal"]) for r in group
-                   if r["arrived"] and r["mean_time_to_goal"] is not None]
-        n_arrived = sum(a for a, _ in arrived)
+        s = summarize([t for r in group for t in r["results"]])
+        ttg = s["mean_time_to_goal"]
         paper = paper_row(world, method)
         out.append({
             "world": world, "method": method, "paper_method": paper_name(method),
             "updates": updates, "seeds": [r["seed"] for r in group],
-            "trials": sum(r["trials"] for r in group),
-            "success_rate": _mean(r["success_rate"] for r in group),
+            **{k: s[k] for k in ("trials", "success_rate", "reward_mean", "reward_std",
+                                 "collision_rate", "timeout_rate")},
             "success_by_seed": [r["success_rate"] for r in group],
-            "reward_mean": mean, "reward_std": std,
-            "collision_rate": _mean(r["collision_rate"] for r in group),
-            "timeout_rate": _mean(r["timeout_rate"] for r in group),
-            "mean_time_to_goal": (sum(a * t for a, t in arrived) / n_arrived
-                                  if n_arrived else None),
+            "mean_time_to_goal": None if ttg != ttg else ttg,  # NaN: none arrived
             "paper_success_rate": paper.success_rate if paper else None,
             "paper_reward_mean": paper.reward_mean if paper else None,
             "paper_reward_std": paper.reward_std if paper else None,
         })
     out.sort(key=lambda r: (*_order(r["world"], r["method"]), r["updates"] or 0))
     return out
-
-
-def _mean(values) -> float:
-    values = list(values)
-    return sum(values) / len(values)
 
 
 def _num(value, fmt: str = ".2f") -> str:
@@ -184,7 +165,7 @@ def _success_cell(by_seed: list[float], whole: bool = False) -> str:
     value: "62.50 (50, 75)"."""
     if not by_seed:
         return "-"
-    mean = _mean(by_seed)
+    mean = fmean(by_seed)
     cell = _pct(mean) if whole else f"{mean:.2f}"
     return cell if len(by_seed) == 1 else f"{cell} ({', '.join(_pct(v) for v in by_seed)})"
 
@@ -271,7 +252,7 @@ def ordering_table(by_updates: dict[tuple, dict]) -> str:
     for (world, updates), success in by_updates.items():
         cells = " | ".join(_success_cell(list(success.get(m, {}).values()), whole=True)
                            for m in METHODS)
-        means = {m: _mean(v.values()) for m, v in success.items() if v}
+        means = {m: fmean(v.values()) for m, v in success.items() if v}
         lines.append(f"| {world} | {updates} | {cells} | {ordering_verdict(means)} |")
     return "\n".join(lines) + "\n"
 
@@ -286,12 +267,12 @@ def _csv_text(fields: tuple, rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def write_report(results_dir: str | Path, rows: list[dict], by_updates: dict[tuple, dict],
-                 command: str = "") -> list[Path]:
-    """results.md (the table over seeds, the ordering by updates (collect_by_updates), how it
-    was made), results.csv (aggregate rows) and results_by_seed.csv (collect's rows)."""
+def write_report(results_dir: str | Path, rows: list[dict], table: list[dict],
+                 by_updates: dict[tuple, dict], command: str = "") -> list[Path]:
+    """results.md (the table over seeds (aggregate of rows), the ordering by updates
+    (collect_by_updates), how it was made), results.csv (table) and results_by_seed.csv
+    (collect's rows)."""
     out = Path(results_dir)
-    table = aggregate(rows)
     md = ["# Results next to the paper's", ""]
     if command:
         md += [f"Made by `{command}`.", ""]
@@ -367,14 +348,15 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         rows = collect(root)
+        table = aggregate(rows)
         by_updates = collect_by_updates(root, rows)
-        paths = write_report(root, rows, by_updates, args.command)
+        paths = write_report(root, rows, table, by_updates, args.command)
         if not args.no_figures:
             paths += write_figures(root)
     except (OSError, ValueError, KeyError) as err:
         print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
-    print(markdown_table(aggregate(rows)), end="")
+    print(markdown_table(table), end="")
     if by_updates:
         print(ordering_table(by_updates), end="")
     for path in paths:
