@@ -24,6 +24,11 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
   --trials-per-target N  evaluation trials per target                    (default 25)
   --eval-seed S        evaluation seed (the same for every run)             (default 0)
   --backend B          evaluation back end: inprocess | ros            (default inprocess)
+  --explorer-steps-per-update D
+                       pace every explorer to D env steps per learner update, so that K
+                       explorers give K x D transitions per update (the paper's regime,
+                       where each actor's Gazebo ran in real time); without it every method
+                       gets what the 2 cores give (default: off; out: results/<budget>-paced<D>)
   --train-arg ARG      extra argument for scripts/train.sh (repeatable), e.g.
                        --train-arg --param --train-arg replay_ratio:=0.5
   -h, --help           this text
@@ -35,7 +40,8 @@ trajectories), figures/ (curves_<world>: the mean over seeds with a min-max band
 trajectories_<world>: PNG + PDF), results.md (the table over seeds, and the paper's ordering
 PDSAC-P >= PDSAC > SAC-P >= SAC checked on the means at each update count), results.csv (one
 row per world, method and update count), results_by_seed.csv, timing.csv (wall-clock seconds
-of every training and evaluation).
+of every training and evaluation), train_args.txt (the --train-arg and pacing arguments of its
+runs: a rerun with other ones is refused).
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
 training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
@@ -49,7 +55,7 @@ die() { echo "reproduce.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
-TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=()
+TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=() PACE="" PACE_ARGS=()
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 
@@ -67,6 +73,7 @@ while [ $# -gt 0 ]; do
     --seed) die "--seed is ambiguous: --seeds LIST (training) or --eval-seed S (evaluation)" ;;
     --backend) need_value "$@"; BACKEND="$2"; shift 2 ;;
     --train-arg) need_value "$@"; TRAIN_ARGS+=("$2"); shift 2 ;;
+    --explorer-steps-per-update) need_value "$@"; PACE="$2"; shift 2 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -94,6 +101,11 @@ done
 for a in "${TRAIN_ARGS[@]}"; do  # the run folders are named after the seeds
   [[ "$a" == seed:=* ]] && die "give training seeds with --seeds, not --train-arg $a"
 done
+if [ -n "$PACE" ]; then
+  [[ "$PACE" =~ ^[0-9]+(\.[0-9]+)?$ ]] && [[ "$PACE" =~ [1-9] ]] \
+    || die "--explorer-steps-per-update must be a number > 0, got '$PACE'"
+  PACE_ARGS=(--param "explorer_steps_per_update:=$PACE")
+fi
 for m in "${METHOD_LIST[@]}"; do
   case "$m" in sac|sac-p|pdsac|pdsac-p) ;; *) die "unknown method '$m' (sac, sac-p, pdsac, pdsac-p)" ;; esac
 done
@@ -102,7 +114,7 @@ for w in "${WORLD_LIST[@]}"; do
 done
 [ -x "$ROOT/scripts/train.sh" ] || die "scripts/train.sh is missing"
 
-OUT="${OUT:-results/$BUDGET}"
+OUT="${OUT:-results/$BUDGET${PACE:+-paced$PACE}}"
 for old in "$OUT"/runs/*/{sac,sac-p,pdsac,pdsac-p}/checkpoints \
            "$OUT"/eval/*/{sac,sac-p,pdsac,pdsac-p}/eval_*.json; do
   # Folders of the one-seed layout (before seed<N>/): mixing them in would hide those runs.
@@ -111,14 +123,27 @@ done
 if [ -f "$OUT/timing.csv" ] && [ "$(head -n 1 "$OUT/timing.csv")" != "world,method,seed,stage,updates,seconds" ]; then
   die "$OUT/timing.csv has no seed column (an earlier version wrote it); rename it to keep it"
 fi
+# The train.sh arguments of the folder's runs: a rerun with others would mix two settings in one
+# table (a folder from before this record, or none yet, was trained with none).
+ARGS_FILE="$OUT/train_args.txt"
+wanted=$(printf '%s\n' "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" | sed '/^$/d')
+if [ -f "$ARGS_FILE" ]; then had=$(cat "$ARGS_FILE"); else had=""; fi
+if [ "$had" != "$wanted" ] && { [ -f "$ARGS_FILE" ] || [ -d "$OUT/runs" ]; }; then
+  die "$OUT was trained with other train.sh arguments ('$(echo $had)', now '$(echo $wanted)'; $ARGS_FILE); give the same ones or another --out"
+fi
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"
+ARGS_FILE="$OUT/train_args.txt"
+if [ ! -f "$ARGS_FILE" ]; then
+  printf '%s\n' "$wanted" | sed '/^$/d' >"$ARGS_FILE.tmp" && mv "$ARGS_FILE.tmp" "$ARGS_FILE"
+fi
 cd "$ROOT"
 # shellcheck disable=SC1091
 . scripts/env.sh
 TIMING="$OUT/timing.csv"
 [ -f "$TIMING" ] || echo "world,method,seed,stage,updates,seconds" >"$TIMING"
-COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --seeds $SEEDS --trials-per-target $TRIALS --eval-seed $EVAL_SEED --backend $BACKEND"
+COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --seeds $SEEDS --trials-per-target $TRIALS --eval-seed $EVAL_SEED --backend $BACKEND${PACE:+ --explorer-steps-per-update $PACE}"
+for a in "${TRAIN_ARGS[@]}"; do COMMAND+=" --train-arg $a"; done
 
 newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
   local f
@@ -162,7 +187,7 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: $what: training for $UPDATES updates"
         timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
           --seed "$seed" --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" \
-          "${TRAIN_ARGS[@]}"
+          "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}"
         ckpt=$(newest_checkpoint "$run" || true)
         [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
       fi

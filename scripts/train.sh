@@ -25,7 +25,8 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
                        --actor-param seed:=S
   --learner-domain D   ROS domain of the learner (default 10)
   --sim-domain-base B  actor i and its sim use domain B+i (default 11)
-  --param K:=V         learner parameter (repeatable); network / n-step keys reach the actors
+  --param K:=V         learner parameter (repeatable); network / n-step keys and
+                       explorer_steps_per_update reach the actors too
   --actor-param K:=V   actor parameter (repeatable)
   --sim-param K:=V     sim / task parameter (repeatable), e.g. shaping:=10; written to
                        OUT/sim_params.yaml, which the sims, actors and learner all read
@@ -53,7 +54,7 @@ ENVS_PER_ACTOR=1
 # an earlier run's evaluator was at 100 % between 14k and 16k updates.
 DEFAULT_UPDATES=16000
 LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
-SHARED_KEYS=" actor_hidden log_std_min log_std_max n_step gamma "
+SHARED_KEYS=" actor_hidden log_std_min log_std_max n_step gamma explorer_steps_per_update "
 
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }

@@ -117,7 +117,9 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
     run = tmp_path / "runs" / "env1" / "sac" / "seed0"
     (run / "logs").mkdir(parents=True)
     (run / "episodes.csv").write_text("wall_time,learner_updates\n1.0,0\n")
-    # The bogus train.sh argument stops the pipeline right after the move, before training.
+    # The bogus train.sh argument stops the pipeline right after the move, before training
+    # (as the folder's record of its train.sh arguments, or the folder would be refused).
+    (tmp_path / "train_args.txt").write_text("--bogus\n")
     proc = subprocess.run(
         ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
          "--out", str(tmp_path), "--train-arg", "--bogus"],
@@ -136,6 +138,8 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
     (["--seeds", "0,one"], "--seeds wants non-negative integers, got 'one'"),
     (["--seed", "1"], "--seed is ambiguous: --seeds LIST (training) or --eval-seed S"),
     (["--train-arg", "--param", "--train-arg", "seed:=3"], "give training seeds with --seeds"),
+    (["--explorer-steps-per-update", "0"], "--explorer-steps-per-update must be a number > 0"),
+    (["--explorer-steps-per-update", "-1"], "--explorer-steps-per-update must be a number > 0"),
 ])
 def test_reproduce_bad_arguments(args, message, tmp_path):
     proc = subprocess.run(["bash", str(SCRIPT), *args, "--out", str(tmp_path / "r")],
@@ -146,11 +150,50 @@ def test_reproduce_bad_arguments(args, message, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+def test_reproduce_records_its_train_args_and_refuses_others(tmp_path):
+    """--explorer-steps-per-update 2 reaches train.sh as --param explorer_steps_per_update:=2 and
+    the folder's train_args.txt; the same folder with other arguments is refused in one line."""
+    run = tmp_path / "runs" / "env1" / "sac" / "seed0"
+    (run / "checkpoints").mkdir(parents=True)
+    _climbing_checkpoint(run / "checkpoints" / "ckpt_000000005.pt", "sac")
+
+    def reproduce(*extra):
+        return subprocess.run(
+            ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+             "--trials-per-target", "1", "--out", str(tmp_path), *extra],
+            capture_output=True, text=True, timeout=120, cwd=ROOT)
+
+    # runs/ without a record: trained with no arguments, so pacing now is refused.
+    proc = reproduce("--explorer-steps-per-update", "2")
+    assert proc.returncode == 2 and proc.stderr.strip() == (
+        f"reproduce.sh: {tmp_path} was trained with other train.sh arguments ('', now '--param "
+        f"explorer_steps_per_update:=2'; {tmp_path}/train_args.txt); give the same ones or "
+        f"another --out")
+    assert not (tmp_path / "train_args.txt").exists() and not (tmp_path / "results.md").exists()
+    (tmp_path / "train_args.txt").write_text("--param\nexplorer_steps_per_update:=2\n")
+    proc = reproduce("--explorer-steps-per-update", "2")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "trained already" in proc.stdout
+    assert "--seeds 0 --trials-per-target 1 --eval-seed 0 --backend inprocess " \
+        "--explorer-steps-per-update 2" in (tmp_path / "results.md").read_text()
+    proc = reproduce("--train-arg", "--param", "--train-arg", "n_step:=5")
+    assert proc.returncode == 2 and "('--param explorer_steps_per_update:=2', now '--param " \
+        "n_step:=5'" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    # A new folder records what it was given.
+    fresh = tmp_path / "fresh"
+    subprocess.run(["bash", str(SCRIPT), "--out", str(fresh), "--worlds", "env1", "--methods",
+                    "sac", "--explorer-steps-per-update", "1.5", "--train-arg", "--bogus"],
+                   capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert (fresh / "train_args.txt").read_text() == (
+        "--bogus\n--param\nexplorer_steps_per_update:=1.5\n")
+
+
 def test_reproduce_refuses_the_one_seed_layout(tmp_path):
     """Runs of runs/<world>/<method>/ (before seed<N>/) would be left out of the table."""
     # A run set aside is no run of the table: the bogus train.sh argument stops the pipeline
     # at the first training, past the layout check.
     (tmp_path / "runs" / "env2" / "pdsac.incomplete-1" / "checkpoints").mkdir(parents=True)
+    (tmp_path / "train_args.txt").write_text("--bogus\n")
     proc = subprocess.run(["bash", str(SCRIPT), "--out", str(tmp_path), "--worlds", "env1",
                            "--methods", "sac", "--train-arg", "--bogus"],
                           capture_output=True, text=True, timeout=30, cwd=ROOT)

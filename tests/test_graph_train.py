@@ -114,6 +114,28 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
         assert "-p seed:=3" in (logs / f"actor{i}.log").read_text().splitlines()[0]
 
 
+def test_paced_explorer_gives_its_steps_per_update(procs, ros_env, ros_domain, run_dir):
+    """explorer_steps_per_update 0.25 (train.sh hands it to the actors too): the explorer, which
+    alone would give several steps per update, waits for the learner, so from the cap's start
+    the replay grows by a quarter of a transition per update (the learner's own limit, 1 / (K x
+    D) = 4 updates per transition, only ever makes it wait for data)."""
+    args = train_args(run_dir, ros_domain, 2, 2000, "--param", "explorer_steps_per_update:=0.25",
+                      "--param", "actor_hidden:=[256,256]", "--param", "critic_hidden:=[256,256]")
+    train = procs.start(args, env=ros_env)
+    output, _ = train.communicate(timeout=240)
+    assert train.returncode == 0, output[-3000:]
+    rows = [r for r in metrics(run_dir) if int(r["updates"]) >= 400]
+    first, last = rows[0], rows[-1]
+    per_update = ((int(last["env_steps"]) - int(first["env_steps"]))
+                  / (int(last["updates"]) - int(first["updates"])))
+    assert 0.25 * 0.7 <= per_update <= 0.25 * 1.3, (per_update, first, last)
+    logs = run_dir / "logs"
+    assert "-p explorer_steps_per_update:=0.25" in (logs / "actor1.log").read_text()
+    assert "waited" in (logs / "actor1.log").read_text()  # its progress line says how long
+    assert "replay ratio 4 (explorers paced to 0.25 steps per update each)" in (
+        logs / "learner.log").read_text()
+
+
 def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):
     """The explorer runs 2 batched envs, the evaluator the single-env topics."""
     train = procs.start(train_args(run_dir, ros_domain, 2, 1_000_000, "--envs-per-actor", "2"),
@@ -180,6 +202,9 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     ("actor", ["role:=watch"], "role must be"),
     ("actor", ["world:=env9"], "env9"),
     ("actor", ["n_envs:=0"], "n_envs must be >= 1"),
+    ("actor", ["explorer_steps_per_update:=-1.0"], "explorer_steps_per_update must be >= 0"),
+    ("learner", ["n_actors:=1", "explorer_steps_per_update:=1.0"],
+     "explorer_steps_per_update needs >= 1 explorer, got 0"),
     ("actor", ["role:=evaluate", "n_envs:=3"], "n_envs must be 1 for the evaluate role"),
 ])
 def test_nodes_refuse_bad_parameters_in_one_line(ros_env, tmp_path, node, params, message):

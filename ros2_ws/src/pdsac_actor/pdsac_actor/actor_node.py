@@ -13,6 +13,9 @@
 - Weights: explorers switch to new weights at the next control step (as soon as they arrive);
   the evaluator switches at the next episode, so each evaluation episode is one policy's.
   Weights of another architecture are rejected (the old ones stay; one warning per kind).
+- explorer_steps_per_update D > 0 (pdsac.yaml): an explorer waits before a control step while
+  it is more than D steps per learner update ahead (pdsac_actor.pacing, from the weights'
+  learner_updates), so that K explorers give K times the data per update of one.
 - Learner away: batches wait in a bounded outbox (oldest dropped beyond outbox_batches).
   Sim away or restarting: the episode is aborted and resets are retried with backoff.
 - n_envs > 1 (explorers): the sim's n_envs envs run N episodes at once through its batch topics
@@ -52,6 +55,7 @@ from rclpy.signals import SignalHandlerOptions
 from pdsac_actor.batch import BatchEpisodes, Finished
 from pdsac_actor.experience import Outbox, PackedBatch, TransitionPacker
 from pdsac_actor.lockstep import BatchLockstepSim, BatchRefused, LockstepSim, SimUnavailable
+from pdsac_actor.pacing import ExperiencePacer
 from pdsac_actor.params import declare_all, package_config, read_ros_params, yaml_comments
 
 EXPERIENCE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
@@ -61,7 +65,8 @@ WEIGHTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # Keys of pdsac.yaml the actor needs (architecture and n-step); -p overrides them too.
-LEARNER_KEYS = ("actor_hidden", "log_std_min", "log_std_max", "n_step", "gamma")
+LEARNER_KEYS = ("actor_hidden", "log_std_min", "log_std_max", "n_step", "gamma",
+                "explorer_steps_per_update")
 ROLES = ("explore", "evaluate")
 OUTCOMES = {"arrived": EpisodeStats.OUTCOME_ARRIVED, "collision": EpisodeStats.OUTCOME_COLLISION,
             "timeout": EpisodeStats.OUTCOME_TIMEOUT}
@@ -170,6 +175,11 @@ class Actor:
         self.packer = TransitionPacker(params["batch_size"] * self.n_envs, self.task.obs_dim,
                                        self.task.act_dim)
         self.outbox = Outbox(params["outbox_batches"])
+        # Rows not yet with the learner: the packer's partial batch and the n-step tails.
+        in_flight = self.n_envs * (params["batch_size"] + params["n_step"])
+        pace = 0.0 if self.evaluate else params["explorer_steps_per_update"]
+        self.pacer = ExperiencePacer(pace, in_flight)
+        self.paced_wait = 0.0  # s spent waiting for the learner (pacing)
         self.sequence = 0
         self.episodes = self.steps = 0
 
@@ -203,7 +213,7 @@ class Actor:
         self.episodes_pub = self.learner_node.create_publisher(
             EpisodeStats, "/pdsac/episodes", EPISODES_QOS)
         self.learner_node.create_subscription(PolicyWeights, "/pdsac/policy",
-                                              self.pending_weights.put, WEIGHTS_QOS)
+                                              self.on_weights, WEIGHTS_QOS)
         self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
         self.log.info(f"actor {self.actor_id} ({self.role}) on sim domain {sim_domain}, "
                       f"learner domain {params['learner_domain']}, world {params['world']}, "
@@ -216,6 +226,20 @@ class Actor:
             pass
 
     # --- weights ---------------------------------------------------------------------------
+    def on_weights(self, msg: PolicyWeights) -> None:
+        self.pacer.observe(msg.learner_updates)
+        self.pending_weights.put(msg)
+
+    def wait_for_learner(self) -> None:
+        """Paced explorers: hold the next control step while too far ahead of the learner."""
+        if not self.pacer.must_wait():
+            return
+        t0 = time.monotonic()
+        while self.pacer.must_wait() and not self.stop.is_set():
+            self.flush_outbox()
+            time.sleep(0.005)
+        self.paced_wait += time.monotonic() - t0
+
     def maybe_swap_weights(self) -> None:
         msg = self.pending_weights.take()
         if msg is None or msg.version == self.policy_version:
@@ -296,6 +320,7 @@ class Actor:
         distance = self.task.distance(frame.position, goal)  # for progress shaping, if enabled
         while not self.stop.is_set():
             if not self.evaluate:
+                self.wait_for_learner()
                 self.maybe_swap_weights()
             action = self.choose_action(obs)
             try:
@@ -304,6 +329,7 @@ class Actor:
                 self.log.warning(f"episode {self.episodes} aborted: {err}")
                 break  # the n-step tail of an aborted episode is dropped with `nstep`
             steps += 1
+            self.pacer.add_steps(1)
             next_obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal,
                                          action)
             result = self.task.outcome(frame.ranges, frame.position, frame.quaternion, goal,
@@ -333,6 +359,7 @@ class Actor:
                 if state is None:
                     break
             else:
+                self.wait_for_learner()
                 self.maybe_swap_weights()
                 actions = self.choose_action(episodes.observations())
                 try:
@@ -346,6 +373,7 @@ class Actor:
             for transition in transitions:
                 self.queue_batch(self.packer.add(transition, self.policy_version))
             self.steps += int((~reset).sum())
+            self.pacer.add_steps(int((~reset).sum()))
             for done in finished:
                 self.publish_finished(done)
             if 0 < self.p["max_episodes"] <= self.episodes:
@@ -375,9 +403,10 @@ class Actor:
         now = time.monotonic()
         if now - self._last_log >= self.p["log_every"]:
             rate = (self.steps - self._last_steps) / (now - self._last_log)
+            paced = f", waited {self.paced_wait:.0f} s for the learner" if self.paced_wait else ""
             self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
                           f"policy v{self.policy_version}, outbox {len(self.outbox)}, "
-                          f"dropped {self.outbox.dropped} batches")
+                          f"dropped {self.outbox.dropped} batches{paced}")
             self._last_log, self._last_steps = now, self.steps
 
     def run(self) -> None:
@@ -429,6 +458,9 @@ def check_parameters(params: dict) -> None:
     for name in ("step_timeout", "reset_timeout", "max_backoff"):
         if not (params[name] > 0 and math.isfinite(params[name])):
             raise ValueError(f"{name} must be > 0, got {params[name]}")
+    pace = params["explorer_steps_per_update"]
+    if not (pace >= 0 and math.isfinite(pace)):
+        raise ValueError(f"explorer_steps_per_update must be >= 0, got {pace}")
     for name in ("batch_size", "outbox_batches", "torch_threads", "n_envs"):
         if params[name] < 1:
             raise ValueError(f"{name} must be >= 1, got {params[name]}")

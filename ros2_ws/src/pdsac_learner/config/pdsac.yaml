@@ -44,6 +44,11 @@
     # schedule (learner node and train_local)
     max_updates: 500000
     replay_ratio: 1.0               # learner updates per inserted transition
+    explorer_steps_per_update: 0.0  # > 0: each explorer waits while it is this many env steps
+                                    # per learner update ahead, and the learner's ratio becomes
+                                    # 1 / (explorers x this), replacing replay_ratio: K explorers
+                                    # give K x as much data per update, as the paper's real-time
+                                    # Gazebos did (pdsac_actor.pacing); 0 = off
     min_replay: 5000                # transitions stored before the first update
     torch_threads: 1                # best on 2 shared cores: 2 threads collapse under load (bench)
     seed: 0

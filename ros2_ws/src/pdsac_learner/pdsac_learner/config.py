@@ -48,6 +48,7 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "per_eps": ("> 0", lambda v: v > 0),
     "max_updates": ("an integer >= 1", lambda v: v >= 1),
     "replay_ratio": ("> 0", lambda v: v > 0),
+    "explorer_steps_per_update": (">= 0", lambda v: v >= 0),
     "min_replay": ("an integer >= 1", lambda v: v >= 1),
     "torch_threads": ("an integer >= 1", lambda v: v >= 1),
     "max_episode_steps": ("an integer >= 0", lambda v: v >= 0),

@@ -291,7 +291,7 @@ class Learner:
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
         from pdsac_learner.replay import make_replay
-        from pdsac_learner.sac import Agent, ReplayRatio
+        from pdsac_learner.sac import Agent, ReplayRatio, updates_per_transition
 
         self.node, self.cfg, self.p, self.stop = node, cfg, params, stop
         self.log = node.get_logger()
@@ -308,7 +308,8 @@ class Learner:
         self.known_actors = frozenset(range(n_actors))
         self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror())
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
-        self.ratio = ReplayRatio(cfg["replay_ratio"], cfg["min_replay"])
+        # Paced (explorer_steps_per_update > 0): K * D transitions per update, K the explorers.
+        self.ratio = ReplayRatio(updates_per_transition(cfg, n_actors - 1), cfg["min_replay"])
 
         self.run_dir = Path(params["run_dir"]).expanduser()
         self.run_dir.mkdir(parents=True, exist_ok=True)
@@ -483,8 +484,10 @@ class Learner:
         cfg, p = self.cfg, self.p
         max_updates = cfg["max_updates"]
         self._last_report = (time.monotonic(), self.agent.updates, self.env_steps())
+        d = cfg["explorer_steps_per_update"]
+        paced = f" (explorers paced to {d:g} steps per update each)" if d > 0 else ""
         self.log.info(f"training {cfg['method']} on {cfg['world']}: {self.agent.updates}/"
-                      f"{max_updates} updates, replay ratio {cfg['replay_ratio']}, "
+                      f"{max_updates} updates, replay ratio {self.ratio.ratio:.4g}{paced}, "
                       f"min_replay {cfg['min_replay']}, run_dir {self.run_dir}")
         while not self.stop.is_set() and self.agent.updates < max_updates:
             owed = min(self.owed_updates(), max_updates - self.agent.updates, 50)

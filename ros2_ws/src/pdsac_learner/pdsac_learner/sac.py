@@ -8,6 +8,7 @@ API:
     agent.bootstrap_target(batch) -> the critic's target for a batch (for tests, diagnostics)
     agent.architecture() -> dict; agent.state_dict() / agent.load_state_dict(state)
     ReplayRatio(updates_per_transition, min_replay).owed(updates_done, transitions_inserted)
+    updates_per_transition(cfg, n_explorers) -> the learner's ratio (replay_ratio, or paced)
 
 `batch` is the dict of numpy arrays that replay.sample returns: obs, actions, rewards (the
 n-step discounted sum), next_obs, n_steps (k), terminated, and optionally weights (importance
@@ -285,3 +286,15 @@ class ReplayRatio:
 
     def owed(self, updates_done: int, inserted: int) -> int:
         return max(0, self.allowed(inserted) - updates_done)
+
+
+def updates_per_transition(cfg: dict, n_explorers: int) -> float:
+    """The learner's replay ratio: cfg["replay_ratio"], or 1 / (n_explorers * D) when
+    cfg["explorer_steps_per_update"] = D > 0, where every explorer is held to D env steps per
+    update (pdsac_actor.pacing): K explorers then give K * D transitions per update."""
+    d = float(cfg.get("explorer_steps_per_update", 0.0))
+    if d <= 0.0:
+        return float(cfg["replay_ratio"])
+    if n_explorers < 1:
+        raise ValueError(f"explorer_steps_per_update needs >= 1 explorer, got {n_explorers}")
+    return 1.0 / (n_explorers * d)

@@ -36,7 +36,7 @@ from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config, parse_value
 from pdsac_learner.nstep import NStepBuilder, transitions_to_arrays
 from pdsac_learner.replay import make_replay
-from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio
+from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio, updates_per_transition
 
 CSV_FIELDS = ["episode", "env_steps", "updates", "return", "length", "outcome", "wall_s",
               *METRIC_NAMES]
@@ -119,7 +119,7 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     agent = Agent(cfg, obs_dim, act_dim, mirror=task.mirror() if hasattr(task, "mirror") else None)
     replay = make_replay(cfg, obs_dim, act_dim)
     nstep = NStepBuilder(cfg["n_step"], cfg["gamma"])
-    ratio = ReplayRatio(cfg["replay_ratio"], cfg["min_replay"])
+    ratio = ReplayRatio(updates_per_transition(cfg, 1), cfg["min_replay"])  # one env
     rng = np.random.default_rng(cfg["seed"])
     log = EpisodeLog(out / "metrics.csv")
     checkpoint_path = out / "checkpoint.pt"

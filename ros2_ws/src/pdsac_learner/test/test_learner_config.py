@@ -48,6 +48,7 @@ def test_method_from_overrides_and_overrides_win_over_the_preset():
     ({"prioritized": "yes"}, "'prioritized' must be bool"),
     ({"gamma": 1.5}, "'gamma' must be in (0, 1]"),
     ({"n_step": 21}, "'n_step' must be an integer in 1..20"),
+    ({"explorer_steps_per_update": -0.5}, "'explorer_steps_per_update' must be >= 0"),
     ({"critic": "gaussian"}, "'critic' must be one of mlp, categorical, quantile"),
     ({"actor_hidden": [256, 0]}, "'actor_hidden' must be a non-empty list"),
     ({"v_min": 10.0, "v_max": 0.0}, "v_min < v_max"),
