@@ -61,6 +61,9 @@ def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
             w = csv.writer(f)
             w.writerow(["learner_updates", "role", "episode_return", "outcome"])
             w.writerows([[i, "evaluate", -20.0 * (1 - seed), 2] for i in range(5)])
+    # PDSAC-P's training log: 8 env steps per update at its end (a partial last line skipped).
+    (tmp_path / "runs" / "env1" / "pdsac-p" / "seed0" / "metrics.csv").write_text(
+        "wall_time,updates,env_steps\n1.0,0,300\n2.0,4,36\n3.0,5,40\n4.0,6")
     def reproduce(methods, seeds):
         proc = subprocess.run(
             ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", methods,
@@ -91,6 +94,8 @@ def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
         ("sac", "0", 0.0), ("sac", "1", 100.0), ("pdsac-p", "0", 0.0)]
     md = (tmp_path / "results.md").read_text()
     assert "| env1 | PDSAC-P | 5 | 0 | 0.00 | 100.00 | -20.00 +- 0.00 | 200.00 +- 0.00 |" in md
+    assert "| 200.00 +- 0.00 | 100.00 | 0.00 | - | 8.00 |" in md  # collision, timeout, ttg, data
+    assert [r["steps_per_update"] for r in rows] == ["", "8.0"]
     assert "| env1 | SAC | 5 | 0, 1 | 0.00 (0, 0) | 50.00 | -10.00 +- 10.69 |" in md
     assert "scripts/reproduce.sh --budget small --updates 5 --worlds env1 --methods sac " \
         "--seeds 0,1" in md
@@ -214,7 +219,7 @@ def test_markdown_table_marks_missing_numbers():
            "reward_mean": 2.0, "reward_std": 60.0, "paper_reward_mean": None,
            "paper_reward_std": None, "collision_rate": 90.0, "timeout_rate": 0.0,
            "mean_time_to_goal": None}
-    assert "| custom | PDSAC | - | 4 | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - |" in (
+    assert "| custom | PDSAC | - | 4 | 10.00 | - | 2.00 +- 60.00 | - | 90.00 | 0.00 | - | - |" in (
         markdown_table([row]))
 
 
@@ -231,6 +236,7 @@ def test_aggregate_pools_the_seeds_of_a_method():
     a, b = [200, 200, -20, 200], [-20, -20, -20, 200]
     rows = [row(0, a, 10.0), row(1, b, 30.0), row(0, [-20] * 4, updates=50),
             row(2, [0] * 4, method="sac")]
+    rows[0]["steps_per_update"], rows[1]["steps_per_update"] = 2.0, 3.5  # no run: None
     table = aggregate(rows)
     assert [(r["method"], r["updates"], r["seeds"]) for r in table] == [
         ("sac", 100, [2]), ("pdsac", 50, [0]), ("pdsac", 100, [0, 1])]
@@ -241,6 +247,7 @@ def test_aggregate_pools_the_seeds_of_a_method():
     assert math.isclose(pdsac["reward_std"], np.std(a + b, ddof=1))
     assert pdsac["mean_time_to_goal"] == 15.0  # (3 x 10 + 1 x 30) / 4 arrivals
     assert pdsac["paper_success_rate"] == 81.81
+    assert pdsac["steps_per_update"] == 2.75 and table[0]["steps_per_update"] is None
     assert table[1]["mean_time_to_goal"] is None
 
 

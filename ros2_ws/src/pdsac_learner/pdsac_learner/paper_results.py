@@ -76,10 +76,11 @@ def paper_row(world: str, method: str) -> PaperRow | None:
 
 SEED_FIELDS = ("world", "method", "paper_method", "seed", "trials", "success_rate",
                "reward_mean", "reward_std", "collision_rate", "timeout_rate",
-               "mean_time_to_goal", "arrived", "updates", "checkpoint")
+               "mean_time_to_goal", "arrived", "updates", "checkpoint", "steps_per_update")
 CSV_FIELDS = ("world", "method", "paper_method", "updates", "seeds", "trials", "success_rate",
               "success_by_seed", "reward_mean", "reward_std", "collision_rate", "timeout_rate",
-              "mean_time_to_goal", "paper_success_rate", "paper_reward_mean", "paper_reward_std")
+              "mean_time_to_goal", "steps_per_update", "paper_success_rate", "paper_reward_mean",
+              "paper_reward_std")
 
 
 def _order(world: str, method: str) -> tuple:
@@ -100,6 +101,18 @@ def one_seed_layout(results_dir: str | Path) -> list[Path]:
     found = [p.parent for p in root.glob("runs/*/*/checkpoints")] + [
         p.parent for p in root.glob("eval/*/*/eval_*.json")]
     return sorted(p for p in found if p.name in METHODS)  # not runs set aside
+
+
+def steps_per_update(run_dir: Path) -> float | None:
+    """The run's env steps per learner update (the data each update had): the last row of its
+    metrics.csv; None without one."""
+    try:
+        with (run_dir / "metrics.csv").open(newline="") as f:
+            rows = [r for r in csv.DictReader(f) if (r.get("updates") or "0").isdigit()
+                    and int(r["updates"]) > 0 and (r.get("env_steps") or "").isdigit()]
+    except OSError:
+        return None
+    return int(rows[-1]["env_steps"]) / int(rows[-1]["updates"]) if rows else None
 
 
 def collect(results_dir: str | Path) -> list[dict]:
@@ -123,6 +136,8 @@ def collect(results_dir: str | Path) -> list[dict]:
             "arrived": s.get("arrived", round(s["success_rate"] * s["trials"] / 100)),
             "updates": doc.get("extra", {}).get("updates"),
             "checkpoint": doc.get("extra", {}).get("checkpoint", ""),
+            "steps_per_update": steps_per_update(
+                Path(results_dir) / "runs" / world / method / path.parent.name),
             "results": [TrialResult(**t) for t in doc["trials"]],  # for aggregate
         })
     rows.sort(key=lambda r: (*_order(r["world"], r["method"]), r["seed"]))
@@ -141,6 +156,7 @@ def aggregate(rows: list[dict]) -> list[dict]:
         s = summarize([t for r in group for t in r["results"]])
         ttg = s["mean_time_to_goal"]
         paper = paper_row(world, method)
+        data = [r["steps_per_update"] for r in group if r.get("steps_per_update") is not None]
         out.append({
             "world": world, "method": method, "paper_method": paper_name(method),
             "updates": updates, "seeds": [r["seed"] for r in group],
@@ -148,6 +164,7 @@ def aggregate(rows: list[dict]) -> list[dict]:
                                  "collision_rate", "timeout_rate")},
             "success_by_seed": [r["success_rate"] for r in group],
             "mean_time_to_goal": None if ttg != ttg else ttg,  # NaN: none arrived
+            "steps_per_update": fmean(data) if data else None,
             "paper_success_rate": paper.success_rate if paper else None,
             "paper_reward_mean": paper.reward_mean if paper else None,
             "paper_reward_std": paper.reward_std if paper else None,
@@ -173,8 +190,9 @@ def _success_cell(by_seed: list[float], whole: bool = False) -> str:
 def markdown_table(rows: list[dict]) -> str:
     """Ours (aggregate rows) and the paper's: success rate and mean +- std of the reward."""
     lines = ["| world | method | updates | seeds | success % (ours) | success % (paper) | "
-             "reward (ours) | reward (paper) | collision % | timeout % | time to goal s |",
-             "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "reward (ours) | reward (paper) | collision % | timeout % | time to goal s | "
+             "env steps / update |",
+             "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         paper_reward = ("-" if r["paper_reward_mean"] is None else
                         f"{r['paper_reward_mean']:.2f} +- {r['paper_reward_std']:.2f}")
@@ -184,7 +202,8 @@ def markdown_table(rows: list[dict]) -> str:
             f"{_num(r['paper_success_rate'])} | "
             f"{r['reward_mean']:.2f} +- {_num(r['reward_std'])} | {paper_reward} | "
             f"{_num(r['collision_rate'])} | {_num(r['timeout_rate'])} | "
-            f"{_num(r['mean_time_to_goal'], '.1f')} |")
+            f"{_num(r['mean_time_to_goal'], '.1f')} | "
+            f"{_num(r.get('steps_per_update'))} |")
     return "\n".join(lines) + "\n"
 
 
@@ -280,6 +299,8 @@ def write_report(results_dir: str | Path, rows: list[dict], table: list[dict],
            "policy, reward 200 / -20 / 0 (shaping off); std is the sample std (ddof 1). "
            "With several seeds: success, collision and timeout % are the mean over the seeds "
            "(each seed's success in brackets), the reward is over all their trials. "
+           "Env steps / update: the transitions the learner had per update in training "
+           "(runs/.../metrics.csv; the mean over seeds). "
            "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "",
            markdown_table(table)]
     if by_updates:
