@@ -46,9 +46,9 @@ runs: a rerun with other ones is refused).
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
 training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
 training and about 1 min of evaluation per run; paced to 2 steps per update, 12-14 min):
-small about 2 min a run, medium about 14 min,
-paper about 4 h. The default (12 runs: four methods on three worlds, one seed) takes about
-30 min (small), 3 h (medium), 2 days (paper); each further seed as long again.
+small about 2 min a run, medium about 14 min, paper about 4 h. The default (12 runs: four
+methods on three worlds, one seed) takes about 30 min (small), 3 h (medium), 2 days (paper);
+each further seed as long again.
 EOF
 }
 
