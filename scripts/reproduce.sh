@@ -134,9 +134,8 @@ if [ "$had" != "$wanted" ] && { [ -f "$ARGS_FILE" ] || [ -d "$OUT/runs" ]; }; th
 fi
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"
-ARGS_FILE="$OUT/train_args.txt"
-if [ ! -f "$ARGS_FILE" ]; then
-  printf '%s\n' "$wanted" | sed '/^$/d' >"$ARGS_FILE.tmp" && mv "$ARGS_FILE.tmp" "$ARGS_FILE"
+if [ ! -f "$ARGS_FILE" ]; then  # still relative to the same directory: cd "$ROOT" comes below
+  { [ -z "$wanted" ] || echo "$wanted"; } >"$ARGS_FILE.tmp" && mv "$ARGS_FILE.tmp" "$ARGS_FILE"
 fi
 cd "$ROOT"
 # shellcheck disable=SC1091
