@@ -24,7 +24,6 @@ machine shared with other work are noisy: the JSON records the load average befo
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import multiprocessing
 import os
@@ -37,6 +36,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from pdsac_learner.csv_log import read_rows
 
 GOALS = {"env_ratio_4_explorers": 0.6, "update_ratio_4_explorers": 0.8}
 # The per-message rclpy cost is paid once per batch: with 4 explorers, env steps per CPU second
@@ -149,11 +150,7 @@ class Graph:
                                                stderr=subprocess.STDOUT, process_group=0))
 
     def rows(self) -> list[dict]:
-        path = self.run_dir / "metrics.csv"
-        if not path.exists():
-            return []
-        return [r for r in csv.DictReader(path.read_text().splitlines())
-                if None not in r.values()]
+        return read_rows(self.run_dir / "metrics.csv")
 
     def _poll(self, find, timeout: float, what: str):
         deadline = time.monotonic() + timeout

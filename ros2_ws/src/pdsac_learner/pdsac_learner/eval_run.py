@@ -22,6 +22,7 @@ import math
 import sys
 from pathlib import Path
 
+from pdsac_learner.csv_log import read_rows
 from pdsac_learner.evaluate import (
     CheckpointPolicy,
     EvaluationError,
@@ -35,12 +36,9 @@ COLUMNS = ("checkpoint", "updates", "train_minutes", "success_rate", "reward_mea
 
 
 def _metrics_times(run_dir: Path) -> list[tuple[int, float]]:
-    """(updates, wall time) of every metrics.csv row; [] when the file is missing."""
-    path = run_dir / "metrics.csv"
-    if not path.is_file():
-        return []
-    with path.open(newline="") as f:
-        return [(int(r["updates"]), float(r["wall_time"])) for r in csv.DictReader(f)]
+    """(updates, wall time) of every whole metrics.csv row; [] when the file is missing."""
+    return [(int(float(r["updates"])), float(r["wall_time"]))
+            for r in read_rows(run_dir / "metrics.csv", ("updates", "wall_time"))]
 
 
 def train_minutes(updates: int, times: list[tuple[int, float]], start: float) -> float:

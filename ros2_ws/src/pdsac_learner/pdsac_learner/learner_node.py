@@ -24,7 +24,6 @@ The validation and bookkeeping classes at the top are ROS-free; the node is the 
 from __future__ import annotations
 
 import array
-import csv
 import json
 import math
 import re
@@ -39,6 +38,7 @@ import numpy as np
 import yaml
 
 from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.csv_log import CsvLog
 
 EPISODE_FIELDS = ("wall_time", "learner_updates", "actor_id", "role", "policy_version",
                   "episode", "episode_return", "steps", "outcome", "success", "final_distance",
@@ -154,25 +154,6 @@ class CheckpointStore:
 
 def write_json_atomic(path: Path, data: dict) -> None:
     write_text_atomic(path, json.dumps(data, indent=2) + "\n")
-
-
-class CsvLog:
-    """Append-only CSV with a fixed header (written when the file is new), flushed per row."""
-
-    def __init__(self, path: Path, fields) -> None:
-        new = not path.exists() or path.stat().st_size == 0
-        self._file = path.open("a", newline="")
-        self._writer = csv.DictWriter(self._file, fieldnames=list(fields), extrasaction="ignore")
-        if new:
-            self._writer.writeheader()
-            self._file.flush()
-
-    def write(self, row: dict) -> None:
-        self._writer.writerow(row)
-        self._file.flush()
-
-    def close(self) -> None:
-        self._file.close()
 
 
 def success_summary(returns: list[float], successes: list[bool]) -> dict:

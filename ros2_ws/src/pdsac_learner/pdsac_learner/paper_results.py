@@ -23,6 +23,7 @@ from pathlib import Path
 from statistics import fmean
 
 from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.csv_log import read_rows
 from pdsac_learner.evaluate import TrialResult, summarize
 
 # User-facing method names (the ones scripts and configs take) and the paper's spelling.
@@ -106,13 +107,9 @@ def one_seed_layout(results_dir: str | Path) -> list[Path]:
 def steps_per_update(run_dir: Path) -> float | None:
     """The run's env steps per learner update (the data each update had): the last row of its
     metrics.csv; None without one."""
-    try:
-        with (run_dir / "metrics.csv").open(newline="") as f:
-            rows = [r for r in csv.DictReader(f) if (r.get("updates") or "0").isdigit()
-                    and int(r["updates"]) > 0 and (r.get("env_steps") or "").isdigit()]
-    except OSError:
-        return None
-    return int(rows[-1]["env_steps"]) / int(rows[-1]["updates"]) if rows else None
+    rows = [r for r in read_rows(run_dir / "metrics.csv", ("updates", "env_steps"))
+            if float(r["updates"]) > 0]
+    return float(rows[-1]["env_steps"]) / float(rows[-1]["updates"]) if rows else None
 
 
 def collect(results_dir: str | Path) -> list[dict]:

@@ -1,0 +1,48 @@
+"""The learner's CSV logs (metrics.csv, episodes.csv): written one flushed row at a time, read
+by the tools while a run may still be appending to them or after it was killed mid-row."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+
+class CsvLog:
+    """Append-only CSV with a fixed header (written when the file is new), flushed per row."""
+
+    def __init__(self, path: Path, fields) -> None:
+        new = not path.exists() or path.stat().st_size == 0
+        self._file = path.open("a", newline="")
+        self._writer = csv.DictWriter(self._file, fieldnames=list(fields), extrasaction="ignore")
+        if new:
+            self._writer.writeheader()
+            self._file.flush()
+
+    def write(self, row: dict) -> None:
+        self._writer.writerow(row)
+        self._file.flush()
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def read_rows(path: Path, numeric: tuple[str, ...] = ()) -> list[dict]:
+    """The whole rows of a CSV log, in file order; [] when the file is missing. A row with
+    fewer or more fields than the header (a row cut short by a kill, or still being written)
+    is left out, and so is one whose `numeric` columns are absent or not numbers (another
+    log's layout, e.g. train_local's metrics.csv has no wall_time)."""
+    try:
+        text = Path(path).read_text()
+    except FileNotFoundError:
+        return []
+    return [row for row in csv.DictReader(text.splitlines())
+            if None not in row and None not in row.values()
+            and all(_is_number(row.get(key) or "") for key in numeric)]
