@@ -26,7 +26,8 @@ class CsvLog:
         self._file.close()
 
 
-def _is_number(text: str) -> bool:
+def is_number(text: str) -> bool:
+    """Whether float() reads the text (a CSV cell)."""
     try:
         float(text)
     except ValueError:
@@ -45,4 +46,4 @@ def read_rows(path: Path, numeric: tuple[str, ...] = ()) -> list[dict]:
         return []
     return [row for row in csv.DictReader(text.splitlines())
             if None not in row and None not in row.values()
-            and all(_is_number(row.get(key) or "") for key in numeric)]
+            and all(is_number(row.get(key) or "") for key in numeric)]

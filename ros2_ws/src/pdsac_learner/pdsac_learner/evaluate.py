@@ -51,6 +51,7 @@ import numpy as np
 import yaml
 
 from pdsac_learner.atomic import write_atomic
+from pdsac_learner.csv_log import is_number
 
 OUTCOMES = ("arrived", "collision", "timeout")
 
@@ -163,7 +164,7 @@ def load_targets(path: str | Path) -> np.ndarray:
     try:
         if path.suffix.lower() in (".csv", ".txt"):
             rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].startswith("#")]
-            if rows and not _is_number(rows[0][0]):
+            if rows and not is_number(rows[0][0]):
                 rows = rows[1:]  # a header line
             data = [[float(v) for v in row] for row in rows]
         else:
@@ -180,14 +181,6 @@ def load_targets(path: str | Path) -> np.ndarray:
     if not np.isfinite(targets).all():
         raise EvaluationError(f"targets file {path} has NaN or infinite coordinates")
     return targets
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 # --- simulators -----------------------------------------------------------------------------
