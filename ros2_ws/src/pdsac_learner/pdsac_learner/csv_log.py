@@ -8,15 +8,21 @@ from pathlib import Path
 
 
 class CsvLog:
-    """Append-only CSV with a fixed header (written when the file is new), flushed per row."""
+    """Append-only CSV with a fixed header (written when the file is new), flushed per row. A
+    resumed run appends to its log; a row the last run left cut short is ended first, so that
+    the new rows stay whole (a row cut before its last field reads as short: read_rows leaves
+    it out)."""
 
     def __init__(self, path: Path, fields) -> None:
         new = not path.exists() or path.stat().st_size == 0
+        cut = not new and not _ends_with_newline(path)
         self._file = path.open("a", newline="")
         self._writer = csv.DictWriter(self._file, fieldnames=list(fields), extrasaction="ignore")
         if new:
             self._writer.writeheader()
-            self._file.flush()
+        if cut:
+            self._file.write("\r\n")  # csv's own line ending
+        self._file.flush()
 
     def write(self, row: dict) -> None:
         self._writer.writerow(row)
@@ -24,6 +30,12 @@ class CsvLog:
 
     def close(self) -> None:
         self._file.close()
+
+
+def _ends_with_newline(path: Path) -> bool:
+    with path.open("rb") as f:
+        f.seek(-1, 2)
+        return f.read(1) == b"\n"
 
 
 def is_number(text: str) -> bool:

@@ -32,6 +32,16 @@ def test_a_row_cut_short_or_too_long_is_left_out(tmp_path):
     assert _metrics_times(tmp_path) == [(100, 10.0)]
 
 
+def test_a_resumed_log_ends_the_row_a_kill_cut_short(tmp_path):
+    path = tmp_path / "metrics.csv"
+    _log(path, [{"wall_time": 10.0, "updates": 100, "env_steps": 400}])
+    with path.open("a") as f:
+        f.write("12.0,17")  # killed mid-row
+    _log(path, [{"wall_time": 30.0, "updates": 300, "env_steps": 1200}])
+    assert [r["updates"] for r in read_rows(path)] == ["100", "300"]
+    assert _metrics_times(tmp_path) == [(100, 10.0), (300, 30.0)]
+
+
 def test_numeric_columns_must_be_present_and_numbers(tmp_path):
     path = tmp_path / "metrics.csv"
     path.write_text("episode,env_steps,updates,wall_s\n1,50,0,1.0\n2,120,,2.0\n3,300,60,3.0\n")
