@@ -46,6 +46,14 @@ def test_rates_overall_and_by_corner(tmp_path, capsys):
     assert t["explorers, 2nd half, other goals"] == [4, 75.0, 0.0, 25.0, 0.0]
 
 
+def test_a_half_written_last_row_of_a_live_run_is_left_out(tmp_path, capsys):
+    run = write_run(tmp_path, [("explore", 1, 0.0, 3.0), ("explore", 2, 1.0, 0.0)])
+    with (run / "episodes.csv").open("a") as f:
+        f.write("2,0,1,explore,0,0,0,0,3")  # the learner is writing it
+    assert main([str(run)]) == 0
+    assert table(capsys.readouterr().out)["explorers"] == [2, 50.0, 50.0, 0.0, 0.0]
+
+
 @pytest.mark.parametrize("args, message", [
     (["missing-run"], "cannot read missing-run/episodes.csv"),
     (["RUN", "--last", "0"], "--last must be >= 1"),

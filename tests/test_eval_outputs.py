@@ -132,6 +132,9 @@ def test_training_curves_from_episodes_csv(tmp_path):
         runs[name] = read_eval_curve(run)
     updates, returns = runs["PDSAC-P"]
     assert len(updates) == 300 and returns.max() == 200.0 and 999.0 not in returns
+    with open(tmp_path / "PDSAC-P" / "episodes.csv", "a") as f:
+        f.write("300,30000,0,evaluate,150")  # a live run's half-written row: left out
+    assert np.array_equal(read_eval_curve(tmp_path / "PDSAC-P")[0], updates)
     paths = plot_training_curves(runs, tmp_path / "fig3", title="env1")
     assert [p.suffix for p in paths] == [".png", ".pdf"]
     _png_ok(paths[0])

@@ -47,15 +47,17 @@ def is_number(text: str) -> bool:
     return True
 
 
-def read_rows(path: Path, numeric: tuple[str, ...] = ()) -> list[dict]:
-    """The whole rows of a CSV log, in file order; [] when the file is missing. A row with
-    fewer or more fields than the header (a row cut short by a kill, or still being written)
-    is left out, and so is one whose `numeric` columns are absent or not numbers (another
-    log's layout, e.g. train_local's metrics.csv has no wall_time)."""
+def read_rows(path: Path, numeric: tuple[str, ...] = (), missing_ok: bool = True) -> list[dict]:
+    """The whole rows of a CSV log, in file order; [] when the file is missing and missing_ok
+    (else the OSError). A row with fewer or more fields than the header (a row cut short by a
+    kill, or still being written) is left out, and so is one whose `numeric` columns are absent
+    or not numbers (another log's layout, e.g. train_local's metrics.csv has no wall_time)."""
     try:
         text = Path(path).read_text()
     except FileNotFoundError:
-        return []
+        if missing_ok:
+            return []
+        raise
     return [row for row in csv.DictReader(text.splitlines())
             if None not in row and None not in row.values()
             and all(is_number(row.get(key) or "") for key in numeric)]

@@ -12,11 +12,12 @@ Plain csv + numpy: the file is small and the table is four numbers per line.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
 import numpy as np
+
+from pdsac_learner.csv_log import read_rows
 
 OUTCOMES = {1: "arrived", 2: "collision", 3: "timeout", 4: "aborted"}  # EpisodeStats.OUTCOME_*
 
@@ -29,8 +30,7 @@ def load_episodes(run_dir: str | Path) -> dict[str, np.ndarray]:
     """Columns role, outcome, goal_x, goal_y of RUN/episodes.csv, in file order."""
     path = Path(run_dir) / "episodes.csv"
     try:
-        with path.open(newline="") as f:
-            rows = list(csv.DictReader(f))
+        rows = read_rows(path, missing_ok=False)  # a live run's last row may be half written
     except OSError as err:
         raise StatsError(f"cannot read {path}: {err.strerror}") from None
     try:

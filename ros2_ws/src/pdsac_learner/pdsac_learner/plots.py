@@ -17,7 +17,6 @@ Each figure is written as PNG and PDF (atomically: temp file + os.replace).
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 from collections.abc import Mapping, Sequence
@@ -30,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (after selecting the Agg back end
 import numpy as np  # noqa: E402
 
 from pdsac_learner.atomic import write_atomic
+from pdsac_learner.csv_log import read_rows
 
 # Line colours per paper method name, so every figure uses the same one for a method.
 METHOD_COLORS = {"SAC": "tab:orange", "SAC-P": "tab:green", "PDSAC": "tab:purple",
@@ -60,8 +60,7 @@ def read_eval_curve(run_dir: str | Path) -> tuple[np.ndarray, np.ndarray]:
     if path.is_dir():
         path = path / "episodes.csv"
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+        rows = read_rows(path, missing_ok=False)  # a live run's last row may be half written
     except OSError as err:
         raise PlotError(f"cannot read {path}: {err.strerror}") from None
     if rows and not {"role", "learner_updates", "episode_return"} <= set(rows[0]):
