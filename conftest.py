@@ -18,7 +18,8 @@ import pytest
 
 # Domains 120..219: above the usual 0..101 that people use by hand. Each test takes a block of
 # DOMAIN_BLOCK consecutive ids (a graph test needs a learner domain plus one per actor).
-_DOMAIN_FIRST = 120
+# HYDRONE_TEST_DOMAIN_BASE moves the range, so two checkouts can run their suites side by side.
+_DOMAIN_FIRST = int(os.environ.get("HYDRONE_TEST_DOMAIN_BASE", "120"))
 DOMAIN_BLOCK = 6
 _BLOCKS_PER_WORKER = 4
 _counter = {"n": 0}
