@@ -71,42 +71,34 @@ def _default_signals() -> None:
 
 
 class ProcessGroup:
-    """Starts child processes in their own sessions and kills each whole group at the end."""
+    """Starts child processes in their own sessions and kills each whole group at the end
+    (hydrone_sim.ros_util's start_group / stop_group, the project's one process-group helper)."""
 
     def __init__(self) -> None:
         self.procs: list[subprocess.Popen] = []
 
     def start(self, args: list[str], **kwargs) -> subprocess.Popen:
+        from hydrone_sim.ros_util import start_group
+
         kwargs.setdefault("stdout", subprocess.PIPE)
         kwargs.setdefault("stderr", subprocess.STDOUT)
         kwargs.setdefault("text", True)
-        proc = subprocess.Popen(args, start_new_session=True, preexec_fn=_default_signals,
-                                **kwargs)
+        kwargs.setdefault("stdin", None)
+        proc = start_group(args, kwargs.pop("env", None), preexec_fn=_default_signals, **kwargs)
         self.procs.append(proc)
         return proc
 
     @staticmethod
     def signal_group(proc: subprocess.Popen, sig: int) -> None:
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            pass
+        from hydrone_sim.ros_util import signal_group
+
+        signal_group(proc, sig)
 
     def stop(self, proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 10.0) -> int:
         """Sends sig to the process group, waits, then SIGKILLs what is left; returns the rc."""
-        if proc.poll() is None:
-            self.signal_group(proc, sig)
-            try:
-                proc.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                pass
-        # Anything the process left in its group (children) goes too.
-        self.signal_group(proc, signal.SIGKILL)
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            pass
-        return proc.returncode
+        from hydrone_sim.ros_util import stop_group
+
+        return stop_group(proc, sig, timeout)
 
     def stop_all(self) -> None:
         for proc in reversed(self.procs):

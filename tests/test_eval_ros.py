@@ -12,9 +12,10 @@ import sys
 import numpy as np
 import pytest
 import torch
+from hydrone_sim.ros_util import domain_is_free
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
-from pdsac_learner.evaluate import domain_is_free, evaluate, make_task
+from pdsac_learner.evaluate import evaluate, make_task
 from pdsac_learner.sac import Agent
 
 pytestmark = pytest.mark.ros
@@ -34,19 +35,22 @@ class FlyToTarget:
         return np.clip([forward, yaw_error / 0.02, climb], -1.0, 1.0).astype(np.float32)
 
 
-def test_ros_and_inprocess_back_ends_agree_exactly(ros_domain, procs):
-    task = make_task("env2")
+@pytest.mark.parametrize("sensors", [{}, {"vertical_rangefinders": True}],
+                         ids=["lidar", "lidar+vertical"])
+def test_ros_and_inprocess_back_ends_agree_exactly(ros_domain, procs, sensors):
+    task = make_task("env2", sensors)
     policy, targets = FlyToTarget(task), task.eval_targets[:2]  # few trials: the graph is slow
 
     def start_in_group(args, env, log):  # the fixture's group: no sim outlives the test
         return procs.start(args, env=env, stdout=log, stderr=subprocess.STDOUT)
 
     runs = {backend: evaluate(policy, "env2", backend=backend, trials_per_target=1, seed=11,
-                              targets=targets, ros_domain=ros_domain + 1, sim_params=NOISE,
-                              start_process=start_in_group)
+                              targets=targets, ros_domain=ros_domain + 1,
+                              sim_params={**NOISE, **sensors}, start_process=start_in_group)
             for backend in ("inprocess", "ros")}
     local, ros = runs["inprocess"], runs["ros"]
     assert len(ros.results) == 2
+    assert ros.trajectories[0].ranges.shape[1] == task.n_ranges == 23 + 2 * bool(sensors)
     assert [r.outcome for r in ros.results] == [r.outcome for r in local.results]
     assert ros.results == local.results  # returns, steps, durations, distances: all equal
     assert ros.summary == local.summary
@@ -57,7 +61,8 @@ def test_ros_and_inprocess_back_ends_agree_exactly(ros_domain, procs):
         assert np.array_equal(a.actions, b.actions)
         assert np.array_equal(a.stamps_ns, b.stamps_ns)
     # The noise did something: the same trial without it flies another path.
-    quiet = evaluate(policy, "env2", trials_per_target=1, seed=11, targets=targets)
+    quiet = evaluate(policy, "env2", trials_per_target=1, seed=11, targets=targets,
+                     sim_params=sensors)
     assert not np.array_equal(quiet.trajectories[0].ranges[1], local.trajectories[0].ranges[1])
     assert procs.procs and all(p.poll() is not None for p in procs.procs)  # the sim was stopped
 

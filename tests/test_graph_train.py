@@ -114,6 +114,26 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
         assert "-p seed:=3" in (logs / f"actor{i}.log").read_text().splitlines()[0]
 
 
+def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domain, run_dir):
+    """The issue's broken run: vertical rangefinders on, single-env actors (the evaluator and
+    an explorer), a few hundred updates. Every actor builds the 25-range observation the gym
+    env builds (range/up, range/down through ROS), so no batch is rejected and both train."""
+    train = procs.start(train_args(run_dir, ros_domain, 2, 300, "--sim-param",
+                                   "vertical_rangefinders:=true", "--seed", "4"), env=ros_env)
+    output, _ = train.communicate(timeout=170)
+    assert train.returncode == 0, output[-3000:]
+    rows = metrics(run_dir)
+    assert int(rows[-1]["updates"]) >= 300 and int(rows[-1]["accepted_batches"]) >= 2
+    assert int(rows[-1]["rejected_batches"]) == 0
+    logs = run_dir / "logs"
+    for i in (0, 1):
+        log = (logs / f"actor{i}.log").read_text()
+        assert "obs_dim 28" in log and "Traceback" not in log, log[-2000:]
+    # The explorer's batches were accepted (above); the evaluator finished episodes too.
+    assert "evaluate" in {r["role"] for r in read_csv(run_dir / "episodes.csv")}
+    assert run_processes(run_dir) == []
+
+
 def test_paced_explorer_gives_its_steps_per_update(procs, ros_env, ros_domain, run_dir):
     """explorer_steps_per_update 0.25 (train.sh hands it to the actors too): the explorer, which
     alone would give several steps per update, waits for the learner, so from the cap's start

@@ -12,7 +12,7 @@ Prints one JSON object:
   and of this client (on a loaded machine the rate drops, the CPU time much less).
 
 Goals on the project's 2-core machine: >= 3,000 steps/s in env2, >= 400 round trips/s.
-LockstepClient is also what the node's tests drive the sim with.
+The client is hydrone_sim.lockstep_client, the one every ROS consumer uses.
 """
 
 from __future__ import annotations
@@ -20,152 +20,15 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
-import subprocess
 import sys
 import tempfile
 import time
 
 import numpy as np
-import rclpy
-from geometry_msgs.msg import Twist
-from hydrone_msgs.msg import SimStatus
-from hydrone_msgs.srv import ResetSim
-from nav_msgs.msg import Odometry
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import LaserScan
 
-from hydrone_sim.sim_node import FastSpinner
+from hydrone_sim.ros_util import process_cpu_seconds, start_group, stop_group
 
-LOCKSTEP_QOS = QoSProfile(
-    depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE
-)
-MAX_PENDING = 256  # stamps of incomplete or untaken triples kept
-SPIN_TIMEOUT = 0.05  # s, the longest a spin_until overshoots its deadline
 GOALS = {"in_process_env2_steps_per_s": 3000, "ros_lockstep_round_trips_per_s": 400}
-
-
-def stamp_ns(stamp) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
-class SimUnavailable(RuntimeError):
-    """The sim node did not answer in time."""
-
-
-class LockstepClient:
-    """A ROS client of one sim node on its own context (domain): reset, then step by step.
-
-    Each step publishes one cmd_vel and spins this client's executor until the scan, odom and
-    status of the expected (episode, step) have all arrived; they are returned together.
-    """
-
-    def __init__(self, domain: int, name: str = "sim_client", qos: QoSProfile = LOCKSTEP_QOS):
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain)
-        self.node = rclpy.create_node(name, context=self.context, start_parameter_services=False)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.triples: dict[int, list] = {}  # stamp -> [scan, odom, status]
-        self.subscriptions = [
-            self.node.create_subscription(msg_type, topic, self._store(slot), qos)
-            for slot, (msg_type, topic) in enumerate(
-                [
-                    (LaserScan, "/hydrone/scan"),
-                    (Odometry, "/hydrone/odom"),
-                    (SimStatus, "/hydrone/status"),
-                ]
-            )
-        ]
-        self.cmd_pub = self.node.create_publisher(Twist, "/hydrone/cmd_vel", 10)
-        self.reset_client = self.node.create_client(ResetSim, "/hydrone/reset")
-        self.spinner = FastSpinner(self.node, self.executor, hot=self.subscriptions)
-        self.episode = 0
-        self.step_index = 0
-        self.twist = Twist()
-
-    def _store(self, slot: int):
-        def store(msg) -> None:
-            self.triples.setdefault(stamp_ns(msg.header.stamp), [None, None, None])[slot] = msg
-            if len(self.triples) > MAX_PENDING:  # a real-time sim publishes unasked
-                del self.triples[min(self.triples)]
-
-        return store
-
-    def spin_until(self, done, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while not done():
-            if time.monotonic() >= deadline:
-                return False
-            self.spinner.spin_once(SPIN_TIMEOUT)
-        return True
-
-    def connected(self) -> bool:
-        return (
-            all(sub.get_publisher_count() > 0 for sub in self.subscriptions)
-            and self.cmd_pub.get_subscription_count() > 0
-            and self.reset_client.service_is_ready()
-        )
-
-    def wait_connected(self, timeout: float = 20.0) -> None:
-        if not self.spin_until(self.connected, timeout):
-            raise SimUnavailable(f"no sim node discovered within {timeout:.0f} s")
-
-    def take_triple(self, episode: int, step: int) -> tuple | None:
-        """The complete (scan, odom, status) of that episode and step, dropping older ones."""
-        for key in sorted(self.triples):
-            triple = self.triples[key]
-            status = triple[2]
-            if None in triple or status.episode != episode or status.step != step:
-                continue
-            for old in [k for k in self.triples if k <= key]:
-                del self.triples[old]
-            return tuple(triple)
-        return None
-
-    def wait_triple(self, episode: int, step: int, timeout: float) -> tuple:
-        found: list = [None]
-
-        def complete() -> bool:
-            found[0] = self.take_triple(episode, step)
-            return found[0] is not None
-
-        if not self.spin_until(complete, timeout):
-            raise SimUnavailable(f"no scan/odom/status of episode {episode} step {step}")
-        return found[0]
-
-    def reset(self, request: ResetSim.Request | None = None, timeout: float = 10.0):
-        """Calls /hydrone/reset; returns (response, step-0 triple)."""
-        future = self.reset_client.call_async(request or ResetSim.Request())
-        if not self.spin_until(future.done, timeout):
-            raise SimUnavailable("/hydrone/reset not answered")
-        response = future.result()
-        if not response.success:
-            return response, None
-        self.episode, self.step_index = response.episode, 0
-        return response, self.wait_triple(self.episode, 0, timeout)
-
-    def send(self, linear_x: float, angular_z: float = 0.0, linear_z: float = 0.0) -> None:
-        self.twist.linear.x, self.twist.angular.z, self.twist.linear.z = (
-            float(linear_x),
-            float(angular_z),
-            float(linear_z),
-        )
-        self.cmd_pub.publish(self.twist)
-
-    def step(
-        self, linear_x: float, angular_z: float = 0.0, linear_z: float = 0.0, timeout: float = 5.0
-    ) -> tuple:
-        self.send(linear_x, angular_z, linear_z)
-        self.step_index += 1
-        return self.wait_triple(self.episode, self.step_index, timeout)
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
 
 
 def bench_in_process(
@@ -198,58 +61,32 @@ def bench_in_process(
     return steps / wall, steps / cpu
 
 
-def start_sim_node(world: str, domain: int, log_path: str, extra: list[str] = ()):
+def start_sim_node(world: str, domain: int, log, extra: list[str] = ()):
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    args = [
-        sys.executable,
-        "-m",
-        "hydrone_sim.sim_node",
-        "--ros-args",
-        "-p",
-        f"world:={world}",
-        "--log-level",
-        "warn",
-        *extra,
-    ]
-    with open(log_path, "w") as log:
-        return subprocess.Popen(
-            args, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
-        )
-
-
-def process_cpu_seconds(pid: int) -> float:
-    """User + system CPU time of a process, all threads (Linux /proc)."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
-def stop_process(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGINT)
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    args = [sys.executable, "-m", "hydrone_sim.sim_node", "--ros-args", "-p", f"world:={world}",
+            "--log-level", "warn", *extra]
+    return start_group(args, env, log)
 
 
 def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
     """Round trips per second of a sim node in lockstep driven from this process."""
+    from hydrone_sim.lockstep_client import LockstepClient, SimConnection, SimUnavailable
+
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    with tempfile.NamedTemporaryFile("r", suffix=".log", prefix="bench_sim_") as log:
-        proc = start_sim_node(world, domain, log.name)
-        client = LockstepClient(domain, name="bench_sim_client")
+    with tempfile.TemporaryFile("w+") as log:
+        proc = start_sim_node(world, domain, log)
+        conn = SimConnection(domain, name="bench_sim_client")
+        client = LockstepClient(conn.node, conn.executor, reset_timeout=30.0)
         try:
             up = client.spin_until(lambda: client.connected() or proc.poll() is not None, 30.0)
-            if proc.poll() is not None:
-                raise SimUnavailable(f"sim node exited: {log.read().strip()[-300:]}")
-            if not up:
-                raise SimUnavailable(f"sim node not discovered within 30 s: {log.read()[-300:]}")
+            if not up or proc.poll() is not None:
+                log.seek(0)
+                why = "exited" if proc.poll() is not None else "not discovered within 30 s"
+                raise SimUnavailable(f"sim node {why}: {log.read().strip()[-300:]}")
             client.reset()
             rng = np.random.default_rng(0)
             for _ in range(50):  # warm-up
-                client.step(*rng.uniform(-0.25, 0.25, 3))
+                client.step(rng.uniform(-0.25, 0.25, 3))
             times = []
             sim_cpu, client_cpu = process_cpu_seconds(proc.pid), time.process_time()
             start = time.perf_counter()
@@ -258,7 +95,7 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
                 t0 = time.perf_counter()
                 if client.step_index >= 400:  # stay clear of the walls, as an actor would
                     client.reset()
-                client.step(*rng.uniform(-0.25, 0.25, 3))
+                client.step(rng.uniform(-0.25, 0.25, 3))
                 t1 = time.perf_counter()
                 times.append(t1 - t0)
                 if t1 >= deadline:
@@ -267,8 +104,8 @@ def bench_ros_lockstep(world: str, seconds: float, domain: int) -> dict:
             sim_cpu = process_cpu_seconds(proc.pid) - sim_cpu
             client_cpu = time.process_time() - client_cpu
         finally:
-            client.close()
-            stop_process(proc)
+            conn.close()
+            stop_group(proc)
     times_ms = np.array(times) * 1e3
     return {
         "world": world,
@@ -318,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
         result["in_process_steps_per_cpu_s"] = {w: round(r[1], 1) for w, r in rates.items()}
         if not args.no_ros:
             result["ros_lockstep"] = bench_ros_lockstep(args.ros_world, args.seconds, args.domain)
-    except (WorldError, SimUnavailable) as exc:
+    except (WorldError, RuntimeError) as exc:  # RuntimeError: SimUnavailable
         print(f"bench: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     print(json.dumps(result, indent=2))

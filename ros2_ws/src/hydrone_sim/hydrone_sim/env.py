@@ -62,15 +62,10 @@ class HydroneNavEnv(gym.Env):
         low, high = self.task.observation_bounds()
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
-        self._vertical = sim_cfg.vertical_rangefinders
         self._resets = 0
         self.goal = self.world.eval_targets[0].copy()
         self._steps = 0
         self._distance = 0.0
-
-    def _ranges(self) -> np.ndarray:
-        scan = self.sim.scan()
-        return np.concatenate([scan, self.sim.vertical_scan()]) if self._vertical else scan
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
@@ -80,7 +75,7 @@ class HydroneNavEnv(gym.Env):
         unknown = sorted(set(options) - {"goal", "start"})
         if unknown:
             raise ValueError(f"unknown reset option {unknown[0]!r} (known: goal, start)")
-        self.sim.reseed(int(self.np_random.integers(2**63)))
+        self.sim.reseed_from(self.np_random)
         start = _start_pose(options["start"]) if "start" in options else None
         goal = None
         if start is None and "goal" not in options and not self.eval_mode:
@@ -101,7 +96,7 @@ class HydroneNavEnv(gym.Env):
             self.goal = self.task.sample_goal(self.np_random, start=position)
         self._resets += 1
         self._steps = 0
-        ranges = self._ranges()
+        ranges = self.sim.ranges()
         self._distance = self.task.distance(position, self.goal)
         obs = self.task.observe(ranges, position, quaternion, self.goal, None)
         return obs, self._info("running", position)
@@ -110,7 +105,7 @@ class HydroneNavEnv(gym.Env):
         action = np.minimum(np.maximum(np.asarray(action, dtype=np.float32), -1.0), 1.0)
         self.sim.step(self.task.action_to_cmd(action))
         self._steps += 1
-        ranges = self._ranges()
+        ranges = self.sim.ranges()
         position, quaternion = self.sim.pose
         result = self.task.outcome(
             ranges, position, quaternion, self.goal, self.sim.in_contact(), self._steps,

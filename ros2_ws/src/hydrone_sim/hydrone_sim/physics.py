@@ -8,6 +8,8 @@ API:
           and the lag state go to zero; step count to 0; sim_time keeps running.
       reseed(seed): reseeds the command-noise and lidar-noise generators (two independent
           streams; lidar noise is drawn when a step's scan is first read).
+      reseed_from(rng): reseed(a seed drawn from the np.random.Generator rng): how an episode
+          reset reseeds the sim on every path (gym env, VectorSim, evaluation).
       step(cmd): cmd = (linear_x m/s, angular_z rad/s, linear_z m/s) in the body frame, clipped
           to the limits (ValueError if not finite). Advances control_period s of simulated time.
       pose -> (position float64[3], quaternion float64[4] xyzw), copies.
@@ -21,6 +23,8 @@ API:
           otherwise fov / (n - 1). Computed once per step (one rayTestBatch), then cached.
       vertical_scan() -> float32[2]: (up, down) rangefinder ranges, same conventions; only with
           vertical_rangefinders (RuntimeError otherwise).
+      ranges() -> float32[n_ranges]: what the task observes, scan() then, with
+          vertical_rangefinders, vertical_scan() (NavTask.n_ranges values): the one scan builder.
       in_contact() -> bool: the body touched an obstacle or wall during the last step (or sits
           in one after reset).
       angle_min, angle_increment, angle_max, beam_angles float64[n] (rad): lidar geometry.
@@ -227,6 +231,9 @@ class DroneSim:
         self._cmd_rng = np.random.default_rng(cmd_seed)
         self._lidar_rng = np.random.default_rng(lidar_seed)
 
+    def reseed_from(self, rng: np.random.Generator) -> None:
+        self.reseed(int(rng.integers(2**63)))
+
     def reset(self, pose: Pose | None = None) -> None:
         if pose is None:
             position, yaw = self.world.start_position, self.world.start_yaw
@@ -367,6 +374,9 @@ class DroneSim:
 
     def scan(self) -> np.ndarray:
         return self._cast()[: self.config.n_beams].copy()
+
+    def ranges(self) -> np.ndarray:
+        return self._cast().copy()
 
     def vertical_scan(self) -> np.ndarray:
         if not self.config.vertical_rangefinders:

@@ -4,12 +4,14 @@ into calls on the ROS-free core (world, physics, task).
     ros2 run hydrone_sim sim --ros-args -p world:=env2 [-p stepping:=realtime] \
         [--params-file my_sim.yaml]
 
-Topics: publishes /hydrone/scan, /hydrone/odom, /hydrone/status (one stamp per control step),
-/hydrone/goal (transient local) and /clock (simulated time); subscribes /hydrone/cmd_vel;
-serves /hydrone/reset (hydrone_msgs/srv/ResetSim). Those are env 0's. With lockstep stepping it
-also serves the batched interface of all n_envs envs (hydrone_sim.vector.VectorSim):
-/hydrone/batch/cmd (hydrone_msgs/CommandBatch) -> /hydrone/batch/state (StateBatch), one
-message each way per control step of all envs (reliable, depth 10, volatile).
+Topics (relative names, in the node's namespace: /hydrone by default, `-r __ns:=/uav1` moves
+them, so several sim nodes share one domain): publishes scan, odom, status (one stamp per
+control step), with vertical_rangefinders range/up and range/down (sensor_msgs/Range, the same
+stamp), goal (transient local) and /clock (simulated time, global); subscribes cmd_vel; serves
+reset (hydrone_msgs/srv/ResetSim). Those are env 0's. With lockstep stepping it also serves the
+batched interface of all n_envs envs (hydrone_sim.vector.VectorSim): batch/cmd
+(hydrone_msgs/CommandBatch) -> batch/state (StateBatch), one message each way per control step
+of all envs (reliable, depth 10, volatile). Clients: hydrone_sim.lockstep_client.
 
 Stepping:
 - "lockstep" (default): each valid cmd_vel advances exactly one control period and publishes
@@ -22,7 +24,7 @@ Stepping:
   holding the last command; the drone stops when no command came for cmd_timeout s.
   Scan, odom and status use the sensor-data profile (best effort).
 
-Batched lockstep: each valid CommandBatch resets the flagged envs (as /hydrone/reset without a
+Batched lockstep: each valid CommandBatch resets the flagged envs (as reset without a
 start) and steps the others, then publishes one StateBatch with the batch's sequence and one
 simulated-time stamp. Env 0's scan, odom and status are then published only while someone
 subscribes to them (debugging works, an unwatched batch costs nothing extra). A batch of the
@@ -54,7 +56,6 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -64,9 +65,8 @@ from rclpy.qos import (
 )
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
-from rclpy.waitable import NumberOfEntities
 from rosgraph_msgs.msg import Clock as ClockMsg
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import LaserScan, Range
 
 from hydrone_sim.config import (
     FIELD_BOUNDS,
@@ -78,10 +78,14 @@ from hydrone_sim.config import (
     load_sim_params,
     read_param_file,
 )
+from hydrone_sim.ros_util import FastSpinner
 from hydrone_sim.vector import VectorSim
 from hydrone_sim.world import WorldError, available_worlds, load_world
 
 PACKAGE = "hydrone_sim"
+DEFAULT_NAMESPACE = "/hydrone"
+# The vertical rangefinders (sensor_msgs/Range): a laser point sensor's beam, about 2 deg wide.
+RANGEFINDER_FOV = 0.035  # rad
 STEPPING_MODES = ("lockstep", "realtime")
 
 # The node's own parameters (the core's SimConfig / TaskConfig fields are declared besides).
@@ -102,7 +106,7 @@ NODE_PARAMS: dict[str, tuple[object, str]] = {
     ),
     "n_envs": (
         1,
-        "envs (drones) in this node, stepped together by /hydrone/batch/cmd (lockstep only); "
+        "envs (drones) in this node, stepped together by batch/cmd (lockstep only); "
         "env 0 also serves the single-env topics",
     ),
 }
@@ -126,97 +130,6 @@ INT_RANGES["n_envs"] = (1, 1024)
 
 
 STOP = (0.0, 0.0, 0.0)
-
-
-class FastSpinner:
-    """Spins one node on rclpy's WaitSet directly: messages of the hot subscriptions are taken
-    and handed to their callbacks here; anything else that is ready (services, timers, clients,
-    QoS events, other subscriptions) goes to the executor.
-
-    Why hand-written: the executor rebuilds its wait set from every entity and creates a
-    timeout timer on each wake; one message through publish + spin_once cost 0.35-0.46 ms here,
-    through publish + this wait 0.09 ms, which halved the sim node's CPU per lockstep step
-    (1.17 -> 0.59 ms) and the client's (1.2 -> 0.57 ms). rclpy's own wait_for_message waits
-    the same way. Entities created later are picked up on the next spin.
-    """
-
-    def __init__(self, node: Node, executor: SingleThreadedExecutor, hot: list) -> None:
-        self.node, self.executor = node, executor
-        self.hot = [(sub.handle, sub.msg_type, sub.raw, sub.callback) for sub in hot]
-        self.signature = None
-
-    def _entities(self) -> tuple:
-        node = self.node
-        return (
-            tuple(node.subscriptions),
-            tuple(node.services),
-            tuple(node.timers),
-            tuple(node.clients),
-            tuple(node.guards),
-            tuple(node.waitables),
-        )
-
-    def _rebuild(self, entities: tuple) -> None:
-        subs, services, timers, clients, guards, waitables = entities
-        counts = NumberOfEntities(len(subs), len(guards), len(timers), len(clients), len(services))
-        for waitable in waitables:
-            counts += waitable.get_num_entities()
-        self.wait_set = _rclpy.WaitSet(
-            counts.num_subscriptions,
-            counts.num_guard_conditions,
-            counts.num_timers,
-            counts.num_clients,
-            counts.num_services,
-            counts.num_events,
-            self.node.context.handle,
-        )
-        self.handles = [
-            [e.handle for e in subs],
-            [e.handle for e in services],
-            [e.handle for e in timers],
-            [e.handle for e in clients],
-            [e.handle for e in guards],
-        ]
-        self.waitables = waitables
-        self.signature = tuple(map(len, entities))
-
-    def spin_once(self, timeout_sec: float) -> None:
-        entities = self._entities()
-        if tuple(map(len, entities)) != self.signature:
-            self._rebuild(entities)
-        ws = self.wait_set
-        ws.clear_entities()
-        subs, services, timers, clients, guards = self.handles
-        for handle in subs:
-            ws.add_subscription(handle)
-        for handle in services:
-            ws.add_service(handle)
-        for handle in timers:
-            ws.add_timer(handle)
-        for handle in clients:
-            ws.add_client(handle)
-        for handle in guards:
-            ws.add_guard_condition(handle)
-        for waitable in self.waitables:
-            waitable.add_to_wait_set(ws)
-        ws.wait(round(timeout_sec * 1e9))
-
-        ready_subs = ws.get_ready_entities("subscription")
-        others = len(ready_subs)
-        for handle, msg_type, raw, callback in self.hot:
-            if handle.pointer in ready_subs:
-                others -= 1
-                while (taken := handle.take_message(msg_type, raw)) is not None:
-                    callback(taken[0])
-        if (
-            others
-            or ws.get_ready_entities("service")
-            or ws.get_ready_entities("timer")
-            or ws.get_ready_entities("client")
-            or ws.get_ready_entities("guard_condition")
-            or any(w.is_ready(ws) for w in self.waitables)
-        ):
-            self.executor.spin_once(timeout_sec=0)
 
 
 class StartupError(Exception):
@@ -244,7 +157,8 @@ class SimNode(Node):
     behind the batch topics) and serves it over ROS."""
 
     def __init__(self) -> None:
-        super().__init__("hydrone_sim")
+        # Relative names in the /hydrone namespace by default; `-r __ns:=/uav1` moves them all.
+        super().__init__("hydrone_sim", namespace=DEFAULT_NAMESPACE)
         self.params_file = str(default_params_path())
         sim_cfg, task_cfg, node_cfg = self._declare_parameters()
         self.sim_cfg, self.task_cfg = sim_cfg, task_cfg
@@ -344,6 +258,15 @@ class SimNode(Node):
         odom.header.frame_id = odom_frame
         odom.child_frame_id = base_frame
         self.odom_msg = odom
+        self.range_msgs = []
+        if cfg.vertical_rangefinders:
+            for _ in ("up", "down"):
+                rng = Range()
+                rng.header.frame_id = base_frame
+                rng.radiation_type = Range.INFRARED
+                rng.field_of_view = RANGEFINDER_FOV
+                rng.min_range, rng.max_range = float(cfg.range_min), float(cfg.range_max)
+                self.range_msgs.append(rng)
         self.status_msg = SimStatus()
         self.status_msg.header.frame_id = odom_frame
         self.goal_msg = PointStamped()
@@ -364,25 +287,27 @@ class SimNode(Node):
             )
         else:
             step_qos = qos_profile_sensor_data
-        self.scan_pub = self.create_publisher(LaserScan, "/hydrone/scan", step_qos)
-        self.odom_pub = self.create_publisher(Odometry, "/hydrone/odom", step_qos)
-        self.status_pub = self.create_publisher(SimStatus, "/hydrone/status", step_qos)
+        self.scan_pub = self.create_publisher(LaserScan, "scan", step_qos)
+        self.odom_pub = self.create_publisher(Odometry, "odom", step_qos)
+        self.status_pub = self.create_publisher(SimStatus, "status", step_qos)
+        self.range_pubs = [self.create_publisher(Range, f"range/{side}", step_qos)
+                           for side in ("up", "down")] if self.range_msgs else []
         goal_qos = QoSProfile(
             depth=1,
             reliability=ReliabilityPolicy.RELIABLE,
             durability=DurabilityPolicy.TRANSIENT_LOCAL,
         )
-        self.goal_pub = self.create_publisher(PointStamped, "/hydrone/goal", goal_qos)
+        self.goal_pub = self.create_publisher(PointStamped, "goal", goal_qos)
         clock_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", clock_qos)
-        self.cmd_sub = self.create_subscription(Twist, "/hydrone/cmd_vel", self.on_cmd_vel, 10)
-        self.create_service(ResetSim, "/hydrone/reset", self.on_reset)
+        self.cmd_sub = self.create_subscription(Twist, "cmd_vel", self.on_cmd_vel, 10)
+        self.create_service(ResetSim, "reset", self.on_reset)
         self.batch_sub = None
         if self.stepping == "lockstep":
             batch_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-            self.state_pub = self.create_publisher(StateBatch, "/hydrone/batch/state", batch_qos)
+            self.state_pub = self.create_publisher(StateBatch, "batch/state", batch_qos)
             self.batch_sub = self.create_subscription(
-                CommandBatch, "/hydrone/batch/cmd", self.on_cmd_batch, batch_qos
+                CommandBatch, "batch/cmd", self.on_cmd_batch, batch_qos
             )
         if self.stepping == "realtime":
             # A steady clock, so the timer runs even if someone sets use_sim_time on this node.
@@ -449,7 +374,7 @@ class SimNode(Node):
         return stamp
 
     def _publish_goal(self, stamp: Time) -> None:
-        """Env 0's new episode and goal: into the status message, and latched on /hydrone/goal."""
+        """Env 0's new episode and goal: into the status message, and latched on goal."""
         self.status_msg.episode = self.episode
         g = self.status_msg.goal
         g.x, g.y, g.z = self.goal.tolist()
@@ -538,15 +463,20 @@ class SimNode(Node):
         lazy, each only while it has a subscriber), then /clock."""
         self.clock_msg.clock = stamp
         self.clock_pub.publish(self.clock_msg)
-        publishers = (self.scan_pub, self.odom_pub, self.status_pub)
+        publishers = (self.scan_pub, self.odom_pub, self.status_pub, *self.range_pubs)
         if lazy and not any(pub.get_subscription_count() for pub in publishers):
             return
         position, quaternion = self.sim.pose
         linear, angular = self.sim.velocity
+        ranges = self.sim.ranges()  # float32: beams, then up and down (the core's builder)
+        n_beams = self.sim_cfg.n_beams
 
         scan = self.scan_msg
         scan.header.stamp = stamp
-        scan.ranges = array.array("f", self.sim.scan().tobytes())  # float32, as the core
+        scan.ranges = array.array("f", ranges[:n_beams].tobytes())  # float32, as the core
+        for msg, value in zip(self.range_msgs, ranges[n_beams:].tolist(), strict=True):
+            msg.header.stamp = stamp
+            msg.range = value  # a float32 value, carried exactly by Range's float32
 
         odom = self.odom_msg
         odom.header.stamp = stamp
@@ -563,7 +493,7 @@ class SimNode(Node):
         status.step = int(self.envs.steps[0])
         status.in_contact = bool(self.sim.in_contact())
 
-        for pub, msg in zip(publishers, (scan, odom, status), strict=True):
+        for pub, msg in zip(publishers, (scan, odom, status, *self.range_msgs), strict=True):
             if not lazy or pub.get_subscription_count():
                 pub.publish(msg)
 

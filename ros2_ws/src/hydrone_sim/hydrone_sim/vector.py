@@ -77,7 +77,6 @@ class VectorSim:
         except BaseException:
             self.close()
             raise
-        self._vertical = sim_config.vertical_rangefinders
         self.n_ranges = self.task.n_ranges
         self.rngs = [np.random.default_rng(env_seed(seed, i)) for i in range(n_envs)]
         self.goals = np.zeros((n_envs, 3))
@@ -96,7 +95,7 @@ class VectorSim:
         if seed is not None:
             self.reseed(i, seed)
         rng, sim = self.rngs[i], self.sims[i]
-        sim.reseed(int(rng.integers(2**63)))
+        sim.reseed_from(rng)
         if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
             start, goal = self.task.sample_episode(rng)
         sim.reset(start)
@@ -121,10 +120,7 @@ class VectorSim:
 
     def state(self) -> BatchState:
         for i, sim in enumerate(self.sims):
-            if self._vertical:
-                self._ranges[i] = np.concatenate([sim.scan(), sim.vertical_scan()])
-            else:
-                self._ranges[i] = sim.scan()
+            self._ranges[i] = sim.ranges()
             self._positions[i], self._quaternions[i] = sim.pose
             self._contact[i] = sim.in_contact()
         return BatchState(self._ranges, self._positions, self._quaternions, self._contact,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import array
 import math
 import shutil
 import signal
@@ -12,17 +11,20 @@ import time
 
 import numpy as np
 import pytest
-import rclpy
 import yaml
 from geometry_msgs.msg import PointStamped
-from hydrone_msgs.msg import CommandBatch, StateBatch
+from hydrone_msgs.msg import StateBatch
 from hydrone_msgs.srv import ResetSim
-from hydrone_sim.bench import LockstepClient, stamp_ns
+from hydrone_sim.lockstep_client import (
+    BatchLockstepClient,
+    LockstepClient,
+    SimConnection,
+    frame_from_messages,
+    stamp_ns,
+)
 from hydrone_sim.vector import env_seed
 from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import DescribeParameters, GetParameters
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
@@ -41,14 +43,15 @@ def sim_command(*ros_args: str) -> list[str]:
 def client(ros_domain_env):
     created = []
 
-    def make(qos=None) -> LockstepClient:
-        c = LockstepClient(ros_domain_env, name="test_client", **({"qos": qos} if qos else {}))
-        created.append(c)
-        return c
+    def make(qos=None, vertical=False, namespace="/hydrone") -> LockstepClient:
+        conn = SimConnection(ros_domain_env, "test_client", namespace)
+        created.append(conn)
+        return LockstepClient(conn.node, conn.executor, vertical, reset_timeout=20.0,
+                              **({"qos": qos} if qos else {}))
 
     yield make
-    for c in created:
-        c.close()
+    for conn in created:
+        conn.close()
 
 
 def start_sim(procs, ros_env, *ros_args: str):
@@ -87,7 +90,7 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
     sim.wait_connected()
     request = ResetSim.Request(use_goal=True)
     request.goal.x, request.goal.y, request.goal.z = 3.0, -3.0, 1.5
-    response, (scan, odom, status) = sim.reset(request)
+    response, (scan, odom, status) = sim.reset_messages(request)
     assert response.success
     assert xyz(response.start.position).tolist() == [0.0, 0.0, 2.5]
 
@@ -118,7 +121,7 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
     # An over-limit command (1 m/s) is clipped to 0.25 m/s.
     stamps = []
     for k in range(1, 6):
-        scan, odom, status = sim.step(0.25 if k % 2 else 1.0)
+        scan, odom, status = sim.step_messages((0.25 if k % 2 else 1.0, 0.0, 0.0))
         assert status.step == k
         assert (
             stamp_ns(scan.header.stamp)
@@ -136,7 +139,7 @@ def test_lockstep_scan_odom_clock_and_cmd_vel(procs, ros_env, client):
 
     # Nothing moves without a command.
     sim.spin_until(lambda: False, 0.5)
-    assert not sim.triples
+    assert not sim.pending
 
     stop_cleanly(procs, proc)
 
@@ -153,16 +156,16 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     sim.spin_until(lambda: goals, 5.0)
     assert goals, "the start-up goal is latched (transient local)"
 
-    first, _ = sim.reset()
+    first, _ = sim.reset_messages()
     for _ in range(3):
-        sim.step(0.25, 0.1, 0.25)
+        sim.step_messages((0.25, 0.1, 0.25))
 
     # A given start and goal.
     request = ResetSim.Request(use_start=True, use_goal=True)
     request.start.position.x, request.start.position.y, request.start.position.z = 1.0, -2.0, 1.0
     request.start.orientation.z, request.start.orientation.w = math.sin(0.5), math.cos(0.5)
     request.goal.x, request.goal.y, request.goal.z = -3.0, 3.0, 2.0
-    response, (scan, odom, status) = sim.reset(request)
+    response, (scan, odom, status) = sim.reset_messages(request)
     assert response.success and response.episode == first.episode + 1
     p, q = odom.pose.pose.position, odom.pose.pose.orientation
     assert (p.x, p.y, p.z) == pytest.approx((1.0, -2.0, 1.0), abs=1e-9)
@@ -174,7 +177,7 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     assert stamp_ns(goals[-1].header.stamp) == stamp_ns(response.stamp)
 
     # Heading yaw = 1 rad: forward moves along (cos 1, sin 1); twist stays in the body frame.
-    _, odom, _ = sim.step(0.25)
+    _, odom, _ = sim.step_messages((0.25, 0.0, 0.0))
     p = odom.pose.pose.position
     assert (p.x, p.y) == pytest.approx(
         (1.0 + 0.05 * math.cos(1), -2.0 + 0.05 * math.sin(1)), abs=1e-4
@@ -184,20 +187,20 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
 
     # No start, no goal: the world's start and a sampled training goal; a seed repeats it.
     seeded = ResetSim.Request(use_seed=True, seed=7)
-    response_a, (_, odom, _) = sim.reset(seeded)
+    response_a, (_, odom, _) = sim.reset_messages(seeded)
     p = odom.pose.pose.position
     assert (p.x, p.y, p.z) == (0.0, 0.0, 2.5)
     goal_a = xyz(response_a.goal)
     assert np.all(np.abs(goal_a[:2]) <= 3.5) and 0.5 <= goal_a[2] <= 3.5
-    response_b, _ = sim.reset()
-    response_c, _ = sim.reset(seeded)
+    response_b, _ = sim.reset_messages()
+    response_c, _ = sim.reset_messages(seeded)
     assert xyz(response_c.goal).tolist() == goal_a.tolist()
     assert xyz(response_b.goal).tolist() != goal_a.tolist()
 
     # A bad request is refused with a reason, and the sim carries on.
     bad = ResetSim.Request(use_goal=True)
     bad.goal.x = math.nan
-    refused, triple = sim.reset(bad)
+    refused, triple = sim.reset_messages(bad)
     assert not refused.success and "goal" in refused.message and triple is None
 
     stop_cleanly(procs, proc, signal.SIGTERM)
@@ -213,7 +216,7 @@ def test_ros_path_equals_in_process_env(procs, ros_env, client):
     sim = client()
     sim.wait_connected()
     obs, info = env.reset(seed=11)
-    response, (scan, odom, status) = sim.reset(ResetSim.Request(use_seed=True, seed=11))
+    response, (scan, odom, status) = sim.reset_messages(ResetSim.Request(use_seed=True, seed=11))
     assert xyz(response.goal).tolist() == info["goal"].tolist()
     rng = np.random.default_rng(5)
     action = None  # the env's observation has no previous action at step 0
@@ -229,7 +232,7 @@ def test_ros_path_equals_in_process_env(procs, ros_env, client):
         assert ros_obs.tobytes() == obs.tobytes(), f"step {k}"
         action = rng.uniform(-1, 1, 3).astype(np.float32)
         obs, *_ = env.step(action)
-        scan, odom, status = sim.step(*env.task.action_to_cmd(action))
+        scan, odom, status = sim.step_messages(env.task.action_to_cmd(action))
     env.close()
     stop_cleanly(procs, proc)
 
@@ -242,13 +245,13 @@ def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
     proc = start_sim(procs, ros_env, "--params-file", str(params))
     sim = client()
     sim.wait_connected()
-    _, (scan, _, _) = sim.reset()
+    _, (scan, _, _) = sim.reset_messages()
     assert len(scan.ranges) == 12 and scan.range_max == pytest.approx(4.0)
     assert all(math.isinf(r) for r in scan.ranges)  # the walls are beyond 4 m
 
     # Every setting is a described, read-only parameter; the file's value won.
-    describe = sim.node.create_client(DescribeParameters, "/hydrone_sim/describe_parameters")
-    get = sim.node.create_client(GetParameters, "/hydrone_sim/get_parameters")
+    describe = sim.node.create_client(DescribeParameters, "/hydrone/hydrone_sim/describe_parameters")
+    get = sim.node.create_client(GetParameters, "/hydrone/hydrone_sim/get_parameters")
     names = ["n_beams", "control_period", "stepping", "goal_clearance", "odom_frame"]
     descriptors = call(sim, describe, DescribeParameters.Request(names=names)).descriptors
     assert [d.name for d in descriptors] == names
@@ -258,11 +261,11 @@ def test_nan_command_ignored_and_params_file(procs, ros_env, client, tmp_path):
     values = call(sim, get, GetParameters.Request(names=["n_beams", "stepping"])).values
     assert (values[0].integer_value, values[1].string_value) == (12, "lockstep")
 
-    sim.send(math.nan)
-    sim.send(0.1, math.inf)
+    sim.send((math.nan, 0.0, 0.0))
+    sim.send((0.1, math.inf, 0.0))
     sim.spin_until(lambda: False, 0.5)
-    assert not sim.triples, "a NaN/inf command must not advance the sim"
-    _, odom, status = sim.step(0.25)
+    assert not sim.pending, "a NaN/inf command must not advance the sim"
+    _, odom, status = sim.step_messages((0.25, 0.0, 0.0))
     assert status.step == 1
     assert odom.pose.pose.position.x == pytest.approx(0.05, abs=1e-4)
     output = stop_cleanly(procs, proc)
@@ -283,11 +286,11 @@ def test_realtime_holds_command_then_stops(procs, ros_env, client):
         lambda m: positions.append((time.monotonic(), m.pose.pose.position.x)),
         qos_profile_sensor_data,
     )
-    response, _ = sim.reset()
+    response, _ = sim.reset_messages()
     assert response.success
     t0 = time.monotonic()
     while time.monotonic() - t0 < 1.0:  # command for 1 s wall = 5 s simulated
-        sim.send(0.25)
+        sim.send((0.25, 0.0, 0.0))
         sim.spin_until(lambda: False, 0.1)
     t_last_cmd = time.monotonic()
     sim.spin_until(lambda: False, 1.5)  # cmd_timeout 0.5 s, then standing still
@@ -349,53 +352,34 @@ def test_ros2_run_and_topic_echo_once(procs, ros_env):
 
 
 class BatchClient:
-    """The test's side of /hydrone/batch/cmd -> /hydrone/batch/state, on its own context."""
+    """The test's side of batch/cmd -> batch/state: the project's BatchLockstepClient (one per
+    batch size, so a batch that does not fit can be sent), whose raw replies the test reads."""
 
-    def __init__(self, domain: int) -> None:
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain)
-        self.node = rclpy.create_node("test_batch_client", context=self.context,
-                                      start_parameter_services=False)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub = self.node.create_publisher(CommandBatch, "/hydrone/batch/cmd", qos)
-        self.replies: dict[int, StateBatch] = {}
-        self.sub = self.node.create_subscription(
-            StateBatch, "/hydrone/batch/state",
-            lambda m: self.replies.__setitem__(m.sequence, m), qos)
-        self.sequence = 0
+    def __init__(self, domain: int, namespace: str = "/hydrone") -> None:
+        self.conn = SimConnection(domain, "test_batch_client", namespace)
+        self.node = self.conn.node
+        self.clients: dict[int, BatchLockstepClient] = {}
+
+    def client(self, n_envs: int) -> BatchLockstepClient:
+        if n_envs not in self.clients:
+            self.clients[n_envs] = BatchLockstepClient(self.node, self.conn.executor, n_envs)
+        return self.clients[n_envs]
 
     def spin_until(self, done, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while not done() and time.monotonic() < deadline:
-            self.executor.spin_once(timeout_sec=0.05)
-        return bool(done())
+        return next(iter(self.clients.values())).spin_until(done, timeout)
 
     def connected(self) -> bool:
-        return self.pub.get_subscription_count() > 0 and self.sub.get_publisher_count() > 0
+        return all(c.connected() for c in self.clients.values())
 
-    def send(self, cmds, reset, n_envs=None, goals=None, seed=None) -> StateBatch:
-        cmds, reset = np.asarray(cmds, np.float64), np.asarray(reset, bool)
-        msg = CommandBatch(n_envs=len(reset) if n_envs is None else n_envs)
-        self.sequence += 1
-        msg.sequence = self.sequence
-        msg.cmd = array.array("d", cmds.tobytes())
-        msg.reset = array.array("B", reset.astype(np.uint8).tobytes())
-        if goals is not None:
-            use_goal = np.isfinite(goals).all(axis=1)
-            msg.use_goal = array.array("B", use_goal.astype(np.uint8).tobytes())
-            msg.goal = array.array("d", np.asarray(goals, np.float64).tobytes())
-        if seed is not None:
-            msg.use_seed, msg.seed = True, seed
-        self.pub.publish(msg)
-        assert self.spin_until(lambda: msg.sequence in self.replies, 10.0), "no state batch"
-        return self.replies.pop(msg.sequence)
+    def send(self, cmds, reset, goals=None, seed=None) -> StateBatch:
+        reset = np.asarray(reset, bool)
+        client = self.client(len(reset))
+        client.send(np.asarray(cmds, np.float64), reset, goals, seed)
+        assert client.spin_until(lambda: client.reply is not None, 10.0), "no state batch"
+        return client.reply
 
     def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        self.conn.close()
 
 
 def decode(reply: StateBatch) -> dict:
@@ -419,6 +403,7 @@ def test_batch_topics_equal_in_process_envs_and_env0_single_interface(
     n = 3
     proc = procs.start(sim_command("-p", "world:=env2", "-p", f"n_envs:={n}"), env=ros_env)
     batch = BatchClient(ros_domain_env)
+    batch.client(n)
     envs = [HydroneNavEnv(world="env2") for _ in range(n)]
     try:
         assert batch.spin_until(batch.connected, 30.0), "batch topics not matched"
@@ -471,9 +456,9 @@ def test_batch_topics_equal_in_process_envs_and_env0_single_interface(
         # Env 0 still serves the single-env interface, and it is the batch's env 0.
         sim = client()
         sim.wait_connected()
-        response, _ = sim.reset()
+        response, _ = sim.reset_messages()
         assert response.success and response.episode == 2
-        _, _, status = sim.step(0.25)
+        _, _, status = sim.step_messages((0.25, 0.0, 0.0))
         assert status.step == 1
         state = decode(batch.send(np.zeros((n, 3)), [False] * n))
         assert state["step"][0] == 2 and state["episode"][0] == 2
@@ -492,3 +477,89 @@ def test_batch_topics_equal_in_process_envs_and_env0_single_interface(
             env.close()
     output = stop_cleanly(procs, proc)
     assert "refused a command batch" in output and "3 env(s)" in output
+
+
+def test_vertical_rangefinders_through_ros_equal_in_process_env(procs, ros_env,
+                                                                ros_domain_env, client):
+    """vertical_rangefinders: the single-env topics add range/up and range/down (Range, the
+    scan's stamp, base_link) and the batch carries them too; a client's frame holds the gym
+    env's ranges (beams, up, down) and NavTask gives the env's observation bit for bit."""
+    from hydrone_sim.env import HydroneNavEnv
+    from sensor_msgs.msg import Range
+
+    proc = procs.start(sim_command("-p", "world:=env3", "-p", "vertical_rangefinders:=true",
+                                   "-p", "n_envs:=2"), env=ros_env)
+    cfg = {"vertical_rangefinders": True}
+    envs = [HydroneNavEnv(world="env3", sim_config=cfg) for _ in range(2)]
+    sim = client(vertical=True)
+    batch = BatchClient(ros_domain_env)
+    batch.client(2)
+    try:
+        sim.wait_connected(30.0)
+        obs, info = envs[0].reset(seed=3)
+        response, messages = sim.reset_messages(ResetSim.Request(use_seed=True, seed=3))
+        assert len(messages) == 5
+        scan, odom, status, up, down = messages
+        for side in (up, down):
+            assert side.header.frame_id == "base_link"
+            assert stamp_ns(side.header.stamp) == stamp_ns(scan.header.stamp)
+            assert side.radiation_type == Range.INFRARED and 0 < side.field_of_view < 0.1
+            assert (side.min_range, side.max_range) == (pytest.approx(0.5), pytest.approx(10.0))
+        # The floor is below the drone (z in 0.2..4); the rooms have no ceiling: +inf up.
+        p = odom.pose.pose.position
+        assert down.range == pytest.approx(p.z, abs=0.05) and math.isinf(up.range)
+        rng = np.random.default_rng(2)
+        action = None
+        for k in range(30):
+            frame = frame_from_messages(messages)
+            assert frame.ranges.shape == (25,)
+            assert frame.ranges.tobytes() == envs[0].sim.ranges().tobytes(), f"step {k}"
+            ros_obs = envs[0].task.observe(frame.ranges, frame.position, frame.quaternion,
+                                           info["goal"], action)
+            assert ros_obs.tobytes() == obs.tobytes(), f"step {k}"
+            action = rng.uniform(-1, 1, 3).astype(np.float32)
+            obs, *_ = envs[0].step(action)
+            messages = sim.step_messages(envs[0].task.action_to_cmd(action))
+
+        # The batch path: both envs' 25 ranges equal the in-process envs'.
+        assert batch.spin_until(batch.connected, 30.0), "batch topics not matched"
+        reply = batch.send(np.zeros((2, 3)), [True, True], seed=5)
+        for i, env in enumerate(envs):
+            env.reset(seed=env_seed(5, i))
+        for k in range(10):
+            state = decode(reply)
+            assert reply.n_ranges == 25
+            for i, env in enumerate(envs):
+                assert state["ranges"][i].tobytes() == env.sim.ranges().tobytes(), (k, i)
+            actions = rng.uniform(-1, 1, (2, 3)).astype(np.float32)
+            for i, env in enumerate(envs):
+                env.step(actions[i])
+            reply = batch.send(envs[0].task.action_to_cmd(actions), [False, False])
+    finally:
+        batch.close()
+        for env in envs:
+            env.close()
+    stop_cleanly(procs, proc)
+
+
+def test_two_namespaced_sims_share_one_domain(procs, ros_env, client):
+    """`-r __ns:=/uav1` and `/uav2`: two sims on one domain, each driven by its own client in
+    its namespace, move independently; nothing appears under the default /hydrone names."""
+    sims = {ns: procs.start(sim_command("-p", "world:=env1", "-p", "random_start:=0.0",
+                                        "-r", f"__ns:={ns}"), env=ros_env)
+            for ns in ("/uav1", "/uav2")}
+    clients = {ns: client(namespace=ns) for ns in sims}
+    for c in clients.values():
+        c.wait_connected(30.0)
+    default = client()
+    assert not default.spin_until(default.connected, 2.0), "no sim in /hydrone"
+    starts = {ns: c.reset_messages()[1][1].pose.pose.position.x for ns, c in clients.items()}
+    assert starts == {"/uav1": 0.0, "/uav2": 0.0}
+    for _ in range(4):  # uav1 flies forward, uav2 stays
+        odom1 = clients["/uav1"].step_messages((0.25, 0.0, 0.0))[1]
+        odom2 = clients["/uav2"].step_messages((0.0, 0.0, 0.0))[1]
+    assert odom1.pose.pose.position.x == pytest.approx(0.2, abs=1e-4)
+    assert odom2.pose.pose.position.x == pytest.approx(0.0, abs=1e-9)
+    assert odom1.header.frame_id == "odom"
+    for proc in sims.values():
+        stop_cleanly(procs, proc)

@@ -46,7 +46,7 @@ def test_vector_equals_separate_envs_bit_for_bit(world, sim_overrides, start_rad
         for k in range(steps):
             for i, env in enumerate(envs):
                 where = f"step {k} env {i}"
-                assert state.ranges[i].tobytes() == env._ranges().tobytes(), where
+                assert state.ranges[i].tobytes() == env.sim.ranges().tobytes(), where
                 assert state.positions[i].tobytes() == env.sim.pose[0].tobytes(), where
                 assert state.quaternions[i].tobytes() == env.sim.pose[1].tobytes(), where
                 assert bool(state.in_contact[i]) == env.sim.in_contact(), where

@@ -3,7 +3,8 @@
 `ros2 run pdsac_actor actor --ros-args -p actor_id:=1 -p role:=explore -p world:=env1`
 
 - Sim side: a context on ROS domain sim_domain_base + actor_id drives the hydrone_sim node in
-  lockstep (pdsac_actor.lockstep), spun in the main thread.
+  lockstep (hydrone_sim.lockstep_client), spun in the main thread. Its names are relative to
+  the /hydrone namespace, so `-r __ns:=/uav1` pairs it with a sim started in /uav1.
 - Learner side: a context on learner_domain, spun by its own thread: subscribes
   /pdsac/policy (the newest PolicyWeights only), publishes /pdsac/experience (TransitionBatch,
   explore role) and /pdsac/episodes (EpisodeStats, every role).
@@ -19,7 +20,7 @@
 - Learner away: batches wait in a bounded outbox (oldest dropped beyond outbox_batches).
   Sim away or restarting: the episode is aborted and resets are retried with backoff.
 - n_envs > 1 (explorers): the sim's n_envs envs run N episodes at once through its batch topics
-  (pdsac_actor.lockstep.BatchLockstepSim): one policy forward for all N per step, per env the
+  (hydrone_sim.lockstep_client.BatchLockstepClient): one policy forward for all N per step, per env the
   NavTask and an NStepBuilder (pdsac_actor.batch.BatchEpisodes), finished envs reset in the
   next command. A sim timeout aborts all N episodes and resets them with backoff.
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
@@ -41,6 +42,13 @@ import rclpy
 import torch
 from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
 from hydrone_sim.config import load_sim_params
+from hydrone_sim.lockstep_client import (
+    SIM_NAMESPACE,
+    BatchLockstepClient,
+    BatchRefused,
+    LockstepClient,
+    SimUnavailable,
+)
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import WorldError, load_world
 from pdsac_learner.config import load_config
@@ -54,7 +62,6 @@ from rclpy.signals import SignalHandlerOptions
 
 from pdsac_actor.batch import BatchEpisodes, Finished
 from pdsac_actor.experience import Outbox, PackedBatch, TransitionPacker
-from pdsac_actor.lockstep import BatchLockstepSim, BatchRefused, LockstepSim, SimUnavailable
 from pdsac_actor.pacing import ExperiencePacer
 from pdsac_actor.params import declare_all, package_config, read_ros_params, yaml_comments
 
@@ -192,7 +199,7 @@ class Actor:
                        signal_handler_options=SignalHandlerOptions.NO)
         # The sim-side node is spun once per message in the lockstep loop: no parameter
         # services there (six more entities in every wait); the learner-side node has them.
-        self.sim_node = Node(f"{name}_sim", context=self.sim_context,
+        self.sim_node = Node(f"{name}_sim", namespace=SIM_NAMESPACE, context=self.sim_context,
                              start_parameter_services=False)
         self.learner_node = Node(name, context=self.learner_context)
         self.log = self.learner_node.get_logger()
@@ -203,11 +210,12 @@ class Actor:
         # One client only: the single-env one's scan/odom/status subscriptions would make a
         # batched sim publish env 0's messages too (it does so only for subscribers).
         if self.n_envs > 1:
-            self.batch_sim = BatchLockstepSim(self.sim_node, self.sim_executor, self.n_envs,
-                                              params["step_timeout"], params["reset_timeout"])
+            self.batch_sim = BatchLockstepClient(self.sim_node, self.sim_executor, self.n_envs,
+                                                 params["step_timeout"], params["reset_timeout"])
         else:
-            self.sim = LockstepSim(self.sim_node, self.sim_executor, params["step_timeout"],
-                                   params["reset_timeout"])
+            self.sim = LockstepClient(self.sim_node, self.sim_executor,
+                                      self.task.sim_config.vertical_rangefinders,
+                                      params["step_timeout"], params["reset_timeout"])
         self.experience_pub = self.learner_node.create_publisher(
             TransitionBatch, "/pdsac/experience", EXPERIENCE_QOS)
         self.episodes_pub = self.learner_node.create_publisher(

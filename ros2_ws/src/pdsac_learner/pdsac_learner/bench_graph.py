@@ -29,7 +29,6 @@ import multiprocessing
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -145,9 +144,10 @@ class Graph:
                         dict(env, ROS_DOMAIN_ID=str(domain)), logs / f"actor{i}.log")
 
     def _start(self, args: list[str], env: dict, log: Path) -> None:
+        from hydrone_sim.ros_util import start_group
+
         with log.open("w") as out:
-            self.procs.append(subprocess.Popen(args, env=env, stdout=out,
-                                               stderr=subprocess.STDOUT, process_group=0))
+            self.procs.append(start_group(args, env, out))
 
     def rows(self) -> list[dict]:
         return read_rows(self.run_dir / "metrics.csv")
@@ -182,7 +182,7 @@ class Graph:
 
     def cpu_seconds(self) -> float:
         """User + system CPU time so far of every live process of the graph."""
-        from hydrone_sim.bench import process_cpu_seconds
+        from hydrone_sim.ros_util import process_cpu_seconds
 
         total = 0.0
         for proc in self.procs:
@@ -193,15 +193,12 @@ class Graph:
         return total
 
     def stop(self) -> None:
-        for proc in reversed(self.procs):
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGINT)
+        from hydrone_sim.ros_util import signal_group, stop_group
+
+        for proc in reversed(self.procs):  # all at once, then each waited for
+            signal_group(proc, signal.SIGINT)
         for proc in self.procs:
-            try:
-                proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            stop_group(proc, timeout=15.0)
 
 
 def _ros_args(params: list[str]) -> list[str]:

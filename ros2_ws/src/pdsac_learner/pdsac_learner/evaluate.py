@@ -17,7 +17,8 @@ Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask
 - inprocess: a hydrone_sim.physics.DroneSim in this process (fast). It is the very object the
   gym env and the sim node wrap, driven directly so that both back ends share this loop.
 - ros: a hydrone_sim sim node started as a subprocess on a free ROS_DOMAIN_ID, driven in
-  lockstep over /hydrone/reset, /hydrone/cmd_vel and /hydrone/{scan,odom,status}: what is
+  lockstep over /hydrone/reset, /hydrone/cmd_vel and /hydrone/{scan,odom,status} (and
+  range/up, range/down with vertical rangefinders) by hydrone_sim.lockstep_client: what is
   evaluated is what runs on a robot.
 
 Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary + trials),
@@ -37,7 +38,6 @@ import io
 import json
 import math
 import os
-import socket
 import subprocess
 import sys
 import tempfile
@@ -45,7 +45,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import yaml
@@ -208,7 +208,6 @@ class InProcessSim:
         self.sim = import_drone_sim()(world, sim_config)
         self.period_ns = round(sim_config.control_period * 1e9)
         self.stamp_ns = self.period_ns  # the sim node's clock after its start-up reset
-        self.vertical = sim_config.vertical_rangefinders
         self.scan_geometry = {
             "angle_min": float(self.sim.angle_min), "angle_max": float(self.sim.angle_max),
             "angle_increment": float(self.sim.angle_increment),
@@ -220,16 +219,13 @@ class InProcessSim:
         self.stamp_ns += self.period_ns  # the sim node's clock: one period per reset and step
         position, quaternion = self.sim.pose
         linear, angular = self.sim.velocity
-        ranges = self.sim.scan()
-        if self.vertical:  # the task expects (up, down) after the horizontal beams
-            ranges = np.concatenate([ranges, self.sim.vertical_scan()])
-        return Frame(ranges, position, quaternion, linear, angular,
+        return Frame(self.sim.ranges(), position, quaternion, linear, angular,
                      bool(self.sim.in_contact()), self.stamp_ns)
 
     def reset(self, trial: Trial) -> Frame:
         # The sim node's (and HydroneNavEnv's) reset(seed): a generator seeded with the seed
         # draws the seed of the sim's noise generator.
-        self.sim.reseed(int(np.random.default_rng(trial.seed).integers(2**63)))
+        self.sim.reseed_from(np.random.default_rng(trial.seed))
         self.sim.reset(None)
         return self._frame()
 
@@ -248,57 +244,29 @@ def _ros_value(value) -> str:
     return repr(value) if isinstance(value, float) else str(value)
 
 
-# Fast DDS (RTPS) well-known ports: 7400 + 250 * domain is the discovery multicast port and
-# + 10 + 2 * i the unicast discovery port of the domain's participant i. Domains 216..232 sit
-# above Linux's ephemeral ports and above the test suite's blocks (120..215); 60..101 below.
-_DOMAIN_CANDIDATES = (*range(216, 233), *range(60, 102))
-
-
-def domain_is_free(domain: int, participants: int = 4) -> bool:
-    """True when no DDS participant on this host holds one of the domain's first unicast
-    discovery ports (each participant binds its own, exclusively)."""
-    for i in range(participants):
-        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
-            try:
-                sock.bind(("0.0.0.0", 7400 + 250 * domain + 10 + 2 * i))
-            except OSError:
-                return False
-    return True
-
-
-def free_domain() -> int:
-    for domain in _DOMAIN_CANDIDATES:
-        if domain_is_free(domain):
-            return domain
-    raise EvaluationError("no free ROS_DOMAIN_ID for the sim node; pass ros_domain / --ros-domain")
-
-
 def _start_process(args: list[str], env: dict, log) -> subprocess.Popen:
-    return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    from hydrone_sim.ros_util import start_group
+
+    return start_group(args, env, log)
 
 
 class RosSim:
-    """A hydrone_sim sim node in a subprocess on its own domain, driven in lockstep.
+    """A hydrone_sim sim node in a subprocess on its own domain, driven in lockstep by the one
+    client (hydrone_sim.lockstep_client.LockstepClient).
 
     start_process(args, env, log) -> Popen starts the node (default: its own session, output to
     log); tests pass their process-group fixture so nothing outlives them."""
 
     def __init__(self, world_arg: str, domain: int | None = None, timeout: float = 10.0,
                  log_path: str | Path | None = None, sim_params: dict | None = None,
-                 start_process=_start_process) -> None:
-        import rclpy
-        from geometry_msgs.msg import Twist
-        from hydrone_msgs.msg import SimStatus
-        from hydrone_msgs.srv import ResetSim
-        from nav_msgs.msg import Odometry
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-        from sensor_msgs.msg import LaserScan
+                 start_process=_start_process, vertical: bool = False) -> None:
+        from hydrone_sim.lockstep_client import LockstepClient, SimConnection
+        from hydrone_sim.ros_util import free_domain
 
-        self.domain = free_domain() if domain is None or domain < 0 else int(domain)
-        self.timeout = timeout
-        self._ResetSim, self._Twist = ResetSim, Twist
+        try:
+            self.domain = free_domain() if domain is None or domain < 0 else int(domain)
+        except RuntimeError as err:
+            raise EvaluationError(f"{err} (pass ros_domain / --ros-domain)") from None
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), PYTHONUNBUFFERED="1")
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         self._log = open(log_path, "w+") if log_path else tempfile.TemporaryFile("w+")
@@ -307,41 +275,15 @@ class RosSim:
         for key, value in (sim_params or {}).items():
             args += ["-p", f"{key}:={_ros_value(value)}"]
         self.proc = start_process(args, env, self._log)
-        self.context = rclpy.context.Context()
-        rclpy.init(context=self.context, domain_id=self.domain)
-        self.node = rclpy.create_node("pdsac_evaluate", context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        # The sim's lockstep profile; transient local so the step-0 triple of a reset is never
-        # missed, and stale messages are told apart by (episode, step) below.
-        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self._scans: dict[int, Any] = {}
-        self._odoms: dict[int, Any] = {}
-        self._status: dict[int, Any] = {}
-        self.node.create_subscription(LaserScan, "/hydrone/scan",
-                                      lambda m: self._put(self._scans, m), qos)
-        self.node.create_subscription(Odometry, "/hydrone/odom",
-                                      lambda m: self._put(self._odoms, m), qos)
-        self.node.create_subscription(SimStatus, "/hydrone/status",
-                                      lambda m: self._put(self._status, m), qos)
-        self.cmd_pub = self.node.create_publisher(Twist, "/hydrone/cmd_vel", 10)
-        self.reset_client = self.node.create_client(ResetSim, "/hydrone/reset")
-        self.episode = -1
-        self.step_count = 0
+        self.conn = SimConnection(self.domain, "pdsac_evaluate")
+        self.client = LockstepClient(self.conn.node, self.conn.executor, vertical,
+                                     step_timeout=timeout, reset_timeout=timeout)
         self.scan_geometry: dict[str, float] = {}
         try:
-            self._wait(lambda: self.reset_client.service_is_ready()
-                       and self.cmd_pub.get_subscription_count() > 0, 30.0,
-                       "the sim node to start")
+            self._wait(self.client.connected, 30.0, "the sim node to start")
         except BaseException:
             self.close()
             raise
-
-    @staticmethod
-    def _put(store: dict, msg) -> None:
-        stamp = msg.header.stamp
-        store[stamp.sec * 1_000_000_000 + stamp.nanosec] = msg
 
     def _wait(self, ready, timeout: float, what: str) -> None:
         deadline = time.monotonic() + timeout
@@ -352,7 +294,7 @@ class RosSim:
             if time.monotonic() > deadline:
                 raise EvaluationError(f"timed out after {timeout:.0f} s waiting for {what} "
                                       f"(domain {self.domain})")
-            self.executor.spin_once(timeout_sec=0.05)
+            self.client.spin_until(lambda: False, 0.05)
 
     def _log_tail(self) -> str:
         try:
@@ -363,83 +305,53 @@ class RosSim:
             return "(no log)"
         return lines[-1] if lines else "(no output)"
 
-    def _frame_for(self, step: int) -> Frame | None:
-        for stamp, status in list(self._status.items()):
-            if (status.episode, status.step) != (self.episode, step):
-                if (status.episode, status.step) < (self.episode, step):
-                    del self._status[stamp]  # an earlier step (transient-local history)
-                continue
-            if stamp in self._scans and stamp in self._odoms:
-                scan, odom = self._scans.pop(stamp), self._odoms.pop(stamp)
-                del self._status[stamp]
-                for store in (self._scans, self._odoms):  # older leftovers
-                    for old in [s for s in store if s < stamp]:
-                        del store[old]
-                if not self.scan_geometry:
-                    self.scan_geometry = {
-                        "angle_min": scan.angle_min, "angle_max": scan.angle_max,
-                        "angle_increment": scan.angle_increment, "range_min": scan.range_min,
-                        "range_max": scan.range_max, "scan_time": scan.scan_time}
-                p, o = odom.pose.pose.position, odom.pose.pose.orientation
-                lin, ang = odom.twist.twist.linear, odom.twist.twist.angular
-                # float32[] arrives as array.array('f'): the very bits the sim computed
-                return Frame(np.frombuffer(scan.ranges, dtype=np.float32).copy(),
-                             np.array([p.x, p.y, p.z]), np.array([o.x, o.y, o.z, o.w]),
-                             np.array([lin.x, lin.y, lin.z]), np.array([ang.x, ang.y, ang.z]),
-                             bool(status.in_contact), stamp)
-        return None
+    def _frame(self, messages: tuple) -> Frame:
+        from hydrone_sim.lockstep_client import frame_from_messages
 
-    def _await_step(self, step: int) -> Frame:
-        found: list[Frame] = []
+        scan = messages[0]
+        if not self.scan_geometry:
+            self.scan_geometry = {
+                "angle_min": scan.angle_min, "angle_max": scan.angle_max,
+                "angle_increment": scan.angle_increment, "range_min": scan.range_min,
+                "range_max": scan.range_max, "scan_time": scan.scan_time}
+        f = frame_from_messages(messages)
+        return Frame(f.ranges, f.position, f.quaternion, f.linear_velocity, f.angular_velocity,
+                     f.in_contact, f.stamp_ns)
 
-        def ready() -> bool:
-            frame = self._frame_for(step)
-            if frame is not None:
-                found.append(frame)
-            return bool(found)
+    def _call(self, what: str, call):
+        from hydrone_sim.lockstep_client import SimUnavailable
 
-        self._wait(ready, self.timeout, f"step {step} of episode {self.episode} from the sim")
-        return found[0]
+        try:
+            return call()
+        except SimUnavailable as err:
+            if self.proc.poll() is not None:
+                raise EvaluationError(f"the sim node exited (rc {self.proc.returncode}): "
+                                      f"{self._log_tail()}") from None
+            raise EvaluationError(f"{what}: {err} (domain {self.domain})") from None
 
     def reset(self, trial: Trial) -> Frame:
-        request = self._ResetSim.Request()
-        request.use_start = False
-        request.use_goal = True
+        from hydrone_msgs.srv import ResetSim
+
+        request = ResetSim.Request(use_goal=True, use_seed=True, seed=int(trial.seed))
         request.goal.x, request.goal.y, request.goal.z = trial.target
-        request.use_seed = True
-        request.seed = int(trial.seed)
-        future = self.reset_client.call_async(request)
-        self._wait(future.done, self.timeout, "the sim's reply to /hydrone/reset")
-        response = future.result()
-        if response is None or not response.success:
-            why = response.message if response is not None else "no response"
-            raise EvaluationError(f"the sim refused the reset of trial {trial.index}: {why}")
-        self.episode, self.step_count = int(response.episode), 0
-        return self._await_step(0)
+        response, messages = self._call("the sim's reply to reset",
+                                        lambda: self.client.reset_messages(request))
+        if messages is None:
+            raise EvaluationError(f"the sim refused the reset of trial {trial.index}: "
+                                  f"{response.message}")
+        return self._frame(messages)
 
     def step(self, cmd: np.ndarray) -> Frame:
-        msg = self._Twist()
-        msg.linear.x, msg.angular.z, msg.linear.z = (float(v) for v in cmd)
-        self.cmd_pub.publish(msg)
-        self.step_count += 1
-        return self._await_step(self.step_count)
+        return self._frame(self._call("a step of the sim",
+                                      lambda: self.client.step_messages(cmd)))
 
     def close(self) -> None:
+        from hydrone_sim.ros_util import stop_group
+
         try:
-            self.executor.shutdown(timeout_sec=1.0)
-            self.node.destroy_node()
+            self.conn.close()
         finally:
-            self.context.try_shutdown()
-            if self.proc.poll() is None:
-                try:
-                    os.killpg(self.proc.pid, 2)  # SIGINT: the node's clean shutdown
-                    self.proc.wait(timeout=5)
-                except (ProcessLookupError, subprocess.TimeoutExpired):
-                    try:
-                        os.killpg(self.proc.pid, 9)
-                    except ProcessLookupError:
-                        pass
-                    self.proc.wait(timeout=5)
+            stop_group(self.proc, timeout=5.0)
             self._log.close()
 
 
@@ -589,7 +501,8 @@ def evaluate(policy: Policy, world: str, backend: str = "inprocess",
         sim = InProcessSim(world_obj, sim_cfg)
     elif backend == "ros":
         world_arg = str(Path(world).resolve()) if world_obj.path.stem != world else world
-        sim = RosSim(world_arg, ros_domain, sim_timeout, sim_log, sim_params, start_process)
+        sim = RosSim(world_arg, ros_domain, sim_timeout, sim_log, sim_params, start_process,
+                     vertical=sim_cfg.vertical_rangefinders)
     else:
         raise EvaluationError(f"unknown backend {backend!r} (use inprocess or ros)")
     results, trajectories = [], []
