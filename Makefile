@@ -4,7 +4,10 @@ SHELL := /bin/bash
 IN_ENV := scripts/in_env.sh
 ARGS ?=
 
-.PHONY: setup test lint train bench-sim bench-learner bench-graph reproduce lock clean
+test-fast: setup
+	@scripts/test.sh --fast $(ARGS)
+
+.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph reproduce lock clean
 
 setup:
 	@scripts/bootstrap.sh

@@ -49,6 +49,7 @@ def _png_ok(path) -> None:
     assert image.std() > 0.01  # not a blank canvas
 
 
+@pytest.mark.slow
 def test_cli_on_a_checkpoint_writes_results_figure_and_bag(tmp_path):
     task = make_task("env1")
     ckpt = _checkpoint(tmp_path / "run" / "checkpoints" / "ckpt_000000100.pt", task.obs_dim)
@@ -153,6 +154,7 @@ def test_seeds_of_a_method_give_a_mean_curve_and_band(tmp_path):
     _png_ok(paths[0])
 
 
+@pytest.mark.slow
 def test_trajectory_figure_one_panel_per_method(climbs, tmp_path):
     paths = plot_trajectories({"PDSAC-P": climbs.trajectories, "SAC": climbs.trajectories[:2]},
                               "env2", tmp_path / "fig4")
@@ -184,6 +186,7 @@ def test_bad_input_gives_one_line_and_exit_2(case, tmp_path, capsys):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_bad_input_in_a_real_process_has_no_traceback(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluate", "--checkpoint",
                            str(tmp_path / "nope.pt"), "--world", "env1"],

@@ -65,6 +65,7 @@ def test_trials_are_4_by_25_with_fixed_seeds():
     assert [t.seed for t in make_trials(targets, 1, seed=7)][0] == trials[0].seed
 
 
+@pytest.mark.slow
 def test_flying_straight_at_the_targets_succeeds_on_all_100_in_env1():
     task = make_task("env1")
     ev = evaluate(FlyToTarget(task), "env1", trials_per_target=25, seed=0)

@@ -49,6 +49,7 @@ def test_paper_numbers_are_the_tables():
         "SAC", "SAC-P", "PDSAC", "PDSAC-P"]
 
 
+@pytest.mark.slow
 def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
     """SAC with two seeds (seed 0 climbs into the ceiling, seed 1 hovers until the timeout),
     PDSAC-P with one (climbs): the table pools the seeds."""
@@ -155,6 +156,7 @@ def test_reproduce_bad_arguments(args, message, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+@pytest.mark.slow
 def test_reproduce_records_its_train_args_and_refuses_others(tmp_path):
     """--explorer-steps-per-update 2 reaches train.sh as --param explorer_steps_per_update:=2 and
     the folder's train_args.txt; the same folder with other arguments is refused in one line."""

@@ -42,6 +42,7 @@ def test_minutes_come_from_the_first_metrics_row_at_the_update_count():
     assert train_minutes(5000, times, 1000.0) != train_minutes(5000, times, 1000.0)  # NaN
 
 
+@pytest.mark.slow
 def test_every_checkpoint_is_evaluated_and_the_table_written(tmp_path, capsys):
     run = _run_dir(tmp_path)
     assert main([str(run), "--world", "env1", "--trials-per-target", "1", "--seed", "4"]) == 0

@@ -42,6 +42,7 @@ def test_setup_bash_gives_venv_overlay_ros2_and_domain():
     assert "imports-ok" in out.stdout
 
 
+@pytest.mark.slow
 def test_bootstrap_reports_an_unavailable_package_in_one_line(tmp_path):
     # A copy of the bootstrap against a lock that names a package no index has.
     work = tmp_path / "repo"
@@ -58,6 +59,7 @@ def test_bootstrap_reports_an_unavailable_package_in_one_line(tmp_path):
     assert "Traceback" not in out.stderr
 
 
+@pytest.mark.slow
 def test_bootstrap_refills_a_recreated_venv(tmp_path):
     # The lock's stamp must go with the venv: a deleted .venv is refilled, not trusted.
     work = tmp_path / "repo"

@@ -185,6 +185,7 @@ def _touches_sphere(world, goals: np.ndarray, radius: float) -> np.ndarray:
         pb.disconnect(client)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", available_worlds())
 def test_ten_thousand_goals_keep_clear_of_every_obstacle(name):
     task = make_task(name)

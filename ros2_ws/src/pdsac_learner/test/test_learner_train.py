@@ -59,6 +59,7 @@ TINY = ["--set", "min_replay=64", "--set", "batch_size=32", "--set", "actor_hidd
         "--set", "critic_hidden=[16]", "--no-progress"]
 
 
+@pytest.mark.slow
 def test_cli_plain_style_writes_checkpoint_metrics_and_config(tmp_path):
     out = tmp_path / "run"
     result = run_cli([sys.executable, "-m", "pdsac_learner.train_local", "--method", "sac-p",
@@ -86,6 +87,7 @@ def installed_train_local() -> Path:
     return share.parent.parent / "lib" / "pdsac_learner" / "train_local"
 
 
+@pytest.mark.slow
 def test_cli_ros_args_style(tmp_path):
     exe = installed_train_local()
     assert exe.is_file(), exe
@@ -118,6 +120,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message):
     assert len(lines) == 1 and lines[0].startswith("train_local: error: ") and message in lines[0]
 
 
+@pytest.mark.slow
 def test_bad_input_from_the_command_line(tmp_path):
     result = run_cli([sys.executable, "-m", "pdsac_learner.train_local", "--method", "ppo"])
     assert result.returncode == 2
@@ -125,6 +128,7 @@ def test_bad_input_from_the_command_line(tmp_path):
         "train_local: error: unknown method 'ppo' (choose from sac, sac-p, pdsac, pdsac-p)"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_checkpoint_and_metrics(tmp_path, procs, wait_for):
     out = tmp_path / "stopped"
     proc = procs.start([sys.executable, "-m", "pdsac_learner.train_local", "--method", "sac",
