@@ -34,6 +34,8 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
         ros-jazzy-sensor-msgs \
         ros-jazzy-std-msgs \
         ros-jazzy-std-srvs \
+        ros-jazzy-tf2-msgs \
+        ros-jazzy-visualization-msgs \
     && rm -rf /var/lib/apt/lists/*
 
 # Noble's Python is externally managed (PEP 668), so the Python extras go into a venv.

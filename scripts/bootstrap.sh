@@ -58,10 +58,11 @@ SHIM
   chmod +x .venv/bin/ros2.tmp && mv .venv/bin/ros2.tmp .venv/bin/ros2
 fi
 
-# 3. colcon build of the workspace
+# 3. colcon build of the workspace: ros2_ws/src (the project's packages) and ros2_ws/vendor (the
+# interfaces pip-only installs lack: tf2_msgs' TFMessage, identical to ROS 2's).
 # Python sources are symlinked (--symlink-install), so only the other files (package.xml,
 # setup.py/cfg, CMakeLists, msg/srv, config and world YAML) decide whether to rebuild.
-ws_hash=$(find ros2_ws/src -type f \( ! -name '*.py' -o -name setup.py \) ! -path '*/__pycache__/*' \
+ws_hash=$(find ros2_ws/src ros2_ws/vendor -type f \( ! -name '*.py' -o -name setup.py \) ! -path '*/__pycache__/*' \
             ! -path '*/test/*' ! -name '*.pyc' -print0 | LC_ALL=C sort -z | xargs -0 -r sha256sum \
           | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$state/ws.sha" 2>/dev/null)" != "$ws_hash" ] || [ ! -f ros2_ws/install/local_setup.bash ]; then

@@ -162,12 +162,13 @@ def pin_problems(dockerfile: Path, lock: Path, requirements_in: Path, src: Path)
     for name in sorted(needed - DEV_ONLY - set(pins)):
         problems.append(f"{name} (requirements.in) is not pinned in the Dockerfile")
     own = workspace_packages(src)
+    vendored = workspace_packages(src.parent / "vendor")  # pip-only stand-ins for apt packages
     for module, path in sorted(imported_modules(src).items()):
         if module in sys.stdlib_module_names or module in own or module == "__future__":
             continue
         dists = {canonical(d) for d in distributions().get(module, [])}
-        if any(d.startswith("ros-") for d in dists):
-            continue  # a ROS package: apt's, checked by apt_problems
+        if any(d.startswith("ros-") for d in dists) or module in vendored:
+            continue  # a ROS package (a wheel, or ros2_ws/vendor's): apt's, see apt_problems
         if not dists:
             problems.append(f"{path.relative_to(src)} imports {module}, which nothing installs")
         elif not dists & set(pins):

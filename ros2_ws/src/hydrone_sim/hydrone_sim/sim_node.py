@@ -7,7 +7,9 @@ into calls on the ROS-free core (world, physics, task).
 Topics (relative names, in the node's namespace: /hydrone by default, `-r __ns:=/uav1` moves
 them, so several sim nodes share one domain): publishes scan, odom, status (one stamp per
 control step), with vertical_rangefinders range/up and range/down (sensor_msgs/Range, the same
-stamp), goal (transient local) and /clock (simulated time, global); subscribes cmd_vel; serves
+stamp), goal and markers (the room as visualization_msgs/MarkerArray; both transient local),
+/tf (odom -> base_link per step, REP-105, where tf2_msgs is installed) and /clock (simulated
+time; both global); subscribes cmd_vel; serves
 reset (hydrone_msgs/srv/ResetSim). Those are env 0's. With lockstep stepping it also serves the
 batched interface of all n_envs envs (hydrone_sim.vector.VectorSim): batch/cmd
 (hydrone_msgs/CommandBatch) -> batch/state (StateBatch), one message each way per control step
@@ -67,6 +69,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan, Range
+from visualization_msgs.msg import Marker, MarkerArray
 
 from hydrone_sim.config import (
     FIELD_BOUNDS,
@@ -79,6 +82,7 @@ from hydrone_sim.config import (
     read_param_file,
 )
 from hydrone_sim.ros_util import FastSpinner
+from hydrone_sim.scene import world_shapes
 from hydrone_sim.vector import VectorSim
 from hydrone_sim.world import WorldError, available_worlds, load_world
 
@@ -130,6 +134,34 @@ INT_RANGES["n_envs"] = (1, 1024)
 
 
 STOP = (0.0, 0.0, 0.0)
+MARKER_TYPES = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER, "sphere": Marker.SPHERE}
+
+
+def tf_message_type():
+    """tf2_msgs/msg/TFMessage, or None where no tf2_msgs is installed (a pip-only install
+    without the workspace's ros2_ws/vendor/tf2_msgs): the sim then publishes no /tf."""
+    try:
+        from tf2_msgs.msg import TFMessage
+    except ImportError:
+        return None
+    return TFMessage
+
+
+def marker_array(world, frame_id: str, stamp: Time) -> MarkerArray:
+    """The world's walls and obstacles (hydrone_sim.scene) as one MarkerArray."""
+    markers = MarkerArray()
+    for i, shape in enumerate(world_shapes(world)):
+        m = Marker()
+        m.header.frame_id, m.header.stamp = frame_id, stamp
+        m.ns, m.id, m.type, m.action = shape.group, i, MARKER_TYPES[shape.kind], Marker.ADD
+        p, q = m.pose.position, m.pose.orientation
+        p.x, p.y, p.z = shape.position.tolist()
+        q.x, q.y, q.z, q.w = shape.quaternion.tolist()
+        m.scale.x, m.scale.y, m.scale.z = shape.scale.tolist()
+        m.color.r, m.color.g, m.color.b, m.color.a = shape.rgba
+        m.frame_locked = True
+        markers.markers.append(m)
+    return markers
 
 
 class StartupError(Exception):
@@ -184,6 +216,10 @@ class SimNode(Node):
 
         self._make_messages(node_cfg["odom_frame"], node_cfg["base_frame"])
         self._make_interfaces()
+        self.markers_pub.publish(marker_array(self.world, node_cfg["odom_frame"], _stamp(0)))
+        if self.tf_pub is None:
+            self.get_logger().info("no tf2_msgs installed: /tf is not published (the scan, "
+                                   "odom and markers are)")
         try:
             for i in range(1, self.n_envs):  # envs 1.. report episode 0 from the start too
                 self.envs.reset_env(i)
@@ -272,6 +308,14 @@ class SimNode(Node):
         self.goal_msg = PointStamped()
         self.goal_msg.header.frame_id = odom_frame
         self.clock_msg = ClockMsg()
+        tf_type = tf_message_type()
+        self.tf_msg = None
+        if tf_type is not None:
+            from geometry_msgs.msg import TransformStamped
+
+            transform = TransformStamped()
+            transform.header.frame_id, transform.child_frame_id = odom_frame, base_frame
+            self.tf_msg = tf_type(transforms=[transform])
         self.state_msg = StateBatch()
         self.state_msg.header.frame_id = odom_frame
         self.state_msg.n_envs = self.n_envs
@@ -298,6 +342,12 @@ class SimNode(Node):
             durability=DurabilityPolicy.TRANSIENT_LOCAL,
         )
         self.goal_pub = self.create_publisher(PointStamped, "goal", goal_qos)
+        # The room as markers, once: transient local, so RViz or Foxglove joining later gets it.
+        self.markers_pub = self.create_publisher(MarkerArray, "markers", goal_qos)
+        # odom -> base_link on the global /tf (REP-105), one transform per published step.
+        self.tf_pub = None
+        if self.tf_msg is not None:
+            self.tf_pub = self.create_publisher(type(self.tf_msg), "/tf", QoSProfile(depth=100))
         clock_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", clock_qos)
         self.cmd_sub = self.create_subscription(Twist, "cmd_vel", self.on_cmd_vel, 10)
@@ -464,6 +514,8 @@ class SimNode(Node):
         self.clock_msg.clock = stamp
         self.clock_pub.publish(self.clock_msg)
         publishers = (self.scan_pub, self.odom_pub, self.status_pub, *self.range_pubs)
+        if self.tf_pub is not None:
+            publishers += (self.tf_pub,)
         if lazy and not any(pub.get_subscription_count() for pub in publishers):
             return
         position, quaternion = self.sim.pose
@@ -493,7 +545,15 @@ class SimNode(Node):
         status.step = int(self.envs.steps[0])
         status.in_contact = bool(self.sim.in_contact())
 
-        for pub, msg in zip(publishers, (scan, odom, status, *self.range_msgs), strict=True):
+        messages = (scan, odom, status, *self.range_msgs)
+        if self.tf_pub is not None:
+            transform = self.tf_msg.transforms[0]
+            transform.header.stamp = stamp
+            t, r = transform.transform.translation, transform.transform.rotation
+            t.x, t.y, t.z = position.tolist()
+            r.x, r.y, r.z, r.w = quaternion.tolist()
+            messages += (self.tf_msg,)
+        for pub, msg in zip(publishers, messages, strict=True):
             if not lazy or pub.get_subscription_count():
                 pub.publish(msg)
 

@@ -563,3 +563,47 @@ def test_two_namespaced_sims_share_one_domain(procs, ros_env, client):
     assert odom1.header.frame_id == "odom"
     for proc in sims.values():
         stop_cleanly(procs, proc)
+
+
+def test_markers_and_tf_for_a_viewer(procs, ros_env, client):
+    """The room as a latched MarkerArray (one marker per wall, box and cylinder, in odom) and
+    odom -> base_link on /tf with each step's stamp and pose, so RViz / Foxglove show it."""
+    from hydrone_sim.world import load_world
+    from tf2_msgs.msg import TFMessage
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    proc = start_sim(procs, ros_env, "-p", "world:=env3")
+    sim = client()
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    arrays: list = []
+    transforms: list = []
+    sim.node.create_subscription(MarkerArray, "/hydrone/markers", arrays.append, latched)
+    sim.node.create_subscription(TFMessage, "/tf", transforms.append, QoSProfile(depth=100))
+    sim.wait_connected(30.0)
+    assert sim.spin_until(lambda: arrays, 10.0), "no latched markers"
+    world = load_world("env3")
+    markers = arrays[0].markers
+    assert len(markers) == len(world.walls) + len(world.boxes) + len(world.cylinders) == 19
+    assert {m.header.frame_id for m in markers} == {"odom"}
+    assert len({(m.ns, m.id) for m in markers}) == len(markers)
+    cylinders = [m for m in markers if m.type == Marker.CYLINDER]
+    assert len(cylinders) == len(world.cylinders)
+    first = world.cylinders[0]
+    assert (cylinders[0].scale.x, cylinders[0].scale.z) == (2 * first.radius, first.length)
+    wall = next(m for m in markers if m.ns == "walls")
+    assert [wall.scale.x, wall.scale.y, wall.scale.z] == world.walls[0].size.tolist()
+
+    sim.reset_messages()
+    transforms.clear()
+    scan, odom, _ = sim.step_messages((0.25, 0.05, 0.0))
+    stamp = stamp_ns(odom.header.stamp)
+    assert sim.spin_until(lambda: any(stamp_ns(t.transforms[0].header.stamp) == stamp
+                                      for t in transforms), 5.0), "no /tf for the step"
+    tf = next(t.transforms[0] for t in transforms
+              if stamp_ns(t.transforms[0].header.stamp) == stamp)
+    assert (tf.header.frame_id, tf.child_frame_id) == ("odom", "base_link")
+    p, q = odom.pose.pose.position, odom.pose.pose.orientation
+    t, r = tf.transform.translation, tf.transform.rotation
+    assert (t.x, t.y, t.z, r.z, r.w) == (p.x, p.y, p.z, q.z, q.w)
+    stop_cleanly(procs, proc)
