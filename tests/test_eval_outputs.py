@@ -77,7 +77,8 @@ def test_cli_on_a_checkpoint_writes_results_figure_and_bag(tmp_path):
     _png_ok(out / "trajectories_env1.png")
     assert (out / "trajectories_env1.pdf").read_bytes()[:4] == b"%PDF"
     counts = message_counts(out / "bag_env1")
-    assert counts["/hydrone/goal"] == 8
+    assert counts["/hydrone/goal"] == 8 and counts["/hydrone/markers"] == 1
+    assert counts["/tf"] == counts["/hydrone/odom"]
     assert counts["/hydrone/cmd_vel"] == sum(len(t.actions) for t in trajectories)
     assert counts["/hydrone/scan"] == counts["/hydrone/odom"] == counts["/hydrone/cmd_vel"] + 8
 
@@ -92,10 +93,14 @@ def test_results_files_round_trip(climbs, tmp_path):
 
 
 def test_bag_reads_back_with_rosbags(climbs, tmp_path):
-    bag = write_bag(tmp_path / "bag", climbs.trajectories)
+    from hydrone_sim.world import load_world
+
+    world = load_world("env2")
+    bag = write_bag(tmp_path / "bag", climbs.trajectories, world=world)
     steps = [len(t.stamps_ns) for t in climbs.trajectories]
     assert message_counts(bag) == {"/hydrone/scan": sum(steps), "/hydrone/odom": sum(steps),
-                                   "/hydrone/cmd_vel": sum(steps) - 4, "/hydrone/goal": 4}
+                                   "/tf": sum(steps), "/hydrone/cmd_vel": sum(steps) - 4,
+                                   "/hydrone/goal": 4, "/hydrone/markers": 1}
     store = get_typestore(Stores.ROS2_JAZZY)
     with Reader(bag) as reader:
         assert {c.topic: c.msgtype for c in reader.connections} == TOPICS
@@ -103,6 +108,18 @@ def test_bag_reads_back_with_rosbags(climbs, tmp_path):
                  if c.topic == "/hydrone/scan"]
         odoms = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in reader.messages()
                  if c.topic == "/hydrone/odom"]
+        tfs = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in reader.messages()
+               if c.topic == "/tf"]
+        markers = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in reader.messages()
+                   if c.topic == "/hydrone/markers"][0].markers
+    # The room: 4 walls and env 2's 4 pillars (cylinders, 2 x radius across).
+    assert [m.ns for m in markers] == ["walls"] * 4 + ["cylinders"] * 4
+    assert markers[4].type == 3 and markers[4].scale.x == 2 * world.cylinders[0].radius
+    # /tf carries each step's pose as odom -> base_link, with the odometry's stamp.
+    tf = tfs[5].transforms[0]
+    assert (tf.header.frame_id, tf.child_frame_id) == ("odom", "base_link")
+    assert tf.transform.translation.z == odoms[5].pose.pose.position.z
+    assert tf.header.stamp == odoms[5].header.stamp
     first = climbs.trajectories[0]
     assert np.array_equal(scans[0][1].ranges, first.ranges[0])
     assert len(scans[0][1].ranges) == 23 and scans[0][1].header.frame_id == "base_link"
@@ -114,6 +131,7 @@ def test_bag_reads_back_with_rosbags(climbs, tmp_path):
     assert scans[0][1].header.stamp.sec * 10**9 + scans[0][1].header.stamp.nanosec == scans[0][0]
     write_bag(tmp_path / "bag", climbs.trajectories[:1])  # replaces the old bag
     assert message_counts(bag)["/hydrone/goal"] == 1
+    assert "/hydrone/markers" not in message_counts(bag)  # no world given: no markers
 
 
 def test_training_curves_from_episodes_csv(tmp_path):

@@ -134,7 +134,6 @@ INT_RANGES["n_envs"] = (1, 1024)
 
 
 STOP = (0.0, 0.0, 0.0)
-MARKER_TYPES = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER, "sphere": Marker.SPHERE}
 
 
 def tf_message_type():
@@ -153,7 +152,7 @@ def marker_array(world, frame_id: str, stamp: Time) -> MarkerArray:
     for i, shape in enumerate(world_shapes(world)):
         m = Marker()
         m.header.frame_id, m.header.stamp = frame_id, stamp
-        m.ns, m.id, m.type, m.action = shape.group, i, MARKER_TYPES[shape.kind], Marker.ADD
+        m.ns, m.id, m.type, m.action = shape.group, i, getattr(Marker, shape.kind.upper()), Marker.ADD
         p, q = m.pose.position, m.pose.orientation
         p.x, p.y, p.z = shape.position.tolist()
         q.x, q.y, q.z, q.w = shape.quaternion.tolist()

@@ -445,6 +445,7 @@ class Evaluation:
     results: list[TrialResult]
     trajectories: list[Trajectory]
     label: str = ""
+    world_path: str = ""  # the world file evaluated in (for the bag's markers)
 
     @property
     def summary(self) -> dict:
@@ -519,7 +520,7 @@ def evaluate(policy: Policy, world: str, backend: str = "inprocess",
             print(file=sys.stderr)
         sim.close()
     return Evaluation(world_obj.name, backend, seed, trials_per_target, targets.tolist(),
-                      results, trajectories, label)
+                      results, trajectories, label, str(world_obj.path))
 
 
 # --- accounting and output ------------------------------------------------------------------
@@ -790,7 +791,10 @@ def run(params: dict) -> int:
     if params["bag"]:
         from pdsac_learner.bag import write_bag
 
-        paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories)
+        from hydrone_sim.world import load_world
+
+        paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories,
+                                 world=load_world(ev.world_path or ev.world))
     print(ROW_HEADER)
     print(format_row(ev.summary, label, ev.world))
     print(f"{len(ev.results)} trials, {steps} steps in {seconds:.1f} s "
