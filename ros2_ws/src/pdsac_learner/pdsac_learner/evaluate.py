@@ -789,9 +789,9 @@ def run(params: dict) -> int:
                                      out / f"trajectories_{ev.world}")
         paths["figure"], paths["figure_pdf"] = png, pdf
     if params["bag"]:
-        from pdsac_learner.bag import write_bag
-
         from hydrone_sim.world import load_world
+
+        from pdsac_learner.bag import write_bag
 
         paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories,
                                  world=load_world(ev.world_path or ev.world))
