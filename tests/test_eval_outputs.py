@@ -212,3 +212,25 @@ def test_bad_input_in_a_real_process_has_no_traceback(tmp_path):
     assert proc.returncode == 2
     lines = [ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln]
     assert lines == [f"evaluate: checkpoint {tmp_path / 'nope.pt'} does not exist"]
+
+
+def test_videos_one_per_target_read_back(climbs, tmp_path):
+    """write_videos: one MP4 per target (its first trial), a frame per control step, the room
+    and the moving drone in them (frames differ, none blank)."""
+    import imageio.v2 as imageio
+    from pdsac_learner.evaluate import _configs
+    from pdsac_learner.video import write_videos
+
+    world, sim_cfg, task_cfg = _configs("env2")
+    trajectories = climbs.trajectories[:2]
+    paths = write_videos(trajectories, world, sim_cfg, task_cfg, tmp_path, "env2", 160, 120)
+    assert [p.name for p in paths] == ["video_env2_target0.mp4", "video_env2_target1.mp4"]
+    assert not list(tmp_path.glob(".*"))  # no temporary file left
+    reader = imageio.get_reader(paths[0])
+    frames = [frame for frame in reader]
+    assert reader.get_meta_data()["fps"] == pytest.approx(10.0)
+    reader.close()
+    assert len(frames) == len(trajectories[0].positions)
+    assert frames[0].shape == (120, 160, 3) and frames[0].std() > 5
+    changed = np.abs(frames[-1].astype(int) - frames[0].astype(int)).max(axis=2) > 40
+    assert changed.sum() > 20  # the drone moved and left a trail

@@ -12,6 +12,7 @@
     out: ""                     # output folder; "": <checkpoint folder>/eval
     bag: false                  # also write a rosbag2 (mcap) of the evaluation episodes
     plot: true                  # also draw the trajectories (PNG + PDF)
+    video: false                # also render video_<world>_target<i>.mp4 (pybullet, headless)
     ros_domain: -1              # ros back end: the sim's ROS_DOMAIN_ID; -1 picks a free one
     sim_timeout: 10.0           # s to wait for the sim node's reply to a reset or a command
     sim_params: ""              # simulator settings for both back ends: "lidar_noise:=0.02 ..."

@@ -2,7 +2,7 @@
 
     python -m pdsac_learner.evaluate --checkpoint runs/NAME/checkpoints/ckpt_000030000.pt \
         --world env2 [--backend inprocess|ros] [--trials-per-target 25] [--targets FILE] \
-        [--seed S] [--out DIR] [--bag] [--no-plot] [--label NAME] [--ros-domain D] \
+        [--seed S] [--out DIR] [--bag] [--video] [--no-plot] [--label NAME] [--ros-domain D] \
         [--sim-param lidar_noise:=0.02 ...] [--config evaluate.yaml]
     ros2 run pdsac_learner evaluate --ros-args -p checkpoint:=runs/NAME/checkpoints/... \
         -p world:=env2 [-p backend:=ros] ...       (the parameters of config/evaluate.yaml)
@@ -23,7 +23,9 @@ Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask
 
 Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary + trials),
 eval_<world>.csv (one row per trial), trajectories_<world>.npz, trajectories_<world>.png/.pdf
-and, with --bag, bag_<world>/ (rosbag2, mcap). All written atomically.
+and, with --bag, bag_<world>/ (rosbag2, mcap: scan, odom, /tf, cmd_vel, goal, the room's
+markers), with --video, video_<world>_target<i>.mp4 (pdsac_learner.video). All written
+atomically.
 
 Library API: Policy (protocol: obs -> action), as_policy, CheckpointPolicy, make_trials, InProcessSim,
 RosSim, run_trial, evaluate, summarize, format_row, write_results, save_trajectories,
@@ -647,6 +649,7 @@ PARAMS = {  # name -> (type, description); defaults come from config/evaluate.ya
     "out": (str, "output folder; empty: <checkpoint folder>/eval"),
     "bag": (bool, "also write a rosbag2 (mcap) of the episodes"),
     "plot": (bool, "also draw the trajectories (PNG + PDF)"),
+    "video": (bool, "also render one MP4 per target (its first trial; pybullet, headless)"),
     "ros_domain": (int, "ros back end: the sim's ROS_DOMAIN_ID (-1: a free one)"),
     "sim_timeout": (float, "s to wait for the sim node's reply"),
     "sim_params": (str, "simulator settings for both back ends, 'key:=value key:=value'"),
@@ -732,6 +735,7 @@ def params_from_cli(argv: list[str]) -> dict:
     parser.add_argument("--out")
     parser.add_argument("--bag", action="store_true", default=None)
     parser.add_argument("--no-plot", dest="plot", action="store_false", default=None)
+    parser.add_argument("--video", action="store_true", default=None)
     parser.add_argument("--ros-domain", type=int)
     parser.add_argument("--sim-timeout", type=float)
     parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
@@ -795,6 +799,13 @@ def run(params: dict) -> int:
 
         paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories,
                                  world=load_world(ev.world_path or ev.world))
+    if params["video"]:
+        from pdsac_learner.video import write_videos
+
+        world_obj, sim_cfg, task_cfg = _configs(params["world"], sim_params)
+        for i, path in enumerate(write_videos(ev.trajectories, world_obj, sim_cfg, task_cfg,
+                                              out, ev.world)):
+            paths[f"video{i}"] = path
     print(ROW_HEADER)
     print(format_row(ev.summary, label, ev.world))
     print(f"{len(ev.results)} trials, {steps} steps in {seconds:.1f} s "
