@@ -25,7 +25,8 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
                        --actor-param seed:=S
   --learner-domain D   ROS domain of the learner (default 10)
   --sim-domain-base B  actor i and its sim use domain B+i (default 11)
-  --param K:=V         learner parameter (repeatable); network / n-step keys and
+  --param K:=V         learner parameter (repeatable); profile (tuned | paper, the
+                       settings of pdsac.yaml), network / n-step keys and
                        explorer_steps_per_update reach the actors too
   --actor-param K:=V   actor parameter (repeatable)
   --sim-param K:=V     sim / task parameter (repeatable), e.g. shaping:=10; written to
@@ -54,7 +55,7 @@ ENVS_PER_ACTOR=1
 # an earlier run's evaluator was at 100 % between 14k and 16k updates.
 DEFAULT_UPDATES=16000
 LEARNER_PARAMS=() ACTOR_PARAMS=() SIM_PARAMS=()
-SHARED_KEYS=" actor_hidden log_std_min log_std_max n_step gamma explorer_steps_per_update "
+SHARED_KEYS=" profile actor_hidden log_std_min log_std_max n_step gamma explorer_steps_per_update "
 
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
@@ -177,7 +178,7 @@ command_for() {
       mapfile -t extra < <(ros_params "${TASK_FILE_PARAMS[@]}" "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
       printf '%s\n' nice -n "$NICE" $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
-        -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
+        -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
         -p "sim_domain_base:=$SIM_BASE" -p "n_envs:=$(n_envs_of "$i")" "${extra[@]}" ;;
   esac
 }

@@ -1,11 +1,11 @@
 # Defaults of the PDSAC actor node (ros2 run pdsac_actor actor --ros-args -p actor_id:=1 ...).
-# The network size, n-step and gamma come from pdsac_learner's config/pdsac.yaml (the same file
-# the learner reads), so actor and learner agree on the architecture unless told otherwise.
+# The network size, n-step and gamma come from pdsac_learner.config (config/pdsac.yaml and its
+# profile, what the learner uses), so actor and learner agree unless told otherwise.
 /**:
   ros__parameters:
     actor_id: 1                 # 0 = the evaluation agent, 1..K-1 explore
     role: explore               # explore | evaluate (evaluate: deterministic, no transitions)
-    method: pdsac-p             # preset of pdsac.yaml to take network / n-step settings from
+    profile: ""                 # pdsac.yaml profile (tuned | paper); "" = the default, tuned
     world: env1                 # hydrone_sim world name or path (must match the sim's)
     learner_domain: 10          # ROS_DOMAIN_ID of the learner (experience, weights, episodes)
     sim_domain_base: 11         # this actor's sim is on sim_domain_base + actor_id

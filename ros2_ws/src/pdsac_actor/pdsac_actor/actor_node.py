@@ -51,7 +51,7 @@ from hydrone_sim.lockstep_client import (
 )
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import WorldError, load_world
-from pdsac_learner.config import load_config
+from pdsac_learner.config import DEFAULT_PROFILE, load_config
 from pdsac_learner.nstep import NStepBuilder
 from pdsac_learner.policy import ArchitectureMismatch, GaussianPolicy, load_flat
 from rclpy.context import Context
@@ -71,7 +71,8 @@ EPISODES_QOS = EXPERIENCE_QOS
 WEIGHTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Keys of pdsac.yaml the actor needs (architecture and n-step); -p overrides them too.
+# Keys of pdsac.yaml the actor needs (architecture and n-step: no method preset sets them);
+# -p overrides them too.
 LEARNER_KEYS = ("actor_hidden", "log_std_min", "log_std_max", "n_step", "gamma",
                 "explorer_steps_per_update")
 ROLES = ("explore", "evaluate")
@@ -120,15 +121,6 @@ def batch_message(batch: PackedBatch, actor_id: int, sequence: int, stamp) -> Tr
     return msg
 
 
-def learner_settings(method: str, pdsac_config: str | None) -> dict:
-    """The learner node's settings: pdsac.yaml with the method's preset and the graph-wide
-    overrides in pdsac_learner's learner.yaml (what the learner node itself uses)."""
-    defaults = load_config(method, pdsac_config)
-    learner_yaml = read_ros_params(package_config("pdsac_learner", "learner.yaml"))
-    graph = {k: v for k, v in learner_yaml.items() if k in defaults}
-    return load_config(method, pdsac_config, overrides=graph)
-
-
 def read_parameters(args: list[str]) -> dict:
     """All parameters (actor.yaml + the pdsac.yaml keys above, -p overrides applied).
 
@@ -142,7 +134,10 @@ def read_parameters(args: list[str]) -> dict:
     try:
         node = Node("actor_parameters", context=context, start_parameter_services=False)
         params = declare_all(node, defaults, descriptions)
-        learner_cfg = learner_settings(params["method"], params["pdsac_config"] or None)
+        # The learner's settings through pdsac_learner.config (never its YAML files directly):
+        # the same profile gives the same network, n-step and gamma as the learner's.
+        learner_cfg = load_config(path=params["pdsac_config"] or None,
+                                  profile=params["profile"] or DEFAULT_PROFILE)
         params.update(declare_all(node, {k: learner_cfg[k] for k in LEARNER_KEYS},
                                   {k: f"from pdsac.yaml: {k}" for k in LEARNER_KEYS}))
         node.destroy_node()

@@ -1,6 +1,10 @@
-# Defaults of the PDSAC learning core (pdsac_learner.config.load_config reads this file; the
-# learner node can pass it as --params-file). Settings from REFERENCE.md section 3, paper first.
-# `presets.<method with - as _>` holds the keys each method sets; -p overrides win over it.
+# Settings of the PDSAC learning core: the one source of every learner setting, read by
+# pdsac_learner.config.load_config for train_local, the learner node, the actors and the
+# benchmarks alike. The values below are the paper's (REFERENCE.md section 3).
+# `profiles.<name>` changes some of them: `paper` none, `tuned` (the default of every entry
+# point: train_local, `make train`, the learner and actor nodes) the project's settings for
+# short runs on 2 cores; how each was found is in docs/experiments.md. Then
+# `presets.<method with - as _>` sets the keys of each method; -p / --set overrides win last.
 /**:
   ros__parameters:
     method: pdsac-p                 # sac | sac-p | pdsac | pdsac-p (sets the three keys below)
@@ -58,6 +62,19 @@
     world: env1
     max_episode_steps: 0            # 0: the env's own time limit
     checkpoint_every: 10000         # updates between checkpoints (0: only at the end)
+
+    profiles:
+      paper: {}
+      tuned:
+        actor_hidden: [256, 256]    # the authors' code size: ~1.5x the update rate of 3 x 256
+        critic_hidden: [256, 256]
+        n_step: 10                  # n-step returns, gamma^k bootstrap
+        init_alpha: 0.05            # temperature start
+        tau: 0.005                  # Polyak factor per update
+        gamma: 0.995                # discount per control step (0.2 s)
+        mirror_augment: 0.5         # probability of a sample's left-right mirror image
+        replay_ratio: 0.25          # learner updates per inserted transition
+        min_replay: 2000            # transitions stored before the first update
 
     presets:
       sac: {critic: mlp, prioritized: false, n_explorers: 1}

@@ -17,7 +17,7 @@ single-env topics), and measures, from the learner's metrics.csv:
 - train: learner updates/s with no replay-ratio limit while the K actors keep running, next to
   the bare update rate (Agent.update + PER sampling in this process, one torch thread, same
   settings as the node); ratio = graph / bare (issue goal >= 0.8), and the env steps/s then.
-The learner settings are the node's (pdsac.yaml + learner.yaml, method pdsac-p). Figures on a
+The learner settings are the node's (pdsac.yaml's tuned profile, method pdsac-p). Figures on a
 machine shared with other work are noisy: the JSON records the load average before and after.
 """
 
@@ -46,13 +46,10 @@ DEFAULT_ENVS_PER_ACTOR = 16
 
 
 def node_settings(method: str) -> dict:
-    """The learner node's settings (pdsac.yaml + the graph overrides of learner.yaml)."""
-    from pdsac_learner.config import default_config_path, load_config
-    from pdsac_learner.learner_node import _learner_yaml, _yaml_params, graph_overrides
+    """The learner node's settings (pdsac.yaml with the entry points' default profile)."""
+    from pdsac_learner.config import DEFAULT_PROFILE, load_config
 
-    pdsac_defaults, _ = _yaml_params(default_config_path())
-    learner_yaml, _ = _yaml_params(_learner_yaml())
-    return load_config(method, overrides=graph_overrides(learner_yaml, pdsac_defaults))
+    return load_config(method, profile=DEFAULT_PROFILE)
 
 
 def bare_update_rate(cfg: dict, seconds: float, obs_dim: int = 26, act_dim: int = 3) -> float:

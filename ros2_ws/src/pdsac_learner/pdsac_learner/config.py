@@ -1,13 +1,18 @@
 """Learner configuration: defaults from config/pdsac.yaml, method presets, validated overrides.
 
 API:
-    load_config(method=None, path=None, overrides=None) -> dict
-        Flat dict of every key in the YAML's `ros__parameters` (except `presets`), with the
-        method's preset applied (critic, prioritized, n_explorers) and then `overrides` (these
-        win over the preset, so `method=pdsac, critic=quantile` is a quantile DSAC). The method
-        is overrides["method"] if given, else `method`, else the YAML's. Unknown keys, unknown
-        methods, wrong types and out-of-range values raise ValueError with one line.
-    METHODS: the method names; default_config_path() -> Path of the installed pdsac.yaml.
+    load_config(method=None, path=None, overrides=None, profile="paper") -> dict
+        Flat dict of every key in the YAML's `ros__parameters` (except `profiles` and
+        `presets`): the paper's values, then the profile's changes, then the method's preset
+        (critic, prioritized, n_explorers), then `overrides` (these win, so `method=pdsac,
+        critic=quantile` is a quantile DSAC). The method and the profile are overrides["method"]
+        / overrides["profile"] if given, else the arguments, else the YAML's method; cfg["profile"]
+        records the profile. Unknown keys, methods or profiles, wrong types and out-of-range
+        values raise ValueError with one line.
+    DEFAULT_PROFILE ("tuned"): the profile of every entry point (train_local, the learner and
+        actor nodes, train.sh, bench_graph) unless told otherwise; the library's default is the
+        paper's, so that load_config() is the paper's algorithm.
+    METHODS, PROFILES; default_config_path() -> Path of the installed pdsac.yaml.
     parse_value(text) -> value: a `-p key:=value` string parsed the way ROS does (YAML).
 
 The YAML is in ROS parameter-file format (`/**: ros__parameters: {...}`) so that the learner
@@ -22,6 +27,8 @@ from typing import Any
 import yaml
 
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
+PROFILES = ("paper", "tuned")
+DEFAULT_PROFILE = "tuned"
 CRITICS = ("mlp", "categorical", "quantile")
 
 # Checks beyond the type; each returns True when the value is acceptable.
@@ -82,7 +89,7 @@ def parse_value(text: str) -> Any:
         return text
 
 
-def _read_yaml(path: Path) -> tuple[dict, dict]:
+def _read_yaml(path: Path) -> tuple[dict, dict, dict]:
     try:
         document = yaml.safe_load(path.read_text())
     except OSError as err:
@@ -94,7 +101,8 @@ def _read_yaml(path: Path) -> tuple[dict, dict]:
     except (TypeError, KeyError):
         raise ValueError(f"config {path} has no '/**: ros__parameters:' section") from None
     presets = params.pop("presets", {}) or {}
-    return params, presets
+    profiles = params.pop("profiles", {}) or {}
+    return params, presets, profiles
 
 
 def coerce(key: str, value: Any, default: Any, what: str = "config key") -> Any:
@@ -120,11 +128,12 @@ def coerce(key: str, value: Any, default: Any, what: str = "config key") -> Any:
 
 
 def load_config(
-    method: str | None = None, path: str | Path | None = None, overrides: dict | None = None
+    method: str | None = None, path: str | Path | None = None, overrides: dict | None = None,
+    profile: str = "paper",
 ) -> dict:
-    """Defaults + preset of `method` + overrides, validated (see the module docstring)."""
+    """Defaults + profile + preset of `method` + overrides, validated (see the docstring)."""
     path = Path(path) if path is not None else default_config_path()
-    defaults, presets = _read_yaml(path)
+    defaults, presets, profiles = _read_yaml(path)
     overrides = dict(overrides or {})
     method = overrides.pop("method", None) or method or defaults["method"]
     if method not in METHODS:
@@ -132,10 +141,14 @@ def load_config(
     preset = presets.get(method.replace("-", "_"))
     if preset is None:
         raise ValueError(f"config {path} has no preset for method '{method}'")
+    profile = overrides.pop("profile", None) or profile
+    changes = profiles.get(profile) if profile in PROFILES else None
+    if changes is None:
+        raise ValueError(f"unknown profile '{profile}' (choose from {', '.join(PROFILES)})")
 
     cfg = dict(defaults)
-    cfg["method"] = method
-    for key, value in list(preset.items()) + list(overrides.items()):
+    cfg["method"], cfg["profile"] = method, profile
+    for key, value in list(changes.items()) + list(preset.items()) + list(overrides.items()):
         if key not in defaults:
             raise ValueError(f"unknown config key '{key}'")
         cfg[key] = coerce(key, value, defaults[key])

@@ -195,24 +195,13 @@ def _learner_yaml() -> Path:
 TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # pdsac.yaml keys the node does not use
 
 
-PRESET_KEYS = ("method", "critic", "prioritized", "n_explorers")
-
-
-def graph_overrides(learner_yaml: dict, pdsac_defaults: dict) -> dict:
-    """The pdsac.yaml keys that learner.yaml sets for the distributed graph (every method)."""
-    graph = {k: v for k, v in learner_yaml.items() if k in pdsac_defaults}
-    for key in PRESET_KEYS:
-        if key in graph:
-            raise ValueError(f"learner.yaml must not set '{key}' (a method preset key)")
-    return graph
-
-
 def read_parameters(node) -> tuple[dict, dict]:
     """(learning cfg from load_config, node-only params), declared as ROS parameters with
-    descriptors; defaults from pdsac.yaml (with the method's preset) and learner.yaml."""
+    descriptors; defaults from pdsac.yaml (its `tuned` profile unless -p profile:= says
+    otherwise, and the method's preset) and learner.yaml."""
     from rcl_interfaces.msg import ParameterDescriptor
 
-    from pdsac_learner.config import default_config_path, load_config
+    from pdsac_learner.config import DEFAULT_PROFILE, default_config_path, load_config
 
     def declare(name, default, description):
         descriptor = ParameterDescriptor(description=description, read_only=True,
@@ -220,20 +209,17 @@ def read_parameters(node) -> tuple[dict, dict]:
         return node.declare_parameter(name, default, descriptor).value
 
     pdsac_defaults, pdsac_docs = _yaml_params(default_config_path())
-    pdsac_defaults.pop("presets", None)
     learner_yaml, learner_docs = _yaml_params(_learner_yaml())
-    graph = graph_overrides(learner_yaml, pdsac_defaults)
-    node_params = {k: declare(k, v, learner_docs.get(k, k)) for k, v in learner_yaml.items()
-                   if k not in graph}
+    node_params = {k: declare(k, v, learner_docs.get(k, k)) for k, v in learner_yaml.items()}
     method = declare("method", pdsac_defaults["method"], pdsac_docs.get("method", "method"))
-    preset = load_config(method, overrides=graph)  # ValueError (one line): unknown method ...
+    profile = declare("profile", DEFAULT_PROFILE, "pdsac.yaml profile: tuned | paper")
+    preset = load_config(method, profile=profile)  # ValueError (one line): unknown method ...
     overrides = {}
     for key, value in preset.items():
-        if key in ("method", *TRAIN_LOCAL_ONLY):
+        if key in ("method", "profile", *TRAIN_LOCAL_ONLY):
             continue
-        doc = learner_docs[key] if key in graph else pdsac_docs.get(key, key)
-        overrides[key] = declare(key, value, doc)
-    cfg = load_config(method, overrides=overrides)
+        overrides[key] = declare(key, value, pdsac_docs.get(key, key))
+    cfg = load_config(method, overrides=overrides, profile=profile)
     for key in ("learner_domain", "weights_every", "keep_checkpoints", "n_actors",
                 "max_batch_rows", "final_eval_episodes"):
         if not isinstance(node_params[key], int) or isinstance(node_params[key], bool):

@@ -8,7 +8,9 @@ Command line, two equivalent styles (ROS `-p key:=value` is parsed without rclpy
     python -m pdsac_learner.train_local --method sac --env Pendulum-v1 --updates 5000 --out DIR
     ros2 run pdsac_learner train_local --ros-args -p method:=sac -p env:=Pendulum-v1 \
         -p updates:=5000 -p out:=DIR [--params-file FILE]
-Every config key of config/pdsac.yaml can be set with `--set key=value` or `-p key:=value`;
+The settings are config/pdsac.yaml's `tuned` profile, as `make train` uses (`--profile paper`
+or `-p profile:=paper`: the paper's). Every config key can be set with `--set key=value` or
+`-p key:=value`;
 `updates` is max_updates. Writes into DIR: checkpoint.pt (pdsac_learner.checkpoint),
 metrics.csv (one row per episode: return, length, outcome and the mean update metrics of the
 episode), config.yaml (the resolved config); Ctrl-C stops early, still writes both, exits 130.
@@ -33,7 +35,7 @@ import yaml
 
 from pdsac_learner.atomic import write_text_atomic
 from pdsac_learner.checkpoint import save_checkpoint
-from pdsac_learner.config import load_config, parse_value
+from pdsac_learner.config import DEFAULT_PROFILE, PROFILES, load_config, parse_value
 from pdsac_learner.nstep import NStepBuilder, transitions_to_arrays
 from pdsac_learner.replay import make_replay
 from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio, updates_per_transition
@@ -116,7 +118,12 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     obs_dim, act_dim = env.observation_space.shape[0], env.action_space.shape[0]
     low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
     task = getattr(env.unwrapped, "task", None)  # HydroneNavEnv's NavTask: its mirror
-    agent = Agent(cfg, obs_dim, act_dim, mirror=task.mirror() if hasattr(task, "mirror") else None)
+    mirror = task.mirror() if hasattr(task, "mirror") else None
+    if mirror is None and cfg["mirror_augment"] > 0:
+        raise ValueError(f"mirror_augment {cfg['mirror_augment']} needs a task with a mirror "
+                         f"(HydroneNav); env '{cfg['env']}' has none: --set mirror_augment=0 "
+                         "or --profile paper")
+    agent = Agent(cfg, obs_dim, act_dim, mirror=mirror)
     replay = make_replay(cfg, obs_dim, act_dim)
     nstep = NStepBuilder(cfg["n_step"], cfg["gamma"])
     ratio = ReplayRatio(updates_per_transition(cfg, 1), cfg["min_replay"])  # one env
@@ -224,6 +231,7 @@ def _params_file_overrides(path: str) -> dict:
     except (yaml.YAMLError, TypeError, KeyError):
         raise ValueError(f"params file {path} has no '/**: ros__parameters:' section") from None
     params.pop("presets", None)
+    params.pop("profiles", None)
     return params
 
 
@@ -238,6 +246,9 @@ def parse_args(argv: list[str]) -> tuple[dict, Path, bool]:
     parser.add_argument("--updates", type=int, help="learner updates to run (max_updates)")
     parser.add_argument("--out", help="output folder (default runs/train_local/<method>)")
     parser.add_argument("--config", help="defaults YAML (default: the installed pdsac.yaml)")
+    parser.add_argument("--profile", choices=PROFILES, default=None,
+                        help=f"settings profile of the config (default {DEFAULT_PROFILE}, as "
+                        "make train)")
     parser.add_argument("--seed", type=int)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="any config key, repeatable")
@@ -261,7 +272,8 @@ def parse_args(argv: list[str]) -> tuple[dict, Path, bool]:
         overrides["max_updates"] = overrides.pop("updates")
     out = overrides.pop("out", None) or args.out
     progress = not (args.no_progress or bool(overrides.pop("no_progress", False)))
-    cfg = load_config(path=args.config, overrides=overrides)
+    cfg = load_config(path=args.config, overrides=overrides,
+                      profile=args.profile or DEFAULT_PROFILE)
     out_dir = Path(str(out)) if out else Path("runs") / "train_local" / cfg["method"]
     return cfg, out_dir, progress
 

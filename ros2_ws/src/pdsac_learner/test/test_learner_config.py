@@ -77,3 +77,26 @@ def test_custom_file_and_missing_file(tmp_path):
 def test_parse_value_reads_ros_style_values():
     assert parse_value("5") == 5 and parse_value("0.5") == 0.5 and parse_value("true") is True
     assert parse_value("[64, 64]") == [64, 64] and parse_value("Pendulum-v1") == "Pendulum-v1"
+
+
+def test_profiles_paper_and_tuned_and_one_default_for_every_entry_point():
+    """pdsac.yaml holds the paper's values and the tuned profile's changes; train_local and
+    the graph (learner node, actors, bench_graph) all default to DEFAULT_PROFILE."""
+    from pdsac_learner.bench_graph import node_settings
+    from pdsac_learner.config import DEFAULT_PROFILE, PROFILES
+    from pdsac_learner.train_local import parse_args
+
+    paper, tuned = load_config("pdsac-p"), load_config("pdsac-p", profile="tuned")
+    assert (paper["profile"], tuned["profile"]) == ("paper", "tuned") and DEFAULT_PROFILE in PROFILES
+    assert (paper["gamma"], paper["n_step"], paper["tau"], paper["actor_hidden"]) == (
+        0.99, 1, 0.001, [256, 256, 256])
+    assert (tuned["gamma"], tuned["n_step"], tuned["tau"], tuned["actor_hidden"]) == (
+        0.995, 10, 0.005, [256, 256])
+    assert tuned["critic"] == paper["critic"] == "categorical"  # the method preset still applies
+    # An override beats the profile; a profile given as an override key works like -p profile:=.
+    assert load_config("sac", profile="tuned", overrides={"gamma": 0.9})["gamma"] == 0.9
+    assert load_config("sac", overrides={"profile": "tuned"})["n_step"] == 10
+    cfg, _, _ = parse_args(["--no-progress"])
+    assert cfg == load_config(profile=DEFAULT_PROFILE) == node_settings("pdsac-p")
+    with pytest.raises(ValueError, match="unknown profile 'x'"):
+        load_config(profile="x")

@@ -55,7 +55,7 @@ def run_cli(args, **kwargs):
     return subprocess.run(args, capture_output=True, text=True, timeout=120, **kwargs)
 
 
-TINY = ["--set", "min_replay=64", "--set", "batch_size=32", "--set", "actor_hidden=[16]",
+TINY = ["--profile", "paper", "--set", "min_replay=64", "--set", "batch_size=32", "--set", "actor_hidden=[16]",
         "--set", "critic_hidden=[16]", "--no-progress"]
 
 
@@ -93,6 +93,7 @@ def test_cli_ros_args_style(tmp_path):
     assert exe.is_file(), exe
     out = tmp_path / "ros"
     result = run_cli([str(exe), "--no-progress", "--ros-args", "-p", "method:=pdsac",
+                      "-p", "profile:=paper",
                       "-p", "env:=Pendulum-v1", "-p", "updates:=40", "-p", f"out:={out}",
                       "-p", "min_replay:=64", "-p", "batch_size:=32", "-p", "n_step:=3",
                       "-p", "actor_hidden:=[16]", "-p", "critic_hidden:=[16]"])
@@ -111,7 +112,9 @@ def test_cli_ros_args_style(tmp_path):
     (["--ros-args", "-p", "gamma"], "-p needs key:=value"),
     (["--ros-args", "-p", "colour:=red"], "unknown config key 'colour'"),
     (["--ros-args", "-r", "__node:=x"], "unsupported --ros-args argument '-r'"),
-    (["--set", "mirror_augment=0.5"], "mirror_augment > 0 needs the task's mirror"),
+    (["--profile", "paper", "--set", "mirror_augment=0.5"], "needs a task with a mirror"),
+    ([], "mirror_augment 0.5 needs a task with a mirror (HydroneNav)"),  # the tuned profile's
+    (["--ros-args", "-p", "profile:=fast"], "unknown profile 'fast' (choose from paper, tuned)"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message):
     status = main(["--out", str(tmp_path / "x"), "--env", "Pendulum-v1", *args])
