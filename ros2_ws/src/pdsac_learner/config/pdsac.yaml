@@ -51,6 +51,12 @@
                                     # Gazebos did (pdsac_actor.pacing); 0 = off
     min_replay: 5000                # transitions stored before the first update
     torch_threads: 1                # best on 2 shared cores: 2 threads collapse under load (bench)
+    precision: fp32                 # fp32 | bf16 | auto: bf16 = CPU autocast of the networks'
+                                    # matrix products (fp32 weights, optimizer, losses); auto =
+                                    # bf16 only on a CPU with AMX / AVX-512-bf16 (else emulated:
+                                    # far slower, make bench-learner)
+    compile: false                  # torch.compile the update's losses (about a minute of
+                                    # compiling at the first update; eager fallback, one log line)
     seed: 0
 
     # train_local

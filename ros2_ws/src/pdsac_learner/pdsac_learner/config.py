@@ -21,6 +21,7 @@ from typing import Any
 
 import yaml
 
+PRECISIONS = ("fp32", "bf16", "auto")  # the learner's precision option (pdsac_learner.accel)
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
 CRITICS = ("mlp", "categorical", "quantile")
 
@@ -54,6 +55,7 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "max_episode_steps": ("an integer >= 0", lambda v: v >= 0),
     "checkpoint_every": ("an integer >= 0", lambda v: v >= 0),
     "mirror_augment": ("in [0, 1]", lambda v: 0 <= v <= 1),
+    "precision": ("one of " + ", ".join(PRECISIONS), lambda v: v in PRECISIONS),
 }
 
 

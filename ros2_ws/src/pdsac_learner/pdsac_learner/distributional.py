@@ -20,6 +20,15 @@ API:
     quantile_midpoints(n) -> [n]
     truncated_pooled_quantiles(quantiles [E, B, N], drop) -> [B, E*N - drop] (sorted)
     quantile_huber_loss(pred [E, B, N], target [B, M], taus [N], kappa) -> [E, B]
+    quantile_huber_loss_pairwise(...)   the same loss by its O(N M) definition (the reference)
+
+quantile_huber_loss never builds the [E, B, N, M] matrix of pairwise errors: per sample it sorts
+the M targets once and takes prefix sums of y and y^2 (float64), so for each predicted quantile
+theta the sums over the four regions y < theta - kappa, [theta - kappa, theta), [theta,
+theta + kappa], > theta + kappa (linear / quadratic Huber, weight 1 - tau or tau) are closed
+forms of a count and two sums found by binary search: O((N + M) log M) per sample instead of
+O(N M), and autograd through theta gives exactly the pairwise gradient (the counts and sums are
+piecewise constant in theta). The targets get no gradient (they are the bootstrap target).
 """
 
 from __future__ import annotations
@@ -90,7 +99,38 @@ def truncated_pooled_quantiles(quantiles: torch.Tensor, drop: int) -> torch.Tens
 def quantile_huber_loss(
     pred: torch.Tensor, target: torch.Tensor, taus: torch.Tensor, kappa: float = 1.0
 ) -> torch.Tensor:
-    """Per member and sample: sum over predicted quantiles of the mean over target samples."""
+    """Per member and sample: sum over predicted quantiles of the mean over target samples of
+    |tau - 1{y < theta}| * huber_kappa(y - theta) / kappa (see the module docstring)."""
+    members, batch, n = pred.shape
+    m = target.shape[-1]
+    y = target.detach().to(torch.float64).sort(dim=-1).values  # [B, M]
+    zero = y.new_zeros(batch, 1)
+    sum1 = torch.cat([zero, y.cumsum(-1)], -1)  # [B, M + 1]: sum of the k smallest targets
+    sum2 = torch.cat([zero, y.square().cumsum(-1)], -1)
+    theta = pred.to(torch.float64).permute(1, 0, 2).reshape(batch, members * n)  # [B, E N]
+    fixed = theta.detach()
+    cut1 = torch.searchsorted(y, fixed - kappa, side="left")  # count of y < theta - kappa
+    cut2 = torch.searchsorted(y, fixed, side="left")  # y < theta
+    cut3 = torch.searchsorted(y, fixed + kappa, side="right")  # y <= theta + kappa
+    s1 = [sum1.gather(1, cut) for cut in (cut1, cut2, cut3)] + [sum1[:, -1:]]
+    s2 = [sum2.gather(1, cut) for cut in (cut1, cut2, cut3)]
+    c1, c2, c3 = cut1.to(theta.dtype), cut2.to(theta.dtype), cut3.to(theta.dtype)
+    half_k2 = 0.5 * kappa * kappa
+    below_linear = kappa * (c1 * theta - s1[0]) - half_k2 * c1  # y < theta - kappa
+    below_quad = 0.5 * ((s2[1] - s2[0]) - 2.0 * theta * (s1[1] - s1[0]) + (c2 - c1) * theta**2)
+    above_quad = 0.5 * ((s2[2] - s2[1]) - 2.0 * theta * (s1[2] - s1[1]) + (c3 - c2) * theta**2)
+    above_linear = kappa * ((s1[3] - s1[2]) - (m - c3) * theta) - half_k2 * (m - c3)
+    tau = taus.to(torch.float64).repeat(members)[None, :]  # [1, E N], member-major like theta
+    loss = ((1.0 - tau) * (below_linear + below_quad) + tau * (above_quad + above_linear))
+    loss = loss / (m * kappa)
+    return loss.reshape(batch, members, n).sum(-1).t().to(pred.dtype)
+
+
+def quantile_huber_loss_pairwise(
+    pred: torch.Tensor, target: torch.Tensor, taus: torch.Tensor, kappa: float = 1.0
+) -> torch.Tensor:
+    """quantile_huber_loss by its definition over the [E, B, N, M] pairwise errors: O(N M)
+    memory and time per sample (the reference the fast form is tested against)."""
     error = target[None, :, None, :] - pred[..., None]  # [E, B, N, M]
     abs_error = error.abs()
     huber = torch.where(abs_error <= kappa, 0.5 * error.square(), kappa * (abs_error - 0.5 * kappa))

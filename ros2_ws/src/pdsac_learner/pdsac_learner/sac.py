@@ -1,7 +1,8 @@
 """Soft actor-critic with a plain, categorical or quantile twin critic (cfg["critic"]).
 
 API:
-    agent = Agent(cfg, obs_dim, act_dim, mirror=None)   cfg from pdsac_learner.config.load_config
+    agent = Agent(cfg, obs_dim, act_dim, mirror=None, log=None)   cfg from config.load_config;
+                                                  log(line): where a compile failure is told
     metrics, priorities = agent.update(batch)     one critic, actor and temperature step + Polyak
     agent.act(obs, deterministic=False) -> np     actions in [-1, 1]
     agent.policy (GaussianPolicy), agent.critic, agent.critic_target, agent.updates
@@ -28,6 +29,13 @@ alpha, entropy (-mean log pi), q_mean (the policy's min-twin Q), priority_mean.
 |TD error| (mlp), KL(target || prediction) (categorical: the cross-entropy minus the target's
 entropy, so a perfect fit gives 0), quantile Huber loss (quantile); averaged over the twins.
 
+Speed (cfg["precision"], cfg["compile"]; pdsac_learner.accel): precision bf16 runs the policy's
+and the critics' layer stacks under CPU bf16 autocast (fp32 weights, gradients, optimizer
+state; targets, projection, softmax, losses and priorities in fp32), "auto" only where the CPU
+has AMX / AVX-512-bf16. compile wraps the two loss functions (_critic_loss: target + critic
+loss + priorities; _actor_loss) in torch.compile, falling back to eager with one log line; the
+optimizer steps, the Polyak average and the temperature step stay eager (fused Adam).
+
 Critics (all twins, n_members=2, one TwinCritic):
 - mlp (SAC): target r + d (min_i Q'_i(s', a') - alpha log pi(a'|s')), MSE per twin.
 - categorical (the paper's DSAC): logits over n_atoms on [v_min, v_max]; the target is the
@@ -48,17 +56,19 @@ import math
 import numpy as np
 import torch
 
+from pdsac_learner import accel
 from pdsac_learner import distributional as dist
 from pdsac_learner.networks import TwinCritic
 from pdsac_learner.policy import GaussianPolicy, policy_architecture
 
+ADAM = dict(fused=True)
 METRIC_NAMES = (
     "critic_loss", "actor_loss", "alpha_loss", "alpha", "entropy", "q_mean", "priority_mean",
 )
 
 
 class Agent:
-    def __init__(self, cfg: dict, obs_dim: int, act_dim: int, mirror=None) -> None:
+    def __init__(self, cfg: dict, obs_dim: int, act_dim: int, mirror=None, log=None) -> None:
         self.cfg = dict(cfg)
         self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
         self.mirror_p = float(cfg.get("mirror_augment", 0.0))
@@ -91,13 +101,22 @@ class Agent:
         self.taus = dist.quantile_midpoints(cfg["n_quantiles"])
         self.drop = int(cfg["top_quantiles_to_drop"])
 
-        adam = dict(foreach=True)  # multi-tensor Adam: one kernel per op over all parameters
-        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"], **adam)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"], **adam)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"], **adam)
+        # Fused Adam: one pass over each parameter instead of foreach's ~10 (3x faster here);
+        # the same algorithm, it differs from foreach Adam by float rounding only.
+        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"], **ADAM)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"], **ADAM)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"], **ADAM)
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.critic_target.parameters())
         self.updates = 0
+
+        self.precision = accel.resolve_precision(cfg.get("precision", "fp32"))
+        if self.precision == "bf16":
+            for net in (self.policy.net, self.critic.net, self.critic_target.net):
+                accel.autocast_outputs(net, torch.bfloat16)
+        self.compiler = accel.Compiler(cfg.get("compile", False), log=log)
+        self._critic_step = self.compiler.wrap(self._critic_loss)
+        self._actor_step = self.compiler.wrap(self._actor_loss)
 
     # -- acting -------------------------------------------------------------------------------
 
@@ -186,30 +205,42 @@ class Agent:
         t = self._tensors(batch)
         return self._target(t["next_obs"], t["rewards"], t["discounts"], self.log_alpha.exp())
 
+    def _critic_loss(self, obs, actions, next_obs, rewards, discounts, weights, alpha):
+        """(importance-weighted critic loss, per-sample priorities [B]); compiled if asked."""
+        target = self._target(next_obs, rewards, discounts, alpha)
+        per_sample, priorities = self._critic_losses(self.critic(obs, actions), target)
+        critic_loss = (per_sample * weights).mean() if weights is not None else per_sample.mean()
+        return critic_loss, priorities
+
+    def _actor_loss(self, obs, alpha):
+        """(actor loss, log pi of the new actions [B], the Q they get [B]); compiled if asked."""
+        new_actions, log_prob = self.policy.sample(obs)
+        q = self.policy_q(self.critic(obs, new_actions))
+        return (alpha * log_prob - q).mean(), log_prob, q
+
     def update(self, batch: dict) -> tuple[dict[str, float], np.ndarray]:
         t = self._tensors(batch)
         if self.mirror is not None:
             t = self._mirrored(t)
-        obs, actions, weights = t["obs"], t["actions"], t["weights"]
+        obs, weights = t["obs"], t["weights"]
         alpha = self.log_alpha.detach().exp()
 
         # critic
-        target = self._target(t["next_obs"], t["rewards"], t["discounts"], alpha)
-        per_sample, priorities = self._critic_losses(self.critic(obs, actions), target)
-        critic_loss = (per_sample * weights).mean() if weights is not None else per_sample.mean()
+        critic_loss, priorities = self._critic_step(
+            obs, t["actions"], t["next_obs"], t["rewards"], t["discounts"], weights, alpha)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
         self.critic_opt.step()
 
         # actor (critic weights frozen: their gradients are not needed here)
-        self.critic.requires_grad_(False)
-        new_actions, log_prob = self.policy.sample(obs)
-        q = self.policy_q(self.critic(obs, new_actions))
-        actor_loss = (alpha * log_prob - q).mean()
+        for p in self._critic_params:
+            p.requires_grad_(False)
+        actor_loss, log_prob, q = self._actor_step(obs, alpha)
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()
-        self.critic.requires_grad_(True)
+        for p in self._critic_params:
+            p.requires_grad_(True)
 
         # temperature: raise alpha when the entropy is below its target, lower it when above
         log_prob = log_prob.detach()
@@ -225,7 +256,7 @@ class Agent:
         values = torch.stack([
             critic_loss.detach(), actor_loss.detach(), alpha_loss.detach(), alpha,
             -log_prob.mean(), q.detach().mean(), priorities.mean(),
-        ]).tolist()
+        ]).tolist()  # the update's one tensor-to-Python conversion
         return dict(zip(METRIC_NAMES, values, strict=True)), priorities.numpy()
 
     # -- state ----------------------------------------------------------------------------------
@@ -264,6 +295,9 @@ class Agent:
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
         self.alpha_opt.load_state_dict(state["alpha_opt"])
+        for opt in (self.actor_opt, self.critic_opt, self.alpha_opt):
+            for group in opt.param_groups:  # a checkpoint's own foreach / fused flags
+                group.update(foreach=None, **ADAM)
         self.updates = int(state["updates"])
 
 
