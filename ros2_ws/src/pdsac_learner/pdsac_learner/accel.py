@@ -114,6 +114,11 @@ class Compiler:
     def _fail(self, err: Exception) -> None:
         if self.failed is not None:
             return
-        lines = [line for line in str(err).splitlines() if line.strip()]
+        for _ in range(10):  # the innermost cause says what failed (BackendCompilerFailed ...)
+            inner = getattr(err, "inner_exception", None) or err.__cause__
+            if not isinstance(inner, Exception):
+                break
+            err = inner
+        lines = [line.strip() for line in str(err).splitlines() if line.strip()]
         self.failed = f"{type(err).__name__}: {lines[0] if lines else ''}"[:300]
         self.log(f"compile: torch.compile failed ({self.failed}); the learner update runs eagerly")

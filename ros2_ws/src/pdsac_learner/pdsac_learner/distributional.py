@@ -108,7 +108,7 @@ def quantile_huber_loss(
     sum1 = torch.cat([zero, y.cumsum(-1)], -1)  # [B, M + 1]: sum of the k smallest targets
     sum2 = torch.cat([zero, y.square().cumsum(-1)], -1)
     theta = pred.to(torch.float64).permute(1, 0, 2).reshape(batch, members * n)  # [B, E N]
-    fixed = theta.detach()
+    fixed = theta.detach().contiguous()
     cut1 = torch.searchsorted(y, fixed - kappa, side="left")  # count of y < theta - kappa
     cut2 = torch.searchsorted(y, fixed, side="left")  # y < theta
     cut3 = torch.searchsorted(y, fixed + kappa, side="right")  # y <= theta + kappa

@@ -287,7 +287,8 @@ class Learner:
             reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
             explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"])
         self.known_actors = frozenset(range(n_actors))
-        self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror())
+        self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror(),
+                           log=self.log.warning)  # compile fallback: one warning line
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
         # Paced (explorer_steps_per_update > 0): K * D transitions per update, K the explorers.
         self.ratio = ReplayRatio(updates_per_transition(cfg, n_actors - 1), cfg["min_replay"])
