@@ -1,6 +1,6 @@
 """`make bench-learner`: every learner update variant in one run, against this CPU's GEMM peak.
 
-    python -m pdsac_learner.bench [--seconds 1.5] [--rounds 2] [--threads 1] [--batch 256]
+    python -m pdsac_learner.bench [--seconds 1.0] [--rounds 3] [--threads 1] [--batch 256]
         [--critics categorical quantile] [--variants legacy fp32-eager fp32-compile ...]
 
 Prints JSON. For the categorical and quantile critics (default config: 3 x 256 networks,
@@ -9,7 +9,10 @@ variants fp32-eager (the default config), fp32-compile, bf16-eager, bf16-compile
 precision / compile), and `legacy`: the update as it was before issue 23 (foreach Adam, the
 pairwise quantile loss; bench_ref.LegacyAgent), so `speedup_vs_legacy` is the speed-up over
 "today" and `speedup_vs_fp32_eager` that of each option, both measured in this run. Rounds
-alternate the variants, so they see the same machine load, and the best round counts.
+alternate the variants, so they see the same machine load, and the best round counts. Rates
+are per CPU-second of this (one-thread) process, `updates_per_s`, which time-sharing with other
+processes does not dilute (the wall-clock rate is beside it as `updates_per_wall_s`); the
+GEMM peak is measured the same way.
 
 `flops_per_update`: the matrix-product FLOPs of one update (critic, actor and target passes,
 forward and backward), counted by torch.utils.flop_counter.FlopCounterMode; `gemm_peak`: the
@@ -55,11 +58,11 @@ def gemm_peak(dtype: torch.dtype, seconds: float, size: int = 256, batch: int = 
     best = 0.0
     for product in (lambda: torch.mm(x, w), lambda: F.linear(x, w)):
         product()
-        n, start = 0, time.perf_counter()
+        n, start, cpu = 0, time.perf_counter(), time.process_time()
         while n < 3 or time.perf_counter() - start < seconds:
             product()
             n += 1
-        best = max(best, 2.0 * batch * size * size * n / (time.perf_counter() - start) / 1e9)
+        best = max(best, 2.0 * batch * size * size * n / (time.process_time() - cpu) / 1e9)
     return best
 
 
@@ -79,13 +82,14 @@ def flops_per_update(agent, batch: dict) -> int:
     return int(counter.get_total_flops())
 
 
-def updates_per_second(update, batch: dict, seconds: float, min_updates: int = 5) -> float:
-    update(batch)  # warm-up
-    n, start = 0, time.perf_counter()
+def updates_per_second(update, batch: dict, seconds: float, min_updates: int = 5):
+    """(updates per wall second, updates per CPU second of this process) after a warm-up."""
+    update(batch)
+    n, start, cpu = 0, time.perf_counter(), time.process_time()
     while n < min_updates or time.perf_counter() - start < seconds:
         update(batch)
         n += 1
-    return n / (time.perf_counter() - start)
+    return n / (time.perf_counter() - start), n / max(time.process_time() - cpu, 1e-9)
 
 
 def bench_critic(critic: str, variants, batch: dict, seconds: float, rounds: int,
@@ -100,17 +104,19 @@ def bench_critic(critic: str, variants, batch: dict, seconds: float, rounds: int
         if getattr(agent, "compiler", None) is not None and agent.compiler.failed:
             result[variant]["compile_failed"] = agent.compiler.failed
     flops = flops_per_update(make_agent(critic, "fp32-eager", len(batch["rewards"])), batch)
-    best = dict.fromkeys(variants, 0.0)
+    best, wall = dict.fromkeys(variants, 0.0), dict.fromkeys(variants, 0.0)
     slow = {v for v in variants if v.startswith("bf16") and not peak["native_bf16"]}
     for _ in range(rounds):
         for variant in variants:
-            rate = updates_per_second(agents[variant].update, batch, seconds,
-                                      min_slow if variant in slow else 5)
-            best[variant] = max(best[variant], rate)
+            rates = updates_per_second(agents[variant].update, batch, seconds,
+                                       min_slow if variant in slow else 5)
+            wall[variant] = max(wall[variant], rates[0])
+            best[variant] = max(best[variant], rates[1])
     for variant in variants:
         precision = "fp32" if variant == "legacy" else variant.split("-")[0]
         entry = result[variant]
         entry["updates_per_s"] = round(best[variant], 2)
+        entry["updates_per_wall_s"] = round(wall[variant], 2)
         entry["gflop_per_s"] = round(flops * best[variant] / 1e9, 2)
         entry["fraction_of_peak"] = round(flops * best[variant] / 1e9 / peak[precision], 3)
         for base in ("legacy", "fp32-eager"):
@@ -122,8 +128,8 @@ def bench_critic(critic: str, variants, batch: dict, seconds: float, rounds: int
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pdsac_learner.bench",
                                      description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=1.5, help="per measurement")
-    parser.add_argument("--rounds", type=int, default=2, help="alternating rounds, best counts")
+    parser.add_argument("--seconds", type=float, default=1.0, help="per measurement")
+    parser.add_argument("--rounds", type=int, default=3, help="alternating rounds, best counts")
     parser.add_argument("--threads", type=int, default=1, help="torch threads")
     parser.add_argument("--batch", type=int, default=256)
     parser.add_argument("--critics", nargs="+", default=list(CRITICS), choices=CRITICS)
@@ -163,7 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     base = report.get("categorical", {}).get("variants", {}).get("fp32-eager")
     if base and not args.no_bare:
         bare = BareSAC(load_config("pdsac", overrides={"batch_size": args.batch}))
-        rate = max(updates_per_second(bare.update, batch, args.seconds)
+        rate = max(updates_per_second(bare.update, batch, args.seconds)[1]
                    for _ in range(args.rounds))
         report["bare_categorical"] = {"updates_per_s": round(rate, 2),
                                       "project_slowdown": round(rate / base["updates_per_s"], 3)}
