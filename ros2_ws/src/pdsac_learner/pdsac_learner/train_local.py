@@ -185,6 +185,8 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
         "method": cfg["method"], "env": cfg["env"], "episodes": episode, "env_steps": env_steps,
         "updates": agent.updates, "returns": returns, "wall_s": time.perf_counter() - start,
         "checkpoint": str(checkpoint_path), "metrics_csv": str(log.path),
+        "precision": agent.precision,  # what precision "auto" resolved to
+        "compiled": bool(cfg["compile"]) and agent.compiler.failed is None,
     }
 
 

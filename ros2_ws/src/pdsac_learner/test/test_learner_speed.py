@@ -282,3 +282,13 @@ def test_compiled_update_runs_and_learns():
     assert priorities[-1].shape == (64,) and np.isfinite(priorities[-1]).all()
     assert any(not torch.equal(a, b) for a, b in zip(before, state(agent), strict=True))
     torch._dynamo.reset()
+
+
+def test_train_local_reports_the_resolved_precision(tmp_path):
+    cfg = load_config("pdsac", overrides={
+        "env": "Pendulum-v1", "max_updates": 10, "min_replay": 40, "batch_size": 16,
+        "actor_hidden": [16], "critic_hidden": [16], "precision": "auto"})
+    summary = train_local.train(cfg, tmp_path, progress=False)
+    assert summary["updates"] == 10
+    assert summary["precision"] == accel.resolve_precision("auto")
+    assert summary["compiled"] is False
