@@ -99,7 +99,7 @@ def bench_critic(critic: str, variants, batch: dict, seconds: float, rounds: int
         agents[variant] = make_agent(critic, variant, len(batch["rewards"]))
         start = time.perf_counter()
         agents[variant].update(batch)  # compiles, where it does
-        result[variant] = {"first_update_s": round(time.perf_counter() - start, 2)}
+        result[variant] = {"first_update_s": round(time.perf_counter() - start, 3)}
         agent = agents[variant]
         if getattr(agent, "compiler", None) is not None and agent.compiler.failed:
             result[variant]["compile_failed"] = agent.compiler.failed

@@ -48,7 +48,8 @@ def test_bench_reports_every_requested_variant_with_flops_and_peak(capsys):
         assert entry["flops_per_update"] == analytic_update_flops(26, 3, hidden, 51, 64)
         assert set(entry["variants"]) == {"legacy", "fp32-eager", "bf16-eager"}
         for name, variant in entry["variants"].items():
-            assert variant["updates_per_s"] > 0 and variant["first_update_s"] > 0
+            assert variant["updates_per_s"] > 0 and variant["updates_per_wall_s"] > 0
+            assert variant["first_update_s"] >= 0.0005  # one update of batch 64 (3 x 256)
             precision = "bf16" if name.startswith("bf16") else "fp32"
             expected = entry["flops_per_update"] * variant["updates_per_s"] / 1e9 / peak[precision]
             assert variant["fraction_of_peak"] == pytest.approx(expected, rel=0.02, abs=2e-3)
