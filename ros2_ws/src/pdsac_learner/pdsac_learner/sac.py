@@ -101,7 +101,7 @@ class Agent:
         self.taus = dist.quantile_midpoints(cfg["n_quantiles"])
         self.drop = int(cfg["top_quantiles_to_drop"])
 
-        # Fused Adam: one pass over each parameter instead of foreach's ~10 (3x faster here);
+        # Fused Adam: one pass over each parameter instead of foreach's ~10 element-wise ops;
         # the same algorithm, it differs from foreach Adam by float rounding only.
         self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"], **ADAM)
         self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"], **ADAM)
