@@ -80,6 +80,37 @@ OUTCOMES = {"arrived": EpisodeStats.OUTCOME_ARRIVED, "collision": EpisodeStats.O
             "timeout": EpisodeStats.OUTCOME_TIMEOUT}
 
 
+class WorldMismatch(ValueError):
+    """The sim or the learner runs another world than this actor (one line)."""
+
+
+def same_world(a: str, b: str) -> bool:
+    """True when two world arguments (names or paths) name the same world file; arguments
+    that are no world file (e.g. a generator) must be equal strings."""
+    try:
+        return load_world(a).path.resolve() == load_world(b).path.resolve()
+    except WorldError:
+        return a == b
+
+
+def ask_world(node, service: str, ready, stop: threading.Event, timeout: float) -> str | None:
+    """The `world` parameter of the node behind `service` (a GetParameters service), or None
+    when stopped or it did not answer within timeout s once ready; ready() waits / spins."""
+    from rcl_interfaces.srv import GetParameters
+
+    client = node.create_client(GetParameters, service)
+    try:
+        if not ready(client.service_is_ready, stop):
+            return None
+        future = client.call_async(GetParameters.Request(names=["world"]))
+        if not ready(future.done, stop, timeout) or future.result() is None:
+            return None
+        values = future.result().values
+        return values[0].string_value if values else None
+    finally:
+        node.destroy_client(client)
+
+
 class LatestSlot:
     """Holds only the newest message: a late reader never gets a queued older one."""
 
@@ -187,7 +218,8 @@ class Actor:
 
         name = f"actor_{self.actor_id}"
         self.sim_context, self.learner_context = Context(), Context()
-        sim_domain = params["sim_domain_base"] + self.actor_id
+        sim_domain = self.sim_domain = params["sim_domain_base"] + self.actor_id
+        self.world_error: WorldMismatch | None = None
         for context, domain in ((self.sim_context, sim_domain),
                                 (self.learner_context, params["learner_domain"])):
             rclpy.init(args=args, context=context, domain_id=domain,
@@ -412,8 +444,44 @@ class Actor:
                           f"dropped {self.outbox.dropped} batches{paced}")
             self._last_log, self._last_steps = now, self.steps
 
+    def _spin_sim_until(self, done, stop, timeout: float | None = None) -> bool:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not done():
+            if stop.is_set() or (deadline is not None and time.monotonic() > deadline):
+                return False
+            self.sim_executor.spin_once(timeout_sec=0.05)
+        return True
+
+    def _wait_learner_side(self, done, stop, timeout: float | None = None) -> bool:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not done():  # the learner executor's thread completes the calls
+            if stop.is_set() or (deadline is not None and time.monotonic() > deadline):
+                return False
+            time.sleep(0.05)
+        return True
+
+    def check_sim_world(self) -> None:
+        """Refuses (WorldMismatch) a sim whose `world` parameter names another world."""
+        world = ask_world(self.sim_node, "hydrone_sim/get_parameters", self._spin_sim_until,
+                          self.stop, self.p["reset_timeout"])
+        if world is not None and not same_world(world, self.p["world"]):
+            raise WorldMismatch(f"the sim on domain {self.sim_domain} runs world {world!r}, "
+                                f"this actor {self.p['world']!r}: give both the same world")
+
+    def check_learner_world(self) -> None:
+        """Background: stops the actor with a WorldMismatch when the learner's world differs
+        (the learner may come later: its parameter service is awaited, not required)."""
+        world = ask_world(self.learner_node, "/learner/get_parameters", self._wait_learner_side,
+                          self.stop, 10.0)
+        if world is not None and not same_world(world, self.p["world"]):
+            self.world_error = WorldMismatch(f"the learner runs world {world!r}, this actor "
+                                             f"{self.p['world']!r}: give both the same world")
+            self.stop.set()
+
     def run(self) -> None:
         self.learner_thread.start()
+        threading.Thread(target=self.check_learner_world, daemon=True).start()
+        self.check_sim_world()
         self._last_log, self._last_steps = time.monotonic(), 0
         if self.n_envs > 1:
             self.run_batched()
@@ -486,7 +554,9 @@ def main(args: list[str] | None = None) -> int:
         return 2
     try:
         actor.run()
-    except BatchRefused as err:  # e.g. the sim's n_envs differs from ours
+        if actor.world_error is not None:
+            raise actor.world_error
+    except (BatchRefused, WorldMismatch) as err:  # e.g. the sim's n_envs or world differs
         print(f"actor: {err}", file=sys.stderr)
         return 2
     finally:

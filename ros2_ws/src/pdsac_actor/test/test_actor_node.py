@@ -154,3 +154,39 @@ def test_actor_refuses_a_sim_of_another_n_envs(procs, ros_env, ros_domain, tmp_p
     last = err.strip().splitlines()[-1]
     assert last.startswith("actor: sim refused the command batch") and "n_envs 2" in last, err
     assert "Traceback" not in err and "terminate called" not in err
+
+
+def test_actor_refuses_a_sim_or_learner_of_another_world(procs, ros_env, ros_domain, tmp_path):
+    """World given separately to sim, actor and learner: the actor asks both for their `world`
+    parameter and stops with one line naming the two worlds (exit 2) when one differs."""
+    sim_env = dict(ros_env, ROS_DOMAIN_ID=str(ros_domain + 1))
+    sim = procs.start([exe("hydrone_sim", "sim"), "--ros-args", "-p", "world:=env2"],
+                      env=sim_env, stdout=open(tmp_path / "sim.log", "w"))
+    common = ["-p", "actor_id:=1", "-p", f"learner_domain:={ros_domain}",
+              "-p", f"sim_domain_base:={ros_domain}", "-p", "actor_hidden:=[16,16]",
+              "-p", "reset_timeout:=30.0"]
+    actor = procs.start([exe("pdsac_actor", "actor"), "--ros-args", "-p", "world:=env1", *common],
+                        env=ros_env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, err = actor.communicate(timeout=90)
+    assert actor.returncode == 2, err
+    assert err.strip().splitlines()[-1] == (
+        f"actor: the sim on domain {ros_domain + 1} runs world 'env2', this actor 'env1': "
+        "give both the same world"), err
+    procs.stop(sim)
+
+    # The sim agrees (env2), the learner does not (env3): refused once the learner answers.
+    sim = procs.start([exe("hydrone_sim", "sim"), "--ros-args", "-p", "world:=env2"],
+                      env=sim_env, stdout=open(tmp_path / "sim2.log", "w"))
+    learner = procs.start([exe("pdsac_learner", "learner"), "--ros-args", "-p", "world:=env3",
+                           "-p", f"run_dir:={tmp_path / 'run'}", "-p", "actor_hidden:=[16,16]",
+                           "-p", "critic_hidden:=[16,16]"], env=ros_env,
+                          stdout=open(tmp_path / "learner.log", "w"))
+    actor = procs.start([exe("pdsac_actor", "actor"), "--ros-args", "-p", "world:=env2", *common],
+                        env=ros_env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, err = actor.communicate(timeout=90)
+    assert actor.returncode == 2, err
+    assert err.strip().splitlines()[-1] == (
+        "actor: the learner runs world 'env3', this actor 'env2': give both the same world"), err
+    assert "Traceback" not in err
+    procs.stop(learner)
+    procs.stop(sim)
