@@ -136,6 +136,8 @@ class Trial:
     target_index: int
     target: tuple[float, float, float]
     seed: int
+    start: tuple[float, float, float] | None = None  # None: the world's start (the paper's)
+    start_yaw: float = 0.0  # rad, with start
 
 
 def trial_seed(seed: int, index: int) -> int:
@@ -143,14 +145,21 @@ def trial_seed(seed: int, index: int) -> int:
     return int(np.random.SeedSequence([int(seed), int(index)]).generate_state(1, np.uint32)[0])
 
 
-def make_trials(targets: np.ndarray, trials_per_target: int, seed: int) -> list[Trial]:
-    """trials_per_target trials per target, target by target, each with its own seed."""
+def make_trials(targets: np.ndarray, trials_per_target: int, seed: int,
+                starts: Sequence | None = None) -> list[Trial]:
+    """trials_per_target trials per target, target by target, each with its own seed; starts
+    (one (position, yaw) per target, the navigation protocol's) or the world's start."""
     targets = np.asarray(targets, dtype=np.float64).reshape(-1, 3)
+    if starts is not None and len(starts) != len(targets):
+        raise EvaluationError(f"{len(starts)} starts for {len(targets)} targets")
     trials = []
     for t, target in enumerate(targets):
+        start, yaw = (None, 0.0) if starts is None else (
+            tuple(float(v) for v in starts[t][0]), float(starts[t][1]))
         for _ in range(trials_per_target):
             i = len(trials)
-            trials.append(Trial(i, t, tuple(float(v) for v in target), trial_seed(seed, i)))
+            trials.append(Trial(i, t, tuple(float(v) for v in target), trial_seed(seed, i),
+                                start, yaw))
     return trials
 
 
@@ -230,7 +239,12 @@ class InProcessSim:
         # The sim node's (and HydroneNavEnv's) reset(seed): a generator seeded with the seed
         # draws the seed of the sim's noise generator.
         self.sim.reseed(int(np.random.default_rng(trial.seed).integers(2**63)))
-        self.sim.reset(None)
+        if trial.start is None:
+            self.sim.reset(None)
+        else:
+            from hydrone_sim.world import quaternion_from_rpy
+
+            self.sim.reset((np.array(trial.start), quaternion_from_rpy(0.0, 0.0, trial.start_yaw)))
         return self._frame()
 
     def step(self, cmd: np.ndarray) -> Frame:
@@ -573,9 +587,11 @@ def evaluate(policy: Policy, world: str, backend: str = "inprocess",
              trials_per_target: int = 25, seed: int = 0, targets: np.ndarray | None = None,
              ros_domain: int | None = None, sim_timeout: float = 10.0, label: str = "",
              progress: bool = False, sim_log: str | Path | None = None,
-             sim_params: dict | None = None, start_process=_start_process) -> Evaluation:
+             sim_params: dict | None = None, start_process=_start_process,
+             starts: Sequence | None = None) -> Evaluation:
     """Runs the protocol and returns every trial's result and trajectory. sim_params
-    ({SimConfig field: value}, e.g. noise) apply to both back ends alike."""
+    ({SimConfig field: value}, e.g. noise) apply to both back ends alike; starts (one
+    (position, yaw) per target: pdsac_learner.evaluation.protocols) run in-process only."""
     from hydrone_sim.task import NavTask
 
     if trials_per_target < 1:
@@ -584,7 +600,10 @@ def evaluate(policy: Policy, world: str, backend: str = "inprocess",
     world_obj, sim_cfg, task_cfg = _configs(world, sim_params)
     task = NavTask(world_obj, task_cfg, sim_cfg)
     targets = np.asarray(world_obj.eval_targets if targets is None else targets, dtype=np.float64)
-    trials = make_trials(targets, trials_per_target, seed)
+    trials = make_trials(targets, trials_per_target, seed, starts)
+    if starts is not None and backend != "inprocess":
+        raise EvaluationError("trials with their own start pose (the navigation protocol) run "
+                              "on the inprocess back end only")
     if backend == "inprocess":
         sim = InProcessSim(world_obj, sim_cfg)
     elif backend == "ros":
@@ -695,10 +714,13 @@ def load_trajectories(path: str | Path) -> list[Trajectory]:
     return out
 
 
-def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None) -> dict:
-    """eval_<world>.json / .csv and trajectories_<world>.npz in out_dir; returns the paths."""
+def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None,
+                  stem: str | None = None) -> dict:
+    """eval_<world>.json / .csv and trajectories_<world>.npz in out_dir; another stem (e.g.
+    navigation_<world>) gives <stem>.json / .csv and trajectories_<stem>.npz. Returns the paths."""
     out = Path(out_dir)
-    stem = ev.world
+    json_stem = stem or f"eval_{ev.world}"
+    stem = json_stem.removeprefix("eval_")
     summary = ev.summary
     doc = {
         "label": ev.label, "world": ev.world, "backend": ev.backend, "seed": ev.seed,
@@ -706,7 +728,7 @@ def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None
         "summary": summary, "extra": extra or {},
         "trials": [asdict(r) for r in ev.results],
     }
-    paths = {"json": out / f"eval_{stem}.json", "csv": out / f"eval_{stem}.csv",
+    paths = {"json": out / f"{json_stem}.json", "csv": out / f"{json_stem}.csv",
              "trajectories": out / f"trajectories_{stem}.npz"}
     text = json.dumps(_json_safe(doc), indent=1)
     write_atomic(paths["json"], lambda f: f.write(text.encode()))
@@ -736,6 +758,9 @@ PARAMS = {  # name -> (type, description); defaults come from config/evaluate.ya
     "ros_domain": (int, "ros back end: the sim's ROS_DOMAIN_ID (-1: a free one)"),
     "sim_timeout": (float, "s to wait for the sim node's reply"),
     "sim_params": (str, "simulator settings for both back ends, 'key:=value key:=value'"),
+    "protocol": (str, "paper (4 targets x trials_per_target) | navigation (100 episodes)"),
+    "robustness": (bool, "lidar noise 0.02 m on the protocol's trials"),
+    "episodes": (str, "navigation protocol: episode file; empty: the world's packaged one"),
 }
 
 
@@ -822,6 +847,10 @@ def params_from_cli(argv: list[str]) -> dict:
     parser.add_argument("--sim-timeout", type=float)
     parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
                         help="simulator setting (repeatable), e.g. lidar_noise:=0.02")
+    parser.add_argument("--protocol", choices=("paper", "navigation"))
+    parser.add_argument("--robustness", action="store_true", default=None,
+                        help="lidar noise 0.02 m")
+    parser.add_argument("--episodes", help="navigation protocol: episode file")
     parser.add_argument("--label", default="", help="method name in the printed row")
     args = parser.parse_args(argv)
     params = load_defaults(args.config)
@@ -849,6 +878,17 @@ def parse_sim_params(text: str) -> dict:
     return out
 
 
+def _protocol(params: dict, world_name: str, sim_params: dict, targets):
+    """The protocol's trials and settings (pdsac_learner.evaluation.protocols)."""
+    from pdsac_learner.evaluation.protocols import ProtocolError, protocol_spec
+
+    try:
+        return protocol_spec(params["protocol"], world_name, params["robustness"], sim_params,
+                             targets, params["trials_per_target"], params["episodes"] or None)
+    except ProtocolError as err:
+        raise EvaluationError(_one_line(err)) from None
+
+
 def run(params: dict) -> int:
     if not params["checkpoint"]:
         raise EvaluationError("no checkpoint given (--checkpoint PATH or -p checkpoint:=PATH)")
@@ -857,22 +897,26 @@ def run(params: dict) -> int:
     task = make_task(params["world"], sim_params)  # checks the world first: the cheaper mistake
     policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
     targets = load_targets(params["targets"]) if params["targets"] else None
+    spec = _protocol(params, task.world.name, sim_params, targets)
     out = Path(params["out"]) if params["out"] else checkpoint.parent / "eval"
     label = params.get("label") or policy.config.get("method", "") or checkpoint.stem
     started = time.monotonic()
-    ev = evaluate(policy, params["world"], params["backend"], params["trials_per_target"],
-                  params["seed"], targets, params["ros_domain"], params["sim_timeout"],
-                  label=label, progress=sys.stderr.isatty(), sim_params=sim_params)
+    ev = evaluate(policy, params["world"], params["backend"], spec.trials_per_target,
+                  params["seed"], spec.targets, params["ros_domain"], params["sim_timeout"],
+                  label=label, progress=sys.stderr.isatty(), sim_params=spec.sim_params,
+                  starts=spec.starts)
     seconds = time.monotonic() - started
     steps = sum(r.steps for r in ev.results)
+    stem = spec.stem.removeprefix("eval_")
     paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates,
                                     "world_arg": params["world"], "wall_seconds": seconds,
-                                    "steps": steps})
+                                    "steps": steps, "protocol": spec.variant,
+                                    "episodes": spec.episodes_file}, stem=spec.stem)
     if params["plot"]:
         from pdsac_learner.plots import plot_trajectories
 
         png, pdf = plot_trajectories({label: ev.trajectories}, params["world"],
-                                     out / f"trajectories_{ev.world}")
+                                     out / f"trajectories_{stem}")
         paths["figure"], paths["figure_pdf"] = png, pdf
     if params["bag"]:
         from pdsac_learner.bag import write_bag
