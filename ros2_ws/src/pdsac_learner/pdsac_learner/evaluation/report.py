@@ -1,0 +1,245 @@
+"""docs/results.md from a results folder's small committed files, with rliable's statistics.
+
+    python -m pdsac_learner.evaluation.report results/medium-paced2 [--out docs/results.md]
+        [--reps 20000] [--no-figures] [--command "scripts/reproduce.sh ..."]
+
+Reads, under the results folder (scripts/reproduce.sh's layout):
+    eval/<world>/<method>/seed<N>/<stem>.json    each run's final policy on a protocol
+        (stems: eval_<world> the paper's, navigation_<world>, navigation-noise_<world>)
+    runs/<world>/<method>/seed<N>/eval/checkpoints[_<variant>]_<world>.csv   every kept
+        checkpoint (pdsac_learner.eval_run)
+and writes the report (default RESULTS/report.md), RESULTS/statistics.json (every number of
+the report) and the figures in RESULTS/figures (performance profiles, success over updates
+with CI bands). Tables: the paper's protocol next to the paper's numbers, the navigation
+protocol with its lidar-noise column, and the verdict on each relation of the paper's ordering
+(pdsac_learner.evaluation.stats: rule and intervals).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.evaluation import stats
+from pdsac_learner.evaluation.protocols import SWEEP_VARIANTS, result_stem
+from pdsac_learner.paper_results import METHODS, PAPER_NAMES, WORLDS, paper_row, seed_of
+
+TABLE_VARIANTS = SWEEP_VARIANTS  # paper, navigation, navigation-noise
+
+
+def _sorted_worlds(names) -> list[str]:
+    return sorted(names, key=lambda w: (WORLDS.index(w) if w in WORLDS else 9, w))
+
+
+def _sorted_methods(names) -> list[str]:
+    return sorted(names, key=lambda m: (METHODS.index(m) if m in METHODS else 9, m))
+
+
+def final_scores(root: Path, variant: str) -> dict[str, dict[str, dict[int, float]]]:
+    """{world: {method: {seed: success fraction}}} of the runs' final evaluations."""
+    out: dict = {}
+    for path in root.glob("eval/*/*/seed*/*.json"):
+        world, method, seed = path.parents[2].name, path.parents[1].name, seed_of(path.parent)
+        if seed is None or path.stem != result_stem(variant, world):
+            continue
+        doc = json.loads(path.read_text())
+        out.setdefault(world, {}).setdefault(method, {})[seed] = (
+            doc["summary"]["success_rate"] / 100.0)
+    return out
+
+
+def sweep_scores(root: Path, variant: str) -> dict[str, dict[int, dict[str, dict[int, float]]]]:
+    """{world: {updates: {method: {seed: success fraction}}}} of every evaluated checkpoint."""
+    out: dict = {}
+    for path in root.glob("runs/*/*/seed*/eval/checkpoints_*.csv"):
+        world, method, seed = path.parents[3].name, path.parents[2].name, seed_of(path.parents[1])
+        name = (f"checkpoints_{world}" if variant == "paper"
+                else f"checkpoints_{variant}_{world}")
+        if seed is None or path.stem != name:
+            continue
+        with path.open(newline="") as f:
+            for row in csv.DictReader(f):
+                out.setdefault(world, {}).setdefault(int(row["updates"]), {}).setdefault(
+                    method, {})[seed] = float(row["success_rate"]) / 100.0
+    return out
+
+
+def _arrays(by_method: dict[str, dict[int, float]]) -> dict[str, np.ndarray]:
+    return {m: np.array([v for _, v in sorted(by_method[m].items())])
+            for m in _sorted_methods(by_method)}
+
+
+def build(root: str | Path, reps: int = stats.REPS) -> dict:
+    """Every number of the report: per variant and world, each method's seeds, mean and IQM
+    with CIs, the relations with their verdicts, and the curves over updates."""
+    root = Path(root)
+    doc: dict = {"variants": {}}
+    for variant in TABLE_VARIANTS:
+        finals, sweeps = final_scores(root, variant), sweep_scores(root, variant)
+        worlds = {}
+        for world in _sorted_worlds(set(finals) | set(sweeps)):
+            scores = _arrays(finals.get(world, {}))
+            entry = {"seeds": {m: sorted(finals[world][m]) for m in scores},
+                     "scores": {m: v.tolist() for m, v in scores.items()}}
+            if scores:
+                entry["aggregates"] = {m: {k: i._asdict() for k, i in a.items()}
+                                       for m, a in stats.aggregates(scores, reps).items()}
+                entry["relations"] = [{**r, "poi": r["poi"]._asdict()}
+                                      for r in stats.relations(scores, reps)]
+            by_updates = {u: _arrays(c) for u, c in sweeps.get(world, {}).items()}
+            if by_updates:
+                entry["curve"] = {m: {"updates": u.tolist(), "iqm": c.tolist()}
+                                  for m, (u, c) in stats.curve(by_updates, reps).items()}
+            worlds[world] = entry
+        doc["variants"][variant] = worlds
+    return doc
+
+
+def _ci(i: dict | None) -> str:
+    if not i:
+        return "-"
+    return f"{100 * i['point']:.1f} [{100 * i['low']:.1f}, {100 * i['high']:.1f}]"
+
+
+def _table_rows(worlds: dict, world: str):
+    entry = worlds.get(world, {})
+    for method in _sorted_methods(entry.get("aggregates", {})):
+        yield method, entry["seeds"][method], entry["aggregates"][method]
+
+
+def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
+             md_dir: Path | None = None) -> str:
+    v = doc["variants"]
+    md = ["# Results: the paper's question, with confidence intervals", ""]
+    if command:
+        md += [f"Made by `{command}`; regenerate this file from the committed results with "
+               "`python -m pdsac_learner.evaluation.report RESULTS --out docs/results.md`.", ""]
+    md += ["Success % over training seeds: the mean and the IQM (interquartile mean) with 95 % "
+           "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", "",
+           "## The paper's protocol, next to the paper", "",
+           "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | paper % |",
+           "|---|---|---|---:|---:|---:|"]
+    paper = v.get("paper", {})
+    for world in _sorted_worlds(paper):
+        for method, seeds, agg in _table_rows(paper, world):
+            row = paper_row(world, method)
+            md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
+                      f"{', '.join(map(str, seeds))} | {_ci(agg['mean'])} | {_ci(agg['iqm'])} | "
+                      f"{'-' if row is None else f'{row.success_rate:.2f}'} |")
+    md += ["", "## The navigation protocol (100 episodes per world)", "",
+           "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | "
+           "lidar noise 0.02 m: mean % [CI] | noise: IQM % [CI] |",
+           "|---|---|---|---:|---:|---:|---:|"]
+    nav, noisy = v.get("navigation", {}), v.get("navigation-noise", {})
+    for world in _sorted_worlds(nav):
+        for method, seeds, agg in _table_rows(nav, world):
+            n = noisy.get(world, {}).get("aggregates", {}).get(method, {})
+            md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
+                      f"{', '.join(map(str, seeds))} | {_ci(agg['mean'])} | {_ci(agg['iqm'])} | "
+                      f"{_ci(n.get('mean'))} | {_ci(n.get('iqm'))} |")
+    md += ["", "## Verdicts on the paper's ordering", "",
+           "P(better > worse): rliable's probability of improvement over seeds, with its 95 % "
+           "CI; the rule (holds / refuted / inconclusive) is in docs/statistics.md.", "",
+           "| world | protocol | relation | P(better > worse) [95 % CI] | verdict |",
+           "|---|---|---|---:|---|"]
+    for variant in TABLE_VARIANTS:
+        for world in _sorted_worlds(v.get(variant, {})):
+            for r in v[variant][world].get("relations", []):
+                p = r["poi"]
+                md.append(f"| {world} | {variant} | {r['relation']} | {p['point']:.2f} "
+                          f"[{p['low']:.2f}, {p['high']:.2f}] | {r['verdict']} |")
+    if figures:
+        md += ["", "## Figures", ""]
+        base = md_dir or Path(".")
+        for path in figures:
+            if path.suffix == ".png":
+                md.append(f"![{path.stem}]({os.path.relpath(path, base)})")
+    return "\n".join(md) + "\n"
+
+
+def write_figures(doc: dict, out_dir: Path, reps: int = stats.REPS) -> list[Path]:
+    """Per world: the performance profile of each protocol's final scores and success (IQM)
+    over updates with its CI band."""
+    from pdsac_learner.plots import _save, plt
+
+    paths: list[Path] = []
+    taus = np.linspace(0.0, 1.0, 101)
+    worlds = _sorted_worlds({w for ws in doc["variants"].values() for w in ws})
+    for world in worlds:
+        entries = {v: ws[world] for v, ws in doc["variants"].items() if world in ws}
+        finals = {v: e for v, e in entries.items() if e.get("scores")}
+        if finals:
+            fig, axes = plt.subplots(1, len(finals), figsize=(4.5 * len(finals), 3.5),
+                                     squeeze=False)
+            for ax, (variant, e) in zip(axes[0], finals.items(), strict=True):
+                dists, cis = stats.profile({m: np.array(s) for m, s in e["scores"].items()},
+                                           taus, reps)
+                for method in _sorted_methods(dists):
+                    line, = ax.plot(taus * 100, dists[method], label=PAPER_NAMES.get(method,
+                                                                                      method))
+                    ax.fill_between(taus * 100, cis[method][0], cis[method][1], alpha=0.2,
+                                    color=line.get_color())
+                ax.set(xlabel="success % threshold tau", ylabel="fraction of runs > tau",
+                       title=f"{world}: {variant}", ylim=(-0.03, 1.03))
+                ax.grid(alpha=0.3)
+            axes[0][-1].legend(loc="upper right")
+            fig.tight_layout()
+            paths += [p for p in _save(fig, out_dir / f"profiles_{world}") if p.suffix == ".png"]
+        curves = {v: e["curve"] for v, e in entries.items() if e.get("curve")}
+        if curves:
+            fig, axes = plt.subplots(1, len(curves), figsize=(4.5 * len(curves), 3.5),
+                                     squeeze=False)
+            for ax, (variant, c) in zip(axes[0], curves.items(), strict=True):
+                for method in _sorted_methods(c):
+                    u = np.array(c[method]["updates"]) / 1000
+                    point, low, high = (np.array(r) * 100 for r in c[method]["iqm"])
+                    line, = ax.plot(u, point, "o-", ms=3, label=PAPER_NAMES.get(method, method))
+                    ax.fill_between(u, low, high, alpha=0.2, color=line.get_color())
+                ax.set(xlabel="learner updates (thousands)", ylabel="success % (IQM, 95 % CI)",
+                       title=f"{world}: {variant}", ylim=(-3, 103))
+                ax.grid(alpha=0.3)
+            axes[0][-1].legend(loc="lower right")
+            fig.tight_layout()
+            paths += [p for p in _save(fig, out_dir / f"curves_ci_{world}") if p.suffix == ".png"]
+    return paths
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("results", type=Path, help="results folder (scripts/reproduce.sh)")
+    parser.add_argument("--out", type=Path, help="markdown file (default RESULTS/report.md)")
+    parser.add_argument("--reps", type=int, default=stats.REPS, help="bootstrap resamples")
+    parser.add_argument("--no-figures", action="store_true")
+    parser.add_argument("--command", default="", help="the command line to cite")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    root = args.results
+    try:
+        if not root.is_dir():
+            raise ValueError(f"results folder {root} does not exist")
+        if args.reps < 100:
+            raise ValueError(f"--reps must be >= 100, got {args.reps}")
+        doc = build(root, args.reps)
+        if not any(doc["variants"].values()):
+            raise ValueError(f"no evaluations in {root} (eval/<world>/<method>/seed<N>/*.json "
+                             "or runs/.../eval/checkpoints_*.csv)")
+        out = args.out or root / "report.md"
+        figures = [] if args.no_figures else write_figures(doc, root / "figures", args.reps)
+        numbers = write_text_atomic(root / "statistics.json", json.dumps(doc, indent=1))
+        write_text_atomic(out, markdown(doc, args.command, figures, out.parent))
+    except (OSError, ValueError, KeyError) as err:
+        print(f"report: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
+    for path in (out, numbers, *figures):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,121 @@
+"""Statistics over seeds (rliable) on synthetic scores with known answers, the verdict rule, and
+the report built from a results folder's small files."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pdsac_learner.evaluation import report, stats
+from pdsac_learner.evaluation.stats import Interval, verdict
+
+REPS = 2000  # enough for the known cases; the report's default is stats.REPS
+
+
+def test_mean_and_iqm_with_intervals_on_a_known_case():
+    scores = {"a": np.array([0.0, 0.1, 0.2, 0.3, 1.0]), "b": np.full(5, 0.5)}
+    est = stats.aggregates(scores, REPS)
+    assert est["a"]["mean"].point == pytest.approx(0.32)
+    assert est["a"]["iqm"].point == pytest.approx(0.2)  # the middle three of five
+    assert 0.0 <= est["a"]["mean"].low < 0.32 < est["a"]["mean"].high <= 1.0
+    assert est["b"]["mean"] == Interval(0.5, 0.5, 0.5)  # no spread, no interval
+    again = stats.aggregates(scores, REPS)
+    assert again == est  # a fixed random state: a report regenerates to the same digits
+
+
+def test_probability_of_improvement_counts_pairs_and_half_ties():
+    # pairs (1,0) (1,2) (2,0) (2,2) (3,0) (3,2): wins 1 + 0 + 1 + 0.5 + 1 + 1 = 4.5 of 6
+    assert stats.improvement([1, 2, 3], [0, 2], REPS).point == pytest.approx(0.75)
+    assert stats.improvement([1, 1, 1], [0, 0, 0], REPS) == Interval(1.0, 1.0, 1.0)
+    assert stats.improvement([0.5] * 5, [0.5] * 5, REPS) == Interval(0.5, 0.5, 0.5)
+
+
+@pytest.mark.parametrize("interval, strict, expected", [
+    (Interval(0.9, 0.6, 1.0), True, "holds"),
+    (Interval(0.9, 0.6, 1.0), False, "holds"),
+    (Interval(0.5, 0.5, 0.5), False, "holds"),  # a tie in every resample: >= holds
+    (Interval(0.5, 0.5, 0.5), True, "refuted"),  # ... and > never does
+    (Interval(0.2, 0.0, 0.45), False, "refuted"),
+    (Interval(0.4, 0.1, 0.5), True, "refuted"),
+    (Interval(0.4, 0.1, 0.5), False, "inconclusive"),
+    (Interval(0.6, 0.3, 0.9), True, "inconclusive"),
+    (Interval(0.6, 0.5, 0.9), True, "inconclusive"),
+])  # fmt: skip
+def test_verdict_rule(interval, strict, expected):
+    assert verdict(interval, strict) == expected
+
+
+def test_relations_follow_the_papers_ordering():
+    scores = {"pdsac-p": np.ones(5), "pdsac": np.ones(5), "sac-p": np.array([0, .25, 0, .5, 0]),
+              "sac": np.array([0.0, 0.5, 0.25, 0.0, 0.0])}
+    out = {r["relation"]: r["verdict"] for r in stats.relations(scores, REPS)}
+    assert out == {"PDSAC-P >= PDSAC": "holds", "PDSAC > SAC-P": "holds",
+                   "SAC-P >= SAC": "inconclusive", "PDSAC-P > SAC": "holds"}
+    assert [r["relation"] for r in stats.relations({"sac": np.ones(2)}, REPS)] == []
+
+
+def test_performance_profile_is_the_fraction_of_runs_above_tau():
+    dists, cis = stats.profile({"m": np.array([0.2, 0.6, 1.0, 1.0])}, np.array([0.0, 0.5, 0.9]),
+                               REPS)
+    np.testing.assert_allclose(dists["m"], [1.0, 0.75, 0.5])
+    assert cis["m"].shape == (2, 3) and np.all(cis["m"][0] <= dists["m"] + 1e-12)
+
+
+def _fake_results(root):
+    """Two methods, three seeds, both protocols: PDSAC-P always 90-100 %, SAC 0-10 %."""
+    for method, base in (("pdsac-p", 90.0), ("sac", 0.0)):
+        for seed in range(3):
+            folder = root / "eval" / "env2" / method / f"seed{seed}"
+            folder.mkdir(parents=True)
+            for stem, extra in (("eval_env2", 0.0), ("navigation_env2", 5.0),
+                                ("navigation-noise_env2", 2.0)):
+                s = {"success_rate": base + extra + seed, "trials": 100}
+                (folder / f"{stem}.json").write_text(json.dumps({"summary": s}))
+            run = root / "runs" / "env2" / method / f"seed{seed}" / "eval"
+            run.mkdir(parents=True)
+            for name in ("checkpoints_env2.csv", "checkpoints_navigation_env2.csv"):
+                with (run / name).open("w", newline="") as f:
+                    w = csv.writer(f)
+                    w.writerow(["checkpoint", "updates", "success_rate"])
+                    w.writerows([["a", 10000, base / 2 + seed], ["b", 20000, base + seed]])
+
+
+def test_report_from_a_results_folder(tmp_path):
+    _fake_results(tmp_path)
+    out = tmp_path / "docs" / "results.md"
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
+                           str(tmp_path), "--out", str(out), "--reps", "2000",
+                           "--command", "scripts/reproduce.sh --seeds 0,1,2"],
+                          capture_output=True, text=True, timeout=170)
+    assert proc.returncode == 0, proc.stderr
+    md = out.read_text()
+    # Paper protocol: PDSAC-P seeds 90, 91, 92 -> mean 91; the paper's 100.00 beside it.
+    assert "| env2 | PDSAC-P | 0, 1, 2 | 91.0 [90.0, 92.0] | 91.0 [90.0, 92.0] | 100.00 |" in md
+    assert "| env2 | SAC | 0, 1, 2 | 1.0 [0.0, 2.0] |" in md
+    # Navigation with its noise column: 95-97 % and 92-94 %.
+    assert "| env2 | PDSAC-P | 0, 1, 2 | 96.0 [95.0, 97.0] | 96.0 [95.0, 97.0] | " \
+        "93.0 [92.0, 94.0] | 93.0 [92.0, 94.0] |" in md
+    for variant in ("paper", "navigation", "navigation-noise"):
+        assert f"| env2 | {variant} | PDSAC-P > SAC | 1.00 [1.00, 1.00] | holds |" in md
+    assert "scripts/reproduce.sh --seeds 0,1,2" in md
+    doc = json.loads((tmp_path / "statistics.json").read_text())
+    curve = doc["variants"]["navigation"]["env2"]["curve"]["pdsac-p"]
+    assert curve["updates"] == [10000, 20000]
+    assert curve["iqm"][0] == pytest.approx([0.46, 0.91])  # IQM of 45, 46, 47 then 90, 91, 92
+    for name in ("profiles_env2", "curves_ci_env2"):
+        png = tmp_path / "figures" / f"{name}.png"
+        assert png.stat().st_size > 1000 and f"](../figures/{name}.png)" in md
+
+
+def test_report_bad_input_is_one_line(tmp_path):
+    for args, message in (([str(tmp_path / "nope")], "does not exist"),
+                          ([str(tmp_path)], "no evaluations in")):
+        proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report", *args],
+                              capture_output=True, text=True, timeout=60)
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+        assert message in proc.stderr
+    assert report.final_scores(tmp_path, "paper") == {}
