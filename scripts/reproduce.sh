@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # Reproduces the paper's comparison: trains each method on each world, once per seed, for the
 # same number of learner updates (scripts/train.sh), evaluates each final policy on the paper's
-# protocol (pdsac_learner.evaluate: 4 fixed targets x 25 trials) and every kept checkpoint of the
-# run (pdsac_learner.eval_run), then writes results.md / results.csv next to the paper's numbers,
-# the ordering of the methods at each update count, and the figures (pdsac_learner.paper_results).
-# Re-running the same command continues: finished runs and evaluations are kept.
+# protocol (pdsac_learner.evaluate: 4 fixed targets x 25 trials), on the navigation protocol (100
+# committed episodes per world) and its lidar-noise variant, and every kept checkpoint of the run
+# on the same protocols (pdsac_learner.eval_run), then writes results.md / results.csv next to the
+# paper's numbers, the ordering of the methods at each update count, and the figures
+# (pdsac_learner.paper_results), and report.md / statistics.json: means and IQMs over seeds with
+# 95 % bootstrap CIs and a verdict on each relation of the paper's ordering
+# (pdsac_learner.evaluation.report). Re-running the same command continues: finished runs and
+# evaluations are kept; with --commit-results each finished run's small files are committed, so
+# a fresh clone continues from them.
 set -euo pipefail
 
 usage() {
@@ -23,7 +28,17 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
   --out DIR            results folder                     (default results/<budget>)
   --trials-per-target N  evaluation trials per target                    (default 25)
   --eval-seed S        evaluation seed (the same for every run)             (default 0)
-  --backend B          evaluation back end: inprocess | ros            (default inprocess)
+  --backend B          back end of the paper protocol's final evaluation: inprocess | ros
+                       (default inprocess; the navigation protocol runs in-process)
+  --protocols LIST     protocols of every evaluation (final and per checkpoint), from paper,
+                       navigation, navigation-noise, paper-noise
+                                             (default paper,navigation,navigation-noise)
+  --commit-results     after each finished run, git-commit its small result files (its
+                       evaluations' json/csv, per-checkpoint tables, metrics.csv, episodes.csv,
+                       config.json; never checkpoints, trajectories or logs) and at the end the
+                       reports; --out must lie inside this git work tree, unignored
+                       (results/ is). A committed run is not redone on a fresh clone.
+  --report-reps N      bootstrap resamples of the statistics in report.md     (default 2000)
   --explorer-steps-per-update D
                        pace every explorer to D env steps per learner update, so that K
                        explorers give K x D transitions per update (the paper's regime,
@@ -35,13 +50,16 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
 
 Layout of the results folder: runs/<world>/<method>/seed<N>/ (train.sh run directories:
 checkpoints, metrics.csv, episodes.csv, logs; eval/checkpoints_<world>.csv: every kept
-checkpoint on the protocol), eval/<world>/<method>/seed<N>/ (eval_<world>.json/.csv,
-trajectories), figures/ (curves_<world>: the mean over seeds with a min-max band;
+checkpoint on the protocol; checkpoints_<protocol>_<world>.csv: on the others),
+eval/<world>/<method>/seed<N>/ (eval_<world>.json/.csv, navigation_<world>.json/.csv,
+navigation-noise_<world>.json/.csv, trajectories; complete.json once the run's evaluations are
+all done), figures/ (curves_<world>: the mean over seeds with a min-max band;
 trajectories_<world>: PNG + PDF), results.md (the table over seeds, and the paper's ordering
 PDSAC-P >= PDSAC > SAC-P >= SAC checked on the means at each update count), results.csv (one
 row per world, method and update count), results_by_seed.csv, timing.csv (wall-clock seconds
 of every training and evaluation), train_args.txt (the --train-arg and pacing arguments of its
-runs: a rerun with other ones is refused).
+runs: a rerun with other ones is refused), report.md and statistics.json (the statistics over
+seeds; docs/statistics.md), figures/profiles_<world>.png and curves_ci_<world>.png.
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
 training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
@@ -57,6 +75,7 @@ die() { echo "reproduce.sh: $*" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
 TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=() PACE="" PACE_ARGS=()
+PROTOCOLS=paper,navigation,navigation-noise COMMIT=false REPORT_REPS=2000
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 
@@ -75,6 +94,9 @@ while [ $# -gt 0 ]; do
     --backend) need_value "$@"; BACKEND="$2"; shift 2 ;;
     --train-arg) need_value "$@"; TRAIN_ARGS+=("$2"); shift 2 ;;
     --explorer-steps-per-update) need_value "$@"; PACE="$2"; shift 2 ;;
+    --protocols) need_value "$@"; PROTOCOLS="$2"; shift 2 ;;
+    --commit-results) COMMIT=true; shift ;;
+    --report-reps) need_value "$@"; REPORT_REPS="$2"; shift 2 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -88,6 +110,7 @@ esac
 UPDATES="${UPDATES:-$BUDGET_UPDATES}"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
 is_uint "$TRIALS" && [ "$TRIALS" -ge 1 ] || die "--trials-per-target must be an integer >= 1"
+is_uint "$REPORT_REPS" || die "--report-reps must be an integer, got '$REPORT_REPS'"
 is_uint "$EVAL_SEED" || die "--eval-seed must be a non-negative integer, got '$EVAL_SEED'"
 case "$BACKEND" in inprocess|ros) ;; *) die "unknown backend '$BACKEND' (inprocess or ros)" ;; esac
 IFS=, read -r -a WORLD_LIST <<<"$WORLDS"
@@ -112,6 +135,12 @@ for m in "${METHOD_LIST[@]}"; do
 done
 for w in "${WORLD_LIST[@]}"; do
   case "$w" in env1|env2|env3) ;; *) die "unknown world '$w' (env1, env2, env3)" ;; esac
+done
+IFS=, read -r -a PROTOCOL_LIST <<<"$PROTOCOLS"
+[ ${#PROTOCOL_LIST[@]} -ge 1 ] || die "--protocols is empty"
+for p in "${PROTOCOL_LIST[@]}"; do
+  case "$p" in paper|navigation|navigation-noise|paper-noise) ;;
+    *) die "unknown protocol '$p' (paper, navigation, navigation-noise, paper-noise)" ;; esac
 done
 [ -x "$ROOT/scripts/train.sh" ] || die "scripts/train.sh is missing"
 
@@ -138,11 +167,19 @@ if [ ! -f "$ARGS_FILE" ]; then  # still relative to the same directory: cd "$ROO
   { [ -z "$wanted" ] || echo "$wanted"; } >"$ARGS_FILE.tmp" && mv "$ARGS_FILE.tmp" "$ARGS_FILE"
 fi
 cd "$ROOT"
+if $COMMIT; then
+  git -C "$OUT" rev-parse --is-inside-work-tree >/dev/null 2>&1 \
+    || die "--commit-results: $OUT is not inside a git work tree"
+  git -C "$OUT" check-ignore -q "$OUT/timing.csv" \
+    && die "--commit-results: git ignores $OUT/timing.csv (un-ignore its folder in .gitignore)"
+fi
 # shellcheck disable=SC1091
 . scripts/env.sh
 TIMING="$OUT/timing.csv"
 [ -f "$TIMING" ] || echo "world,method,seed,stage,updates,seconds" >"$TIMING"
 COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORLDS --methods $METHODS --seeds $SEEDS --trials-per-target $TRIALS --eval-seed $EVAL_SEED --backend $BACKEND${PACE:+ --explorer-steps-per-update $PACE}"
+[ "$PROTOCOLS" = paper ] && COMMAND+=" --protocols paper"  # the old command line otherwise
+[ "$PROTOCOLS" != paper ] && [ "$PROTOCOLS" != paper,navigation,navigation-noise ] && COMMAND+=" --protocols $PROTOCOLS"
 for a in "${TRAIN_ARGS[@]}"; do COMMAND+=" --train-arg $a"; done
 
 newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
@@ -156,6 +193,35 @@ timed() {  # timed STAGE UPDATES CMD...: runs CMD, appends its wall-clock second
   shift 2
   "$@"
   echo "$world,$method,$seed,$stage,$updates,$((SECONDS - start))" >>"$TIMING"
+}
+
+stem_of() {  # stem_of PROTOCOL WORLD: the evaluation's file stem (pdsac_learner.evaluation.protocols)
+  if [ "$1" = paper ]; then echo "eval_$2"; else echo "$1_$2"; fi
+}
+table_of() {  # table_of PROTOCOL WORLD: eval_run's per-checkpoint table
+  if [ "$1" = paper ]; then echo "checkpoints_$2.csv"; else echo "checkpoints_$1_$2.csv"; fi
+}
+commit_files() {  # commit_files MESSAGE PATH...: commits the paths that exist (and changed)
+  local msg="$1" p files=()
+  shift
+  for p in "$@"; do [ -e "$p" ] && files+=("$p"); done
+  [ ${#files[@]} -ge 1 ] || return 0
+  git -C "$OUT" add -- "${files[@]}"
+  if git -C "$OUT" diff --cached --quiet -- "${files[@]}"; then
+    echo "reproduce.sh: nothing new to commit for $msg"
+    return 0
+  fi
+  git -C "$OUT" commit -q -m "results: $msg" --only -- "${files[@]}"
+  echo "reproduce.sh: committed $msg ($(git -C "$OUT" rev-parse --short HEAD))"
+}
+commit_run() {  # the small files of the current run and its evaluations
+  local files=("$TIMING" "$ARGS_FILE" "$run/metrics.csv" "$run/episodes.csv" "$run/config.json"
+               "$eval_dir/complete.json")
+  local f
+  for f in "$eval_dir"/*.json "$eval_dir"/*.csv "$run"/eval/checkpoints_*.csv; do
+    [ -e "$f" ] && files+=("$f")
+  done
+  commit_files "$world $method seed $seed, $UPDATES updates" "${files[@]}"
 }
 
 on_signal() { trap '' INT TERM; echo "reproduce.sh: interrupted; rerun the same command to continue" >&2; exit 130; }
@@ -174,6 +240,14 @@ for world in "${WORLD_LIST[@]}"; do
       run="$OUT/runs/$world/$method/seed$seed"
       eval_dir="$OUT/eval/$world/$method/seed$seed"
       ckpt=$(newest_checkpoint "$run" || true)
+      complete="$eval_dir/complete.json"
+      done_updates=$(sed -n 's/.*"updates": \([0-9]*\),.*/\1/p' "$complete" 2>/dev/null || true)
+      if [ -z "$ckpt" ] && [ -n "$done_updates" ] && [ "$done_updates" -ge "$UPDATES" ] \
+         && grep -q "\"protocols\": \"$PROTOCOLS\"" "$complete"; then
+        # Committed results of a run whose checkpoints are on another machine: nothing to do.
+        echo "reproduce.sh: $what: done already (committed results, $complete)"
+        continue
+      fi
       if [ -n "$ckpt" ] && [ "$(checkpoint_updates "$ckpt")" -ge "$UPDATES" ]; then
         echo "reproduce.sh: $what: trained already ($(basename "$ckpt"))"
       else
@@ -191,27 +265,48 @@ for world in "${WORLD_LIST[@]}"; do
         ckpt=$(newest_checkpoint "$run" || true)
         [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
       fi
-      if [ -f "$eval_dir/eval_$world.json" ] && [ "$eval_dir/eval_$world.json" -nt "$ckpt" ]; then
-        echo "reproduce.sh: $what: evaluated already"
-      else
-        echo "reproduce.sh: $what: evaluating $(basename "$ckpt")"
-        timed evaluate "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluate \
-          --checkpoint "$ckpt" --world "$world" --backend "$BACKEND" \
+      for protocol in "${PROTOCOL_LIST[@]}"; do
+        result="$eval_dir/$(stem_of "$protocol" "$world").json"
+        stage=evaluate; [ "$protocol" = paper ] || stage="evaluate-$protocol"
+        if [ -f "$result" ] && [ "$result" -nt "$ckpt" ]; then
+          echo "reproduce.sh: $what: evaluated already ($protocol)"
+          continue
+        fi
+        echo "reproduce.sh: $what: evaluating $(basename "$ckpt") ($protocol protocol)"
+        backend=inprocess; [ "$protocol" = paper ] && backend="$BACKEND"
+        robust=(); [[ "$protocol" == *-noise ]] && robust=(--robustness)
+        timed "$stage" "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluate \
+          --checkpoint "$ckpt" --world "$world" --backend "$backend" \
+          --protocol "${protocol%-noise}" "${robust[@]}" \
           --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --out "$eval_dir" --label "$method" \
           --no-plot
-      fi
-      # Every kept checkpoint on the same protocol: the ordering at equal updates along the way.
-      per_ckpt="$run/eval/checkpoints_$world.csv"
-      if [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; then
+      done
+      # Every kept checkpoint on the same protocols: the ordering at equal updates along the way.
+      swept=true
+      for protocol in "${PROTOCOL_LIST[@]}"; do
+        per_ckpt="$run/eval/$(table_of "$protocol" "$world")"
+        { [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; } || swept=false
+      done
+      if $swept; then
         echo "reproduce.sh: $what: checkpoints evaluated already"
       else
-        echo "reproduce.sh: $what: evaluating every checkpoint"
+        echo "reproduce.sh: $what: evaluating every checkpoint (${PROTOCOL_LIST[*]})"
         timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.eval_run \
-          "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot
+          "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot \
+          --protocols "$PROTOCOLS"
       fi
+      printf '{"updates": %s, "checkpoint": "%s", "protocols": "%s"}\n' \
+        "$(checkpoint_updates "$ckpt")" "$(basename "$ckpt")" "$PROTOCOLS" >"$complete.tmp"
+      mv "$complete.tmp" "$complete"
+      if $COMMIT; then commit_run; fi
     done
   done
 done
 
 python -m pdsac_learner.paper_results "$OUT" --command "$COMMAND"
-echo "reproduce.sh: done; results in $OUT/results.md"
+python -m pdsac_learner.evaluation.report "$OUT" --command "$COMMAND" --reps "$REPORT_REPS"
+if $COMMIT; then
+  commit_files "reports of $(basename "$OUT")" "$OUT/results.md" "$OUT/results.csv" \
+    "$OUT/results_by_seed.csv" "$OUT/report.md" "$OUT/statistics.json" "$OUT"/figures/*.png
+fi
+echo "reproduce.sh: done; results in $OUT/results.md and $OUT/report.md"

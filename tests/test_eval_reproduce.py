@@ -67,7 +67,8 @@ def test_reproduce_evaluates_runs_and_writes_the_table_and_figures(tmp_path):
     def reproduce(methods, seeds):
         proc = subprocess.run(
             ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", methods,
-             "--seeds", seeds, "--trials-per-target", "1", "--out", str(tmp_path)],
+             "--seeds", seeds, "--trials-per-target", "1", "--out", str(tmp_path),
+             "--protocols", "paper", "--report-reps", "200"],  # navigation: test_eval_reproduce_commit
             capture_output=True, text=True, timeout=150, cwd=ROOT)
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
         return proc.stdout

@@ -88,7 +88,7 @@ def test_report_from_a_results_folder(tmp_path):
     _fake_results(tmp_path)
     out = tmp_path / "docs" / "results.md"
     proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
-                           str(tmp_path), "--out", str(out), "--reps", "2000",
+                           str(tmp_path), "--out", str(out), "--reps", "500",
                            "--command", "scripts/reproduce.sh --seeds 0,1,2"],
                           capture_output=True, text=True, timeout=170)
     assert proc.returncode == 0, proc.stderr

@@ -1,16 +1,21 @@
-"""Evaluates every checkpoint of a training run on the paper's protocol: success against updates
-and training time (how long a run took to reach a success rate).
+"""Evaluates every checkpoint of a training run on the paper's protocol (and, with --protocols,
+the navigation protocol and its lidar-noise variant): success against updates and training time
+(how long a run took to reach a success rate).
 
     python -m pdsac_learner.eval_run runs/NAME --world env2 [--checkpoints DIR]
                                      [--trials-per-target 25] [--seed 0] [--no-plot]
+                                     [--protocols paper,navigation,navigation-noise]
 
 The learner keeps only its newest `keep_checkpoints` files: train with e.g.
 `--param checkpoint_every:=10000 --param keep_checkpoints:=50` to keep them all. Each
 checkpoint goes through pdsac_learner.evaluate (in-process back end, deterministic policy,
 shaping off). The training time of a checkpoint is read from the run's metrics.csv: the wall
 time of the first row at or past its update count, minus the learner's start (the mtime of
-config.json, which the learner writes first). Writes RUN/eval/checkpoints_<world>.csv (atomic)
-and, unless --no-plot, a figure of success % against thousands of updates (PNG + PDF).
+config.json, which the learner writes first). Writes RUN/eval/checkpoints_<world>.csv (the
+paper's protocol) and RUN/eval/checkpoints_<variant>_<world>.csv (the others, e.g.
+checkpoints_navigation_<world>.csv), atomically, and, unless --no-plot, a figure of success %
+against thousands of updates per protocol (PNG + PDF). Protocols: see
+pdsac_learner.evaluation.protocols (paper, navigation, paper-noise, navigation-noise).
 """
 
 from __future__ import annotations
@@ -25,9 +30,16 @@ from pathlib import Path
 from pdsac_learner.csv_log import read_rows
 from pdsac_learner.evaluate import (
     CheckpointPolicy,
+    Evaluation,
     EvaluationError,
     evaluate,
     make_task,
+)
+from pdsac_learner.evaluation.protocols import (
+    SWEEP_VARIANTS,
+    ProtocolError,
+    protocol_spec,
+    split_variant,
 )
 from pdsac_learner.paper_results import paper_name
 
@@ -50,11 +62,36 @@ def train_minutes(updates: int, times: list[tuple[int, float]], start: float) ->
     return math.nan
 
 
+def evaluate_variant(policy, world: str, variant: str = "paper", trials_per_target: int = 25,
+                     seed: int = 0) -> Evaluation:
+    """One policy on one protocol variant (paper, navigation, <protocol>-noise), in-process."""
+    protocol, robust = split_variant(variant)
+    try:
+        spec = protocol_spec(protocol, make_task(world).world.name, robust,
+                             trials_per_target=trials_per_target)
+    except ProtocolError as err:
+        raise EvaluationError(" ".join(str(err).split())) from None
+    return evaluate(policy, world, trials_per_target=spec.trials_per_target, seed=seed,
+                    targets=spec.targets, sim_params=spec.sim_params, starts=spec.starts)
+
+
+def table_name(variant: str, world_name: str) -> str:
+    """checkpoints_<world>.csv (the paper's protocol), else checkpoints_<variant>_<world>.csv."""
+    return (f"checkpoints_{world_name}.csv" if variant == "paper"
+            else f"checkpoints_{variant}_{world_name}.csv")
+
+
 def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
                  trials_per_target: int = 25, seed: int = 0,
-                 echo=None) -> tuple[list[dict], str]:
-    """(one row of COLUMNS per checkpoint in update order, the run's method); echo(row) is
-    called as each row is done."""
+                 echo=None, variants: tuple[str, ...] = ("paper",)
+                 ) -> tuple[dict[str, list[dict]], str]:
+    """({variant: one row of COLUMNS per checkpoint in update order}, the run's method);
+    echo(variant, row) is called as each row is done."""
+    for variant in variants:
+        try:
+            split_variant(variant)
+        except ProtocolError as err:
+            raise EvaluationError(str(err)) from None
     if not run_dir.is_dir():
         raise EvaluationError(f"run directory {run_dir} does not exist")
     folder = checkpoints or run_dir / "checkpoints"
@@ -65,18 +102,20 @@ def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
     config = run_dir / "config.json"
     start = config.stat().st_mtime if config.is_file() else math.nan
     times = _metrics_times(run_dir)
-    rows, method = [], ""
+    rows: dict[str, list[dict]] = {v: [] for v in variants}
+    method = ""
     for path in files:
         policy = CheckpointPolicy(path, task.obs_dim, task.act_dim)
         method = policy.config.get("method", method)
-        summary = evaluate(policy, world, trials_per_target=trials_per_target, seed=seed).summary
-        row = {"checkpoint": path.name, "updates": policy.updates,
-               "train_minutes": train_minutes(policy.updates, times, start)}
-        row.update({k: summary[k] for k in COLUMNS[3:]})
-        rows.append(row)
-        if echo:
-            echo(row)
-    return sorted(rows, key=lambda r: r["updates"]), method
+        for variant in variants:
+            summary = evaluate_variant(policy, world, variant, trials_per_target, seed).summary
+            row = {"checkpoint": path.name, "updates": policy.updates,
+                   "train_minutes": train_minutes(policy.updates, times, start)}
+            row.update({k: summary[k] for k in COLUMNS[3:]})
+            rows[variant].append(row)
+            if echo:
+                echo(variant, row)
+    return {v: sorted(r, key=lambda r: r["updates"]) for v, r in rows.items()}, method
 
 
 HEADER = (f"{'updates':>8} {'minutes':>8} {'success %':>9} {'reward (mean +- std)':>20} "
@@ -100,14 +139,16 @@ def write_rows(rows: list[dict], path: Path) -> Path:
     return write_atomic(path, lambda f: f.write(text.getvalue().encode()))
 
 
-def plot_rows(rows: list[dict], label: str, world: str, out_base: Path) -> list[Path]:
+def plot_rows(rows: list[dict], label: str, world: str, out_base: Path,
+              variant: str = "paper") -> list[Path]:
     from pdsac_learner.plots import _save, plt
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot([r["updates"] / 1000 for r in rows], [r["success_rate"] for r in rows], "o-",
             label=label)
+    what = "the paper's protocol" if variant == "paper" else f"protocol {variant}"
     ax.set(xlabel="learner updates (thousands)", ylabel="success % (100 trials)",
-           ylim=(-3, 103), title=f"{world}: the paper's protocol on each checkpoint")
+           ylim=(-3, 103), title=f"{world}: {what} on each checkpoint")
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     fig.tight_layout()
@@ -123,18 +164,28 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trials-per-target", type=int, default=25)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--protocols", default="paper", help="comma-separated protocols: "
+                        f"paper, navigation, paper-noise, navigation-noise (all of the sweep: "
+                        f"{','.join(SWEEP_VARIANTS)}; default paper)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    variants = tuple(v for v in args.protocols.split(",") if v)
     try:
-        print(HEADER)
-        rows, method = evaluate_run(args.run_dir, args.world, args.checkpoints,
-                                    args.trials_per_target, args.seed,
-                                    echo=lambda row: print(format_row(row), flush=True))
+        several = variants != ("paper",)  # one protocol: the table as it always was
+        print(f"{'protocol':<17} {HEADER}" if several else HEADER)
+        rows, method = evaluate_run(
+            args.run_dir, args.world, args.checkpoints, args.trials_per_target, args.seed,
+            echo=lambda v, row: print(f"{v:<17} {format_row(row)}" if several
+                                      else format_row(row), flush=True),
+            variants=variants)
         world = make_task(args.world).world.name
         out = args.run_dir / "eval"
-        print(f"table: {write_rows(rows, out / f'checkpoints_{world}.csv')}")
-        if not args.no_plot:
-            for path in plot_rows(rows, paper_name(method), world, out / f"checkpoints_{world}"):
-                print(f"figure: {path}")
+        for variant, table in rows.items():
+            name = table_name(variant, world)
+            print(f"table: {write_rows(table, out / name)}")
+            if not args.no_plot:
+                for path in plot_rows(table, paper_name(method), world,
+                                      out / name.removesuffix(".csv"), variant):
+                    print(f"figure: {path}")
     except EvaluationError as err:
         print(f"eval_run: {err}", file=sys.stderr)
         return 2

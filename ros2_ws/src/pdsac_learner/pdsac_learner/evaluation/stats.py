@@ -34,7 +34,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-REPS = 20000  # bootstrap resamples: the CI ends move by < 0.01 between random states
+REPS = 2000  # bootstrap resamples (rliable's default for profiles); each costs ~0.5 ms a call
 RANDOM_STATE = 0
 CONFIDENCE = 0.95
 RELATIONS = (

@@ -1,0 +1,106 @@
+"""scripts/reproduce.sh --commit-results in a temporary git repository: each finished run's
+small files are committed (never checkpoints or trajectories), and a fresh clone continues from
+them without the checkpoints and regenerates the reports from committed data alone."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+import torch
+from pdsac_learner.checkpoint import save_checkpoint
+from pdsac_learner.config import load_config
+from pdsac_learner.evaluate import make_task
+from pdsac_learner.sac import Agent
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "scripts" / "reproduce.sh"
+GIT_ENV = {"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.org",
+           "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.org",
+           "GIT_CONFIG_GLOBAL": "/dev/null", "GIT_CONFIG_NOSYSTEM": "1"}
+
+
+def _git(repo: Path, *args: str) -> str:
+    return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True,
+                          check=True, env={**os.environ, **GIT_ENV}).stdout
+
+
+def _checkpoint(path: Path, method: str) -> None:
+    """A policy that climbs into the ceiling (a collision in ~31 steps): quick to evaluate."""
+    cfg = load_config(method, overrides={"actor_hidden": [16], "critic_hidden": [16]})
+    agent = Agent(cfg, make_task("env1").obs_dim, 3)
+    with torch.no_grad():
+        agent.policy.net[-1].weight.zero_()
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+    agent.updates = 5
+    save_checkpoint(path, agent)
+
+
+def _reproduce(out: Path, *extra: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac,pdsac-p",
+         "--trials-per-target", "1", "--protocols", "paper,navigation", "--report-reps", "200",
+         "--out", str(out),
+         *extra], capture_output=True, text=True, timeout=400, cwd=ROOT,
+        env={**os.environ, **GIT_ENV})
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_commit_results_commits_each_run_and_a_clone_continues_from_them(tmp_path):
+    repo = tmp_path / "repo"
+    _git(tmp_path, "init", "-q", str(repo))
+    (repo / "README").write_text("x\n")
+    _git(repo, "add", "README")
+    _git(repo, "commit", "-q", "-m", "start")
+    out = repo / "results" / "small"
+    for method in ("sac", "pdsac-p"):
+        run = out / "runs" / "env1" / method / "seed0"
+        (run / "checkpoints").mkdir(parents=True)
+        _checkpoint(run / "checkpoints" / "ckpt_000000005.pt", method)
+        (run / "metrics.csv").write_text("wall_time,updates,env_steps\n1.0,5,40\n")
+        (run / "episodes.csv").write_text("learner_updates,role,episode_return,outcome\n"
+                                          "5,evaluate,-20.0,2\n")
+    proc = _reproduce(out, "--commit-results")
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    log = _git(repo, "log", "--format=%s").splitlines()
+    assert log == ["results: reports of small", "results: env1 pdsac-p seed 0, 5 updates",
+                   "results: env1 sac seed 0, 5 updates", "start"]
+    files = _git(repo, "show", "--name-only", "--format=", "HEAD~1").split()
+    assert set(files) == {f"results/small/{p}" for p in (
+        "timing.csv", "runs/env1/pdsac-p/seed0/metrics.csv",
+        "runs/env1/pdsac-p/seed0/episodes.csv",
+        "runs/env1/pdsac-p/seed0/eval/checkpoints_env1.csv",
+        "runs/env1/pdsac-p/seed0/eval/checkpoints_navigation_env1.csv",
+        "eval/env1/pdsac-p/seed0/complete.json", "eval/env1/pdsac-p/seed0/eval_env1.json",
+        "eval/env1/pdsac-p/seed0/eval_env1.csv", "eval/env1/pdsac-p/seed0/navigation_env1.json",
+        "eval/env1/pdsac-p/seed0/navigation_env1.csv")}
+    tracked = _git(repo, "ls-files").split()
+    assert not [f for f in tracked if f.endswith((".pt", ".npz", ".log"))]
+    assert "results/small/report.md" in tracked and "results/small/statistics.json" in tracked
+    assert "results/small/train_args.txt" in _git(repo, "show", "--name-only", "HEAD~2")
+    nav = json.loads((out / "eval/env1/sac/seed0/navigation_env1.json").read_text())
+    assert nav["summary"]["trials"] == 100 and nav["summary"]["collision_rate"] == 100.0
+    assert "| env1 | SAC | 0 | 0.0 [0.0, 0.0] |" in (out / "report.md").read_text()
+    assert not _git(repo, "status", "--porcelain", "--untracked-files=no")
+
+    # A fresh clone has no checkpoints: the committed runs are done, the reports regenerate.
+    clone = tmp_path / "clone"
+    _git(tmp_path, "clone", "-q", str(repo), str(clone))
+    assert not list((clone / "results" / "small").rglob("*.pt"))
+    again = _reproduce(clone / "results" / "small", "--commit-results")
+    assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
+    assert again.stdout.count("done already (committed results") == 2
+    assert "training" not in again.stdout
+    assert (clone / "results/small/report.md").read_text() == (out / "report.md").read_text()
+    assert _git(clone, "log", "--format=%s").splitlines()[0] in (
+        "results: reports of small", "start")  # nothing new, or the regenerated figures
+
+
+def test_commit_results_outside_a_work_tree_is_refused(tmp_path):
+    proc = _reproduce(tmp_path / "out", "--commit-results")
+    assert proc.returncode == 2
+    assert "--commit-results:" in proc.stderr and "not inside a git work tree" in proc.stderr
