@@ -4,6 +4,7 @@ them without the checkpoints and regenerates the reports from committed data alo
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import subprocess
@@ -84,6 +85,9 @@ def test_commit_results_commits_each_run_and_a_clone_continues_from_them(tmp_pat
     assert "results/small/train_args.txt" in _git(repo, "show", "--name-only", "HEAD~2")
     nav = json.loads((out / "eval/env1/sac/seed0/navigation_env1.json").read_text())
     assert nav["summary"]["trials"] == 100 and nav["summary"]["collision_rate"] == 100.0
+    with (out / "runs/env1/sac/seed0/eval/checkpoints_navigation_env1.csv").open() as f:
+        rows = list(csv.DictReader(f))  # eval_run's sweep on the navigation protocol
+    assert [(r["updates"], float(r["collision_rate"])) for r in rows] == [("5", 100.0)]
     assert "| env1 | SAC | 0 | 0.0 [0.0, 0.0] |" in (out / "report.md").read_text()
     assert not _git(repo, "status", "--porcelain", "--untracked-files=no")
 
