@@ -97,3 +97,25 @@ def test_a_domain_whose_discovery_port_is_taken_is_not_free(ros_domain):
         sock.bind(("0.0.0.0", 7400 + 250 * domain + 12))  # what DDS participant 1 holds
         assert not domain_is_free(domain)
     assert domain_is_free(domain)
+
+
+def test_navigation_starts_agree_on_both_back_ends(ros_domain, procs):
+    """The navigation protocol's own start poses reach the sim node through ResetSim's start:
+    both back ends fly the same episodes from the same poses, bit for bit."""
+    from pdsac_learner.evaluation.protocols import protocol_spec
+
+    task = make_task("env2")
+    spec = protocol_spec("navigation", "env2")
+
+    def start_in_group(args, env, log):
+        return procs.start(args, env=env, stdout=log, stderr=subprocess.STDOUT)
+
+    runs = {backend: evaluate(FlyToTarget(task), "env2", backend=backend, trials_per_target=1,
+                              seed=2, targets=spec.targets[:2], starts=spec.starts[:2],
+                              ros_domain=ros_domain + 1, start_process=start_in_group)
+            for backend in ("inprocess", "ros")}
+    assert runs["ros"].results == runs["inprocess"].results
+    for i, (a, b) in enumerate(zip(runs["inprocess"].trajectories, runs["ros"].trajectories,
+                                   strict=True)):
+        assert np.array_equal(a.positions, b.positions) and np.array_equal(a.ranges, b.ranges)
+        np.testing.assert_allclose(b.positions[0], spec.starts[i][0], atol=1e-12)
