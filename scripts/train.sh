@@ -31,6 +31,9 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
   --sim-param K:=V     sim / task parameter (repeatable), e.g. shaping:=10; written to
                        OUT/sim_params.yaml, which the sims, actors and learner all read
   --nice N             niceness of sims and actors, so the learner keeps its core (default 19)
+  --auth-key-file F    shared key (python -m pdsac_learner.auth keygen F): actors sign their
+                       experience and episodes, the learner its weights, and each drops what
+                       is unsigned, forged or replayed (default: $HYDRONE_AUTH_KEY_FILE or none)
   --no-final-eval      skip the final evaluation (evaluator episodes and the paper's
                        100-trial protocol on the final checkpoint)
   -h, --help           this text
@@ -44,6 +47,7 @@ die() { echo "train.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
+AUTH_KEY_FILE="${HYDRONE_AUTH_KEY_FILE:-}"
 SEED="" LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
 # 1 env per explorer by default: at replay ratio 0.25 the learner needs ~150 env steps/s, which
 # 4 single-env explorers exceed, so more envs would only take CPU from the learner.
@@ -77,6 +81,7 @@ while [ $# -gt 0 ]; do
     --actor-param) need_value "$@"; check_param "$1" "$2"; ACTOR_PARAMS+=("$2"); shift 2 ;;
     --sim-param) need_value "$@"; check_param "$1" "$2"; SIM_PARAMS+=("$2"); shift 2 ;;
     --nice) need_value "$@"; NICE="$2"; shift 2 ;;
+    --auth-key-file) need_value "$@"; AUTH_KEY_FILE="$2"; shift 2 ;;
     --no-final-eval) FINAL_EVAL=false; shift ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -127,6 +132,16 @@ OUT="$(cd "$OUT" && pwd)"
 . "$ROOT/scripts/env.sh"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export HYDRONE_RUN_DIR="$OUT"  # marks every process of this run (tests look for orphans by it)
+# The key file reaches the learner and every actor as HYDRONE_AUTH_KEY_FILE (their
+# auth_key_file parameter's fallback); it is checked here first (mode, length: one line).
+if [ -n "$AUTH_KEY_FILE" ]; then
+  [ -f "$AUTH_KEY_FILE" ] || die "--auth-key-file '$AUTH_KEY_FILE' does not exist"
+  AUTH_KEY_FILE="$(cd "$(dirname "$AUTH_KEY_FILE")" && pwd)/$(basename "$AUTH_KEY_FILE")"
+  python -m pdsac_learner.auth check "$AUTH_KEY_FILE" >/dev/null || exit 2
+  export HYDRONE_AUTH_KEY_FILE="$AUTH_KEY_FILE"
+else
+  unset HYDRONE_AUTH_KEY_FILE
+fi
 
 executable() {  # executable PKG EXE -> the command that runs it
   local installed="$ROOT/ros2_ws/install/$1/lib/$1/$2"
@@ -232,6 +247,8 @@ trap on_signal INT TERM
 
 echo "train.sh: $METHOD on $WORLD, $EXPLORERS explorer(s) x $ENVS_PER_ACTOR env(s) + evaluator, $UPDATES updates, run dir $OUT"
 echo "train.sh: learner domain $LEARNER_DOMAIN, sims on $SIM_BASE..$((SIM_BASE + ACTORS - 1)), logs in $OUT/logs"
+if [ -n "$AUTH_KEY_FILE" ]; then echo "train.sh: experience and weights signed with $AUTH_KEY_FILE"
+else echo "train.sh: no auth key: anyone on the learner domain can feed the replay and the actors"; fi
 for name in "${NAMES[@]}"; do
   if [ "$name" = learner ]; then start learner "$RESUME"; else start "$name"; fi
   BACKOFF[$name]=1

@@ -1,58 +1,12 @@
-"""1,000 malformed TransitionBatch messages injected into a live learner: none reaches the replay,
+"""1,000 malformed TransitionBatch messages (pdsac_learner.rogue: NaN, wrong sizes, ... and finite but
+impossible observations such as 1e30 ranges) injected into a live learner: none reaches the replay,
 the learner stays up and counts every one; a valid batch afterwards is accepted."""
 
-import array
-
-import numpy as np
 import pytest
+from pdsac_learner.rogue import KINDS, batch
 from test_graph_common import FAST_PARAMS, alive, executable, metrics, wait_until
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
-
-D, A = 26, 3
-
-
-def f32(values) -> array.array:
-    out = array.array("f")
-    out.frombytes(np.asarray(values, np.float32).tobytes())
-    return out
-
-
-def batch(kind: str, n: int = 4):
-    """A TransitionBatch from actor 1; `kind` names the defect ("valid" has none)."""
-    from hydrone_msgs.msg import TransitionBatch
-
-    rng = np.random.default_rng(len(kind))
-    msg = TransitionBatch(actor_id=1, policy_version=0, sequence=0, batch_size=n, obs_dim=D,
-                          act_dim=A)
-    obs = rng.uniform(0, 1, n * D)
-    actions = rng.uniform(-1, 1, n * A)
-    rewards = np.zeros(n)
-    n_steps, terminated = [1] * n, [0] * n
-    if kind == "nan_obs":
-        obs[3] = np.nan
-    elif kind == "action_range":
-        actions[0] = 3.0
-    elif kind == "reward_bound":
-        rewards[0] = 1e6
-    elif kind == "short_array":
-        obs = obs[:-1]
-    elif kind == "wrong_dim":
-        msg.obs_dim = D + 2
-    elif kind == "unknown_actor":
-        msg.actor_id = 77
-    elif kind == "n_steps":
-        n_steps = [0] * n
-    elif kind == "inf_reward":
-        rewards[1] = np.inf
-    msg.obs, msg.next_obs, msg.actions = f32(obs), f32(rng.uniform(0, 1, n * D)), f32(actions)
-    msg.rewards = f32(rewards)
-    msg.n_steps, msg.terminated = array.array("B", n_steps), array.array("B", terminated)
-    return msg
-
-
-KINDS = ("nan_obs", "action_range", "reward_bound", "short_array", "wrong_dim",
-         "unknown_actor", "n_steps", "inf_reward")
 
 
 def test_malformed_experience_is_counted_and_dropped(procs, ros_env, ros_domain, tmp_path):

@@ -7,7 +7,8 @@ uint64 sequence               # client's counter, echoed by the StateBatch that 
 uint32 n_envs                 # N; a batch whose N or array lengths differ from the sim's is
                               #    refused (counted, StateBatch.error says why, nothing moves)
 float64[] cmd                 # N*3 body-frame velocity per env: linear_x m/s, angular_z rad/s,
-                              #    linear_z m/s (clipped to the limits); ignored where reset = 1.
+                              #    linear_z m/s (a batch with a value beyond the limits,
+                              #    NaN or inf is refused); ignored where reset = 1.
                               #    float64, as geometry_msgs/Twist: the ROS path stays bit-identical
                               #    to the in-process env
 uint8[] reset                 # N flags: 1 = reset this env instead of stepping it (world start or
@@ -15,5 +16,6 @@ uint8[] reset                 # N flags: 1 = reset this env instead of stepping 
 uint8[] use_goal              # N flags or empty: 1 = the reset of that env uses goal below
                               #    (empty or 0: the sim samples a training goal)
 float64[] goal                # N*3 m in the odom frame, or empty; read only where use_goal = 1
+                              #    (outside the world's extent: refused)
 bool use_seed                 # true: every env reset in this batch first reseeds its stream
 int64 seed                    #    from this seed (env i: hydrone_sim.vector.env_seed(seed, i))

@@ -17,3 +17,9 @@ uint8 outcome                 # one of OUTCOME_*
 float32 final_distance        # m, distance to the goal at the last step
 float32 duration              # s of simulated time
 geometry_msgs/Point goal      # m, in the odom frame
+
+# Authentication (pdsac_learner.auth; all zero / empty when the graph runs without a key):
+# (actor_id, actor_session, episode) is unique; the learner drops replays.
+uint64 auth_nonce             # the learner's run nonce (from PolicyWeights) the message is signed for
+uint64 actor_session          # random per actor process
+uint8[] signature             # HMAC-SHA256 of the content and the fields above; empty = unsigned

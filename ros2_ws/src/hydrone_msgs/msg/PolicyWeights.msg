@@ -8,3 +8,9 @@ string architecture           # JSON: {"obs_dim": D, "act_dim": A, "hidden": [25
                               #  "activation": "relu", "params": [[name, [shape...]], ...]}
                               # an actor rejects weights whose architecture differs from its own
 float32[] data                # all parameters concatenated in the order of "params", row-major
+
+# Authentication (pdsac_learner.auth; zero / empty when the graph runs without a key):
+uint64 auth_nonce             # random per learner process: actors sign their messages for it
+uint8[] signature             # HMAC-SHA256 of (auth_nonce, version, stamp, the fields above);
+                              #    empty = unsigned. version 0 with empty data: only announces
+                              #    the nonce (no weights yet)

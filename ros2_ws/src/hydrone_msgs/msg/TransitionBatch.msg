@@ -18,3 +18,8 @@ uint8[] n_steps               # N, k: steps summed in rewards (1..n; fewer at an
 uint8[] terminated            # N, 1 when the episode terminated inside the k steps (no bootstrap);
                               #    0 otherwise, including time-limit truncation (bootstrap)
 float32[] priorities          # N initial priorities, or empty: the learner then uses its maximum
+
+# Authentication (pdsac_learner.auth; all zero / empty when the graph runs without a key):
+uint64 auth_nonce             # the learner's run nonce (from PolicyWeights) the batch is signed for
+uint64 actor_session          # random per actor process: (actor_id, actor_session, sequence) is unique
+uint8[] signature             # HMAC-SHA256 of the content and the fields above; empty = unsigned

@@ -508,10 +508,8 @@ class SimNode(Node):
             use_goal = np.frombuffer(bytes(msg.use_goal), np.uint8) != 0
             goals = np.frombuffer(msg.goal, np.float64).reshape(n, 3).copy()
             goals[~(use_goal & reset)] = np.nan  # NaN row: the sim samples that env's goal
-            if not np.isfinite(goals[use_goal & reset]).all():
-                raise ValueError("a goal has NaN or inf")
-        if not np.isfinite(cmds[~reset]).all():
-            raise ValueError("a command has NaN or inf")
+            self.task.check_goals(goals[use_goal & reset])  # OutOfBounds: NaN, inf, outside
+        self.task.check_commands(cmds[~reset])  # OutOfBounds: NaN, inf, beyond the limits
         if msg.use_seed and msg.seed < 0:
             raise ValueError(f"seed must be >= 0, got {msg.seed}")
         return cmds, reset, goals, (int(msg.seed) if msg.use_seed else None)

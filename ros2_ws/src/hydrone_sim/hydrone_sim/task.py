@@ -15,7 +15,15 @@ API:
       sample_episode(rng) -> (start, goal): a training episode; start is None (the world's
           start) or (position float64[3], quaternion float64[4]) when random_start draws one.
       observation_bounds() -> (low float32[obs_dim], high float32[obs_dim]); the distance's
-          bound is the diagonal of the world's bounding box (World.extent_diagonal).
+          bound is the diagonal of the world's bounding box (World.extent_diagonal). What
+          observe() can produce; the learner rejects experience outside them.
+      check_state(ranges, position, quaternion, goal): raises OutOfBounds (one line) unless
+          the values could come from this world's sim: ranges >= 0 (+inf and NaN allowed, see
+          observe), position and goal finite and inside World.extent(), unit quaternion. Works
+          on one env or a batch (leading dims); then observe() stays within the bounds.
+      check_commands(cmds float64[..., 3]): raises OutOfBounds unless finite and within the
+          velocity limits (what action_to_cmd can produce); check_goals(goals [..., 3]) the
+          same for goals (finite, inside World.extent()).
       mirror() -> Mirror(obs_index int64[obs_dim], obs_sign float32[obs_dim],
           act_sign float32[act_dim]): the left-right reflection of the body frame; the
           mirrored observation is obs[obs_index] * obs_sign, the mirrored action a * act_sign.
@@ -68,6 +76,10 @@ _GOAL_BATCH = 16  # candidates per try: most are valid, so keep the batch small
 _GOAL_MAX_BATCHES = 2000
 
 
+class OutOfBounds(ValueError):
+    """A value this task cannot produce or consume (the message says which and why)."""
+
+
 class Mirror(NamedTuple):
     """Index map and signs of the left-right reflection (body y -> -y) of observations and
     actions: what a drone would sense and do in the mirror image of its world."""
@@ -116,6 +128,7 @@ class NavTask:
         # Ranges are float32 (LaserScan's type): compare them with the float32 threshold, so a
         # return of exactly collision_range is not a collision.
         self._collision_range = float(np.float32(self.config.collision_range))
+        self._extent = world.extent()  # where a drone or goal of this world can be
 
     @property
     def eval_targets(self) -> np.ndarray:
@@ -251,3 +264,38 @@ class NavTask:
         if self.config.include_prev_action:
             low[n + 3 :] = -1.0
         return low, high
+
+    # --- bounds of what the sim sends and takes (one place: the task) -----------------------
+    def check_state(self, ranges, position, quaternion, goal) -> None:
+        ranges = np.asarray(ranges, dtype=np.float32)
+        if ranges.shape[-1:] != (self.n_ranges,):
+            raise OutOfBounds(f"expected {self.n_ranges} ranges, got shape {ranges.shape}")
+        if (ranges < 0).any():  # NaN compares False: allowed (a return too close to measure)
+            raise OutOfBounds(f"a range is negative ({float(np.nanmin(ranges)):.4g} m)")
+        self._inside("position", position)
+        self.check_goals(goal)
+        quaternion = np.asarray(quaternion, dtype=np.float64)
+        norm = np.linalg.norm(quaternion, axis=-1)
+        if not (np.isfinite(norm).all() and (np.abs(norm - 1.0) <= 1e-3).all()):
+            raise OutOfBounds("an orientation is not a unit quaternion")
+
+    def check_goals(self, goals) -> None:
+        self._inside("goal", goals)
+
+    def check_commands(self, cmds) -> None:
+        cmds = np.asarray(cmds, dtype=np.float64)
+        if not np.isfinite(cmds).all():
+            raise OutOfBounds("a command has NaN or inf")
+        if (np.abs(cmds) > self._limits * (1.0 + 1e-9)).any():
+            lin, ang, vert = self._limits.tolist()
+            raise OutOfBounds(f"a command exceeds the velocity limits ({lin:g} m/s, "
+                              f"{ang:g} rad/s, {vert:g} m/s)")
+
+    def _inside(self, what: str, points) -> None:
+        points = np.asarray(points, dtype=np.float64)
+        low, high = self._extent
+        if not np.isfinite(points).all():
+            raise OutOfBounds(f"a {what} has NaN or inf")
+        if ((points < low - 1e-6) | (points > high + 1e-6)).any():
+            raise OutOfBounds(f"a {what} lies outside the world's extent "
+                              f"{np.round(low, 2).tolist()}..{np.round(high, 2).tolist()} m")

@@ -10,7 +10,8 @@ API:
         them), start_position float64[3], start_yaw (rad), start_quaternion float64[4] (xyzw),
         goal_low / goal_high float64[3] (training-goal region), eval_targets float64[n, 3],
         clearance(points[..., 3]) -> float64[...]: signed distance (m) from each point to the
-        nearest obstacle surface (negative inside one); extent_diagonal() -> float (m).
+        nearest obstacle surface (negative inside one); extent() -> (low, high) float64[3]: the
+        box holding the world; extent_diagonal() -> float (m): its diagonal.
 
 World file schema (every key is checked; unknown keys are errors; lengths in m, angles in deg):
     name: env2                       # optional, default: the file's stem
@@ -131,7 +132,13 @@ class World:
         return quaternion_from_rpy(0.0, 0.0, self.start_yaw)
 
     def extent_diagonal(self) -> float:
-        """Diagonal (m) of a box holding every obstacle, the goal region, targets and start."""
+        """Diagonal (m) of the box extent() (every obstacle, the goal region, targets, start)."""
+        low, high = self.extent()
+        return float(np.linalg.norm(high - low))
+
+    def extent(self) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high) float64[3]: the smallest box holding every obstacle, the goal region, the
+        evaluation targets and the start (the walls bound where a drone can be)."""
         corners = [self.goal_low, self.goal_high, self.start_position, *self.eval_targets]
         for o in self.obstacles:
             rotation = rotation_from_quaternion(o.quaternion)
@@ -142,7 +149,7 @@ class World:
                 reach = np.abs(axis) * o.length / 2 + o.radius * np.sqrt(1.0 - axis**2)
             corners += [o.center - reach, o.center + reach]
         corners = np.array(corners)
-        return float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
+        return corners.min(axis=0), corners.max(axis=0)
 
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance (m) from each point [..., 3] to the nearest obstacle surface."""

@@ -22,3 +22,4 @@
     torch_threads: 1            # intra-op threads of the policy forward pass
     log_every: 30.0             # s between progress lines
     n_envs: 1                   # explore role: envs run at once through the sim's batch topics (the sim's n_envs must match)
+    auth_key_file: ""           # shared key: sign experience, accept only signed weights; "" = $HYDRONE_AUTH_KEY_FILE or none

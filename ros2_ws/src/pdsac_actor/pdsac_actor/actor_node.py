@@ -41,8 +41,9 @@ import rclpy
 import torch
 from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
 from hydrone_sim.config import load_sim_params
-from hydrone_sim.task import NavTask
+from hydrone_sim.task import NavTask, OutOfBounds
 from hydrone_sim.world import WorldError, load_world
+from pdsac_learner.auth import ActorSigner, WeightsGuard, key_file, load_key
 from pdsac_learner.config import load_config
 from pdsac_learner.nstep import NStepBuilder
 from pdsac_learner.policy import ArchitectureMismatch, GaussianPolicy, load_flat
@@ -158,6 +159,10 @@ class Actor:
 
     def __init__(self, params: dict, args: list[str], stop: threading.Event) -> None:
         self.p, self.stop = params, stop
+        key_path = key_file(params["auth_key_file"])  # AuthError (a ValueError): one line
+        key = load_key(key_path) if key_path else None
+        self.signer, self.weights_guard = ActorSigner(key), WeightsGuard(key)
+        self.rejected_weights = self.bad_states = 0
         self.actor_id, self.role = int(params["actor_id"]), params["role"]
         self.evaluate = self.role == "evaluate"
         self.n_envs = int(params["n_envs"])
@@ -217,7 +222,9 @@ class Actor:
         self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
         self.log.info(f"actor {self.actor_id} ({self.role}) on sim domain {sim_domain}, "
                       f"learner domain {params['learner_domain']}, world {params['world']}, "
-                      f"obs_dim {self.task.obs_dim}, {self.n_envs} env(s)")
+                      f"obs_dim {self.task.obs_dim}, {self.n_envs} env(s), session "
+                      f"{self.signer.session:016x}, "
+                      f"{'signed' if key else 'NOT signed'} (auth key {key_path or 'none'})")
 
     def _spin_learner(self) -> None:
         try:
@@ -227,8 +234,15 @@ class Actor:
 
     # --- weights ---------------------------------------------------------------------------
     def on_weights(self, msg: PolicyWeights) -> None:
+        refused = self.weights_guard.check(msg)  # no key: always None
+        if refused:
+            self.rejected_weights += 1
+            self.log.warning(f"dropped {self.rejected_weights} weights messages so far "
+                             f"(last: {refused})", throttle_duration_sec=5.0)
+            return
         self.pacer.observe(msg.learner_updates)
-        self.pending_weights.put(msg)
+        if msg.version:  # version 0 only announces the learner's run nonce
+            self.pending_weights.put(msg)
 
     def wait_for_learner(self) -> None:
         """Paced explorers: hold the next control step while too far ahead of the learner."""
@@ -272,9 +286,14 @@ class Actor:
         self.flush_outbox()
 
     def flush_outbox(self) -> None:
-        # Reliable + keep-last: with no learner matched the batches would be lost, so keep them.
-        if len(self.outbox) and self.experience_pub.get_subscription_count() > 0:
+        # Reliable + keep-last: with no learner matched the batches would be lost, so keep them;
+        # with a key, also until the learner's run nonce is known (signed at sending time, so
+        # batches kept across a learner restart carry the new run's nonce).
+        nonce = self.weights_guard.nonce
+        if (len(self.outbox) and self.experience_pub.get_subscription_count() > 0
+                and (nonce or not self.weights_guard.enabled)):
             for msg in self.outbox.pop_all():
+                self.signer.sign(msg, nonce)
                 self.experience_pub.publish(msg)
 
     # --- episodes --------------------------------------------------------------------------
@@ -313,6 +332,8 @@ class Actor:
         if started is None:
             return
         goal, frame = started
+        if not self.state_in_bounds(frame.ranges, frame.position, frame.quaternion, goal):
+            return
         nstep = NStepBuilder(self.p["n_step"], self.p["gamma"])
         prev_action = np.zeros(self.task.act_dim, np.float32)
         obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal, prev_action)
@@ -328,6 +349,8 @@ class Actor:
             except SimUnavailable as err:
                 self.log.warning(f"episode {self.episodes} aborted: {err}")
                 break  # the n-step tail of an aborted episode is dropped with `nstep`
+            if not self.state_in_bounds(frame.ranges, frame.position, frame.quaternion, goal):
+                break  # aborted too: nothing of this step reaches the learner
             steps += 1
             self.pacer.add_steps(1)
             next_obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal,
@@ -369,6 +392,11 @@ class Actor:
                     for done in episodes.abort_all():
                         self.publish_finished(done)
                     continue
+            if not self.state_in_bounds(state.ranges, state.positions, state.quaternions,
+                                        state.goals):
+                for done in episodes.abort_all():  # the envs are reset by the next command
+                    self.publish_finished(done)
+                continue
             transitions, finished = episodes.update(state, actions, reset)
             for transition in transitions:
                 self.queue_batch(self.packer.add(transition, self.policy_version))
@@ -381,6 +409,18 @@ class Actor:
             self.log_progress()
         for done in episodes.abort_all():  # stopped: the running episodes end here
             self.publish_finished(done)
+
+    def state_in_bounds(self, ranges, position, quaternion, goal) -> bool:
+        """NavTask.check_state on what the sim sent (one env or a batch): False (counted,
+        logged) for values its world cannot produce, so their observations never exist."""
+        try:
+            self.task.check_state(ranges, position, quaternion, goal)
+            return True
+        except OutOfBounds as err:
+            self.bad_states += 1
+            self.log.warning(f"{self.bad_states} sim states out of bounds so far, episode(s) "
+                             f"aborted (last: {err})", throttle_duration_sec=5.0)
+            return False
 
     def publish_finished(self, done: Finished) -> None:
         self.publish_episode(done.goal, done.position, done.episode_return, done.steps,
@@ -396,6 +436,7 @@ class Actor:
         msg.final_distance = float(np.linalg.norm(position - goal))
         msg.duration = float(duration)
         msg.goal.x, msg.goal.y, msg.goal.z = (float(v) for v in goal)
+        self.signer.sign(msg, self.weights_guard.nonce)
         self.episodes_pub.publish(msg)
         self.episodes += 1
 
@@ -405,8 +446,9 @@ class Actor:
             rate = (self.steps - self._last_steps) / (now - self._last_log)
             paced = f", waited {self.paced_wait:.0f} s for the learner" if self.paced_wait else ""
             self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
-                          f"policy v{self.policy_version}, outbox {len(self.outbox)}, "
-                          f"dropped {self.outbox.dropped} batches{paced}")
+                          f"policy v{self.policy_version}, sent {self.sequence} batches, "
+                          f"outbox {len(self.outbox)}, dropped {self.outbox.dropped} batches"
+                          f"{paced}")
             self._last_log, self._last_steps = now, self.steps
 
     def run(self) -> None:

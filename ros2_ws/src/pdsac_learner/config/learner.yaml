@@ -14,6 +14,7 @@
     max_batch_rows: 4096        # larger TransitionBatch messages are rejected
     final_eval_episodes: 20     # after max_updates: evaluator episodes of the final policy
     final_eval_timeout: 300.0   # s to wait for them (then report what arrived)
+    auth_key_file: ""           # shared key: sign weights, accept only signed experience; "" = $HYDRONE_AUTH_KEY_FILE or none
 
     # --- learning settings of the distributed graph: pdsac.yaml keys set here apply to every
     # method run through this node (and the actors read them too); -p still overrides. Chosen

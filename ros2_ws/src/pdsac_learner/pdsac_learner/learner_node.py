@@ -3,8 +3,9 @@
 `ros2 run pdsac_learner learner --ros-args -p method:=pdsac-p -p world:=env1 -p run_dir:=runs/x`
 
 - Ingestion runs on its own executor thread: every /pdsac/experience TransitionBatch is
-  validated (dimensions, lengths, finite numbers, actions in [-1, 1], n-step rewards within the
-  task's bounds, n_steps in 1..n_step, known exploring actor) and either added to the
+  validated (dimensions, lengths, finite numbers, actions in [-1, 1], observations within the
+  task's NavTask.observation_bounds(), n-step rewards within the task's bounds, n_steps in
+  1..n_step, known exploring actor) and either added to the
   (thread-safe) replay or dropped with a counter and a throttled log line.
 - The main thread trains at `replay_ratio` updates per inserted transition once the replay holds
   `min_replay` (sac.ReplayRatio: the learner waits when the actors are behind), publishes
@@ -74,9 +75,18 @@ class BatchValidator:
     """Turns a TransitionBatch into replay rows, or raises InvalidBatch (no per-element loops)."""
 
     def __init__(self, obs_dim: int, act_dim: int, n_step: int, bounds, explorer_ids,
-                 max_rows: int) -> None:
+                 max_rows: int, obs_bounds=None) -> None:
         self.obs_dim, self.act_dim, self.n_step = obs_dim, act_dim, n_step
         self.low, self.high = bounds
+        # NavTask.observation_bounds(): what the actors' task can produce (float32 rounding
+        # of the normalisation and of pi kept as slack).
+        self.obs_low = self.obs_high = None
+        if obs_bounds is not None:
+            low, high = (np.asarray(b, np.float32) for b in obs_bounds)
+            if low.shape != (obs_dim,) or high.shape != (obs_dim,):
+                raise ValueError(f"observation bounds of shape {low.shape}, expected ({obs_dim},)")
+            slack = 1e-5 * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
+            self.obs_low, self.obs_high = low - slack, high + slack
         self.explorer_ids = frozenset(explorer_ids)
         self.max_rows = max_rows
 
@@ -109,6 +119,16 @@ class BatchValidator:
                 raise InvalidBatch(f"{name} has NaN or inf")
         if np.abs(rows["actions"]).max() > 1.0 + 1e-6:
             raise InvalidBatch("actions outside [-1, 1]")
+        if self.obs_low is not None:
+            for name in ("obs", "next_obs"):
+                out = (rows[name] < self.obs_low) | (rows[name] > self.obs_high)
+                if out.any():
+                    column = int(np.flatnonzero(out.any(axis=0))[0])
+                    raise InvalidBatch(f"{name} outside the task's observation bounds "
+                                       f"(column {column}: {float(rows[name][:, column].min()):.4g}"
+                                       f"..{float(rows[name][:, column].max()):.4g}, allowed "
+                                       f"{float(self.obs_low[column]):.4g}.."
+                                       f"{float(self.obs_high[column]):.4g})")
         k = rows["n_steps"]
         if k.min() < 1 or k.max() > self.n_step:
             raise InvalidBatch(f"n_steps outside 1..{self.n_step}")
@@ -285,8 +305,13 @@ class Learner:
         self.validate = BatchValidator(
             self.obs_dim, self.act_dim, cfg["n_step"],
             reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
-            explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"])
+            explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"],
+            obs_bounds=task.observation_bounds())
         self.known_actors = frozenset(range(n_actors))
+        from pdsac_learner.auth import Authenticator, key_file, load_key
+
+        key_path = key_file(params["auth_key_file"])  # AuthError (a ValueError): one line
+        self.auth = Authenticator(load_key(key_path) if key_path else None)
         self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror())
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
         # Paced (explorer_steps_per_update > 0): K * D transitions per update, K the explorers.
@@ -312,6 +337,10 @@ class Learner:
         self.lag_sum = self.lag_batches = 0
         self.last_sequence: dict[int, int] = {}
         self.missing_batches = 0
+        # Authentic batches per (actor_id, actor_session): run_dir/ingest/<nonce>.json
+        self.sessions: dict[tuple[int, int], dict[str, int]] = {}
+        self.rejected_episodes = 0
+        self._ingest_written = 0.0
         self.eval_returns: deque = deque(maxlen=100)  # the paper's moving-average window
         self.eval_successes: deque = deque(maxlen=100)
         self.final_eval: list[tuple[float, bool]] = []
@@ -327,8 +356,10 @@ class Learner:
         node.create_subscription(EpisodeStats, "/pdsac/episodes", self.on_episode, reliable)
 
         self._open_logs()
-        if self.version > 0:  # resumed: actors get the restored weights at once
-            self.publish_weights(bump=False)
+        if self.version > 0 or self.auth.enabled:  # resumed: actors get the restored weights
+            self.publish_weights(bump=False)  # at once; version 0: announces the run nonce
+        self.log.info(f"experience and weights {'signed' if self.auth.enabled else 'NOT signed'}"
+                      f" (auth key {key_path or 'none'}), run nonce {self.auth.nonce:016x}")
 
     # --- checkpoints -----------------------------------------------------------------------
     def _restore_or_refuse(self) -> None:
@@ -392,11 +423,18 @@ class Learner:
 
     # --- ingestion (executor thread) -------------------------------------------------------
     def on_batch(self, msg) -> None:
+        forged = self.auth.check(msg, msg.sequence)
+        if forged:
+            self._reject(forged)
+            return
+        session = self._session(msg)
         try:
             rows = self.validate(msg)
         except InvalidBatch as err:
+            session["rejected"] += 1
             self._reject(str(err))
             return
+        session["accepted"] += 1
         self.replay.add(rows["obs"], rows["actions"], rows["rewards"], rows["next_obs"],
                         rows["n_steps"], rows["terminated"], rows.get("priorities"))
         with self.lock:
@@ -409,6 +447,36 @@ class Learner:
                 self.missing_batches += msg.sequence - previous - 1
             self.last_sequence[msg.actor_id] = int(msg.sequence)
         self.data_ready.set()
+        if time.monotonic() - self._ingest_written >= 2.0:
+            self.write_ingest()
+
+    def _session(self, msg) -> dict[str, int]:
+        """Bookkeeping of an authentic batch's (actor_id, actor_session): sequence span."""
+        key = (int(msg.actor_id), int(msg.actor_session))
+        with self.lock:
+            entry = self.sessions.get(key)
+            if entry is None:
+                if len(self.sessions) >= 4096:  # bounded: unsigned graphs accept any session
+                    self.sessions.pop(next(iter(self.sessions)))
+                entry = self.sessions[key] = {"first": int(msg.sequence), "last": -1,
+                                              "accepted": 0, "rejected": 0}
+            entry["first"] = min(entry["first"], int(msg.sequence))
+            entry["last"] = max(entry["last"], int(msg.sequence))
+        return entry
+
+    def write_ingest(self) -> None:
+        """run_dir/ingest/<run nonce>.json: per (actor, session) the batches seen, and the
+        rejection counts by kind (read by pdsac_learner.chaos across learner restarts)."""
+        self._ingest_written = time.monotonic()
+        with self.lock:
+            data = {"nonce": f"{self.auth.nonce:016x}", "signed": self.auth.enabled,
+                    "rejected_batches": self.rejected, "reject_kinds": dict(self.reject_reasons),
+                    "rejected_episodes": self.rejected_episodes,
+                    "sessions": [{"actor_id": a, "session": f"{s:016x}", **v}
+                                 for (a, s), v in self.sessions.items()]}
+        path = self.run_dir / "ingest" / f"{data['nonce']}.json"
+        path.parent.mkdir(exist_ok=True)
+        write_json_atomic(path, data)
 
     def _reject(self, reason: str) -> None:
         with self.lock:
@@ -424,6 +492,13 @@ class Learner:
 
     def on_episode(self, msg) -> None:
         if msg.actor_id not in self.known_actors:
+            return
+        forged = self.auth.check(msg, msg.episode)
+        if forged:
+            with self.lock:
+                self.rejected_episodes += 1
+            self.log.warning(f"rejected {self.rejected_episodes} episode messages so far "
+                             f"(last: {forged})", throttle_duration_sec=5.0)
             return
         success = msg.outcome == type(msg).OUTCOME_ARRIVED  # the message's own constants
         row = {"wall_time": f"{time.time():.3f}", "learner_updates": self.agent.updates,
@@ -452,7 +527,11 @@ class Learner:
         if bump:
             self.version += 1
         stamp = self.node.get_clock().now().to_msg()
-        self.weights_pub.publish(policy_message(self.agent, self.version, stamp))
+        msg = policy_message(self.agent, self.version, stamp)
+        if self.version == 0:  # no weights yet: the message only announces the nonce
+            msg.architecture, msg.data = "", array.array("f")
+        self.auth.sign_weights(msg)
+        self.weights_pub.publish(msg)
 
     def owed_updates(self) -> int:
         with self.lock:
@@ -566,6 +645,7 @@ class Learner:
 
     def close(self) -> None:
         self.report()  # the final state is the last metrics.csv row
+        self.write_ingest()
         self.save_checkpoint()
         with self.lock:
             self.tb.close()
