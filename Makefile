@@ -4,7 +4,7 @@ SHELL := /bin/bash
 IN_ENV := scripts/in_env.sh
 ARGS ?=
 
-.PHONY: setup test lint train bench-sim bench-learner bench-graph reproduce lock clean
+.PHONY: setup test lint train bench-sim bench-learner bench-graph bench-auth chaos reproduce lock clean
 
 setup:
 	@scripts/bootstrap.sh
@@ -26,6 +26,14 @@ bench-learner: setup
 
 bench-graph: setup
 	@$(IN_ENV) python -m pdsac_learner.bench_graph $(ARGS)
+
+# Signing + verification cost per message and the learner's share of it (pdsac_learner.auth).
+bench-auth: setup
+	@$(IN_ENV) python -m pdsac_learner.auth bench
+
+# ~8-10 min: env1 PDSAC-P under a seeded fault schedule (kills, a rogue node, SIGSTOP); JSON.
+chaos: setup
+	@$(IN_ENV) python -m pdsac_learner.chaos $(ARGS)
 
 reproduce: setup
 	@scripts/reproduce.sh $(ARGS)

@@ -92,7 +92,8 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
         "unsigned": 1, "forged": 1, "stale": 1, "replayed": 1, "obs": 1}
     [session] = ingest["sessions"]
     assert session["session"] == f"{actor.session:016x}"
-    assert (session["accepted"], session["rejected"], session["last"]) == (1, 1, 2)
+    assert (session["accepted"], session["rejected"]) == (1, 1)
+    assert session["runs"] == [[0, 0], [2, 2]]  # sequence 1 was the stale one: a gap
 
 
 def test_bad_key_file_stops_the_learner_in_one_line(procs, ros_env, tmp_path):

@@ -450,18 +450,22 @@ class Learner:
         if time.monotonic() - self._ingest_written >= 2.0:
             self.write_ingest()
 
-    def _session(self, msg) -> dict[str, int]:
-        """Bookkeeping of an authentic batch's (actor_id, actor_session): sequence span."""
-        key = (int(msg.actor_id), int(msg.actor_session))
+    def _session(self, msg) -> dict:
+        """Bookkeeping of an authentic batch's (actor_id, actor_session): the runs of
+        consecutive sequences seen (at most 256 kept), so that gaps can be told apart."""
+        key, sequence = (int(msg.actor_id), int(msg.actor_session)), int(msg.sequence)
         with self.lock:
             entry = self.sessions.get(key)
             if entry is None:
                 if len(self.sessions) >= 4096:  # bounded: unsigned graphs accept any session
                     self.sessions.pop(next(iter(self.sessions)))
-                entry = self.sessions[key] = {"first": int(msg.sequence), "last": -1,
-                                              "accepted": 0, "rejected": 0}
-            entry["first"] = min(entry["first"], int(msg.sequence))
-            entry["last"] = max(entry["last"], int(msg.sequence))
+                entry = self.sessions[key] = {"accepted": 0, "rejected": 0, "runs": []}
+            runs = entry["runs"]
+            if runs and runs[-1][1] + 1 == sequence:
+                runs[-1][1] = sequence
+            else:
+                runs.append([sequence, sequence])
+                del runs[:-256]
         return entry
 
     def write_ingest(self) -> None:
@@ -472,7 +476,9 @@ class Learner:
             data = {"nonce": f"{self.auth.nonce:016x}", "signed": self.auth.enabled,
                     "rejected_batches": self.rejected, "reject_kinds": dict(self.reject_reasons),
                     "rejected_episodes": self.rejected_episodes,
-                    "sessions": [{"actor_id": a, "session": f"{s:016x}", **v}
+                    "sessions": [{"actor_id": a, "session": f"{s:016x}",
+                                  "accepted": v["accepted"], "rejected": v["rejected"],
+                                  "runs": [list(r) for r in v["runs"]]}
                                  for (a, s), v in self.sessions.items()]}
         path = self.run_dir / "ingest" / f"{data['nonce']}.json"
         path.parent.mkdir(exist_ok=True)

@@ -4,9 +4,10 @@ pdsac_learner.chaos): what a rogue node on the learner's domain could publish.
     batch(kind, n=4, obs_dim=26, act_dim=3, actor_id=1) -> TransitionBatch
     KINDS: the malformed kinds (each breaks one rule of the learner's BatchValidator);
     "valid" has no defect (unsigned: a learner with a key drops it too).
-    flood(domain, messages, timeout=30.0) -> int: publishes them from a node of its own on
-        `domain` (reliable, in rounds of the QoS depth) once the learner's subscription is
-        matched; returns how many were published (0 when nobody subscribed within timeout).
+    flood(domain, messages, timeout=30.0) -> int: publishes them (a list, or a function of
+        the run nonce sniffed from /pdsac/policy) from a node of its own on `domain` (reliable,
+        in rounds of the QoS depth) once the learner's subscription is matched; returns how
+        many were published (0 when nobody subscribed within timeout).
 """
 
 from __future__ import annotations
@@ -71,31 +72,46 @@ def batch(kind: str, n: int = 4, obs_dim: int = 26, act_dim: int = 3, actor_id: 
     return msg
 
 
-def flood(domain: int, messages: list, timeout: float = 30.0, depth: int = 100) -> int:
+def flood(domain: int, messages, timeout: float = 30.0, depth: int = 100) -> int:
+    """Publishes `messages` (a list, or a function of the run nonce seen on /pdsac/policy, 0
+    when none is latched there: what a rogue can sniff) once the learner subscribes."""
     import rclpy
-    from hydrone_msgs.msg import TransitionBatch
+    from hydrone_msgs.msg import PolicyWeights, TransitionBatch
     from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     try:
         node = Node("rogue", context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                          reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        seen = []
+        node.create_subscription(PolicyWeights, "/pdsac/policy", seen.append, latched)
         pub = node.create_publisher(TransitionBatch, "/pdsac/experience", qos)
         deadline = time.monotonic() + timeout
-        while pub.get_subscription_count() == 0:
+        while pub.get_subscription_count() == 0 or (callable(messages) and not seen):
             if time.monotonic() > deadline:
-                return 0
-            time.sleep(0.1)
+                break
+            executor.spin_once(timeout_sec=0.1)
+        if pub.get_subscription_count() == 0:
+            return 0
+        if callable(messages):
+            messages = messages(seen[-1].auth_nonce if seen else 0)
         time.sleep(0.5)  # let the match settle both ways (reliable delivery of the first ones)
         for start in range(0, len(messages), depth):
             for msg in messages[start:start + depth]:
                 pub.publish(msg)
             time.sleep(0.5)  # a round per half second: within the subscriber's depth
         time.sleep(1.0)
+        executor.shutdown()
         node.destroy_node()
         return len(messages)
     finally:

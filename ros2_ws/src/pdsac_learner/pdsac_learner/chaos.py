@@ -1,0 +1,387 @@
+"""Chaos run: distributed training (scripts/train.sh, signed with a fresh key) under a seeded
+schedule of faults, then one JSON report on stdout (and in OUT/chaos.json).
+
+    python -m pdsac_learner.chaos [--seed 0] [--updates 16000] [--actors 5] [--out DIR]
+    python -m pdsac_learner.chaos --short      (~1.5 min: tiny networks, 1 explorer; make test)
+    make chaos ARGS="..."
+
+Faults, from one seeded stream: SIGKILL of a random sim or actor every 20-40 s of wall time
+(--short: 8-14 s) while the learner is below 85 % of --updates; at fixed fractions of --updates:
+floods of malformed, unsigned and forged TransitionBatch messages from a rogue node
+(pdsac_learner.rogue; forged = signed with a wrong key for the run's nonce, sniffed from
+/pdsac/policy) at 20 % and 50 %, SIGKILL of the learner at 30 % and 60 % (train.sh restarts it
+with resume:=true from its newest checkpoint; checkpoint_every 1000 here), SIGSTOP of one sim
+for 10 s (5 s with --short) at 45 %. The run goes on to --updates, then train.sh's final
+evaluation and the paper's protocol on the final checkpoint (not with --short).
+
+Report: restarts per process; each fault with its time to recover (s; null when it did not
+within --recover-timeout): learner = training again past its checkpoint, explorer = batches of
+its new session accepted, sim = its actor's data (explorer: accepted batches, evaluator:
+episodes) flowing again, evaluator = its next episode; per actor the batches sent (its log and
+the learner's sequences), accepted, rejected (authentic but invalid) and lost (sent, neither
+accepted nor rejected: sequence gaps and tails, e.g. batches delivered to a learner killed
+before it recorded them or signed for its nonce: see rejected "stale"); the rejections by kind;
+updates done; the final checkpoint's success rate; orphan processes left (must be []).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from pdsac_learner.auth import Signer, write_key
+from pdsac_learner.rogue import KINDS, batch, flood
+
+REPO = Path(os.environ.get("HYDRONE_ROOT") or Path(__file__).resolve().parents[4])
+# --short: tiny networks; data-bound at learner.yaml's replay_ratio 0.25 (1 explorer), so the
+# run lasts about as long on a busy machine as on an idle one.
+SHORT_PARAMS = ("actor_hidden:=[32,32]", "critic_hidden:=[32,32]", "min_replay:=300",
+                "weights_every:=25", "checkpoint_every:=50", "batch_size:=64")
+
+
+def schedule(seed: int, actors: int, short: bool) -> tuple[list[tuple], random.Random, str]:
+    """(events, the seeded stream, paused sim): events [(progress, action, target)] fire when the
+    learner's updates reach that fraction of --updates; random kills come on top, every
+    U(gap) s of wall time while progress < 0.85 (drawn from the same seeded stream)."""
+    rng = random.Random(seed)
+    paused = f"sim{rng.randrange(actors)}"
+    events = [(0.2, "flood", "rogue"), (0.3, "kill", "learner"), (0.45, "stop", paused),
+              (0.5, "flood", "rogue"), (0.6, "kill", "learner")]
+    return events, rng, paused
+
+
+def rogue_messages(nonce: int, n_each: int = 10) -> list:
+    """Malformed kinds (unsigned), valid but unsigned, and valid ones signed for the run's
+    nonce (sniffed from /pdsac/policy) with a wrong key."""
+    messages = [batch(KINDS[i % len(KINDS)]) for i in range(n_each * len(KINDS))]
+    messages += [batch("valid") for _ in range(n_each)]
+    wrong = Signer(os.urandom(32))
+    for i in range(n_each):
+        msg = batch("valid")
+        msg.sequence, msg.auth_nonce, msg.actor_session = i, nonce, 1
+        wrong.sign(msg)
+        messages.append(msg)
+    return messages
+
+
+class Run:
+    """The files of a train.sh run directory, read while it runs."""
+
+    def __init__(self, out: Path) -> None:
+        self.out = out
+
+    def pid(self, name: str) -> int | None:
+        try:
+            return int((self.out / "logs" / f"{name}.pid").read_text())
+        except (OSError, ValueError):
+            return None
+
+    def log(self, name: str) -> str:
+        try:
+            return (self.out / "logs" / f"{name}.log").read_text(errors="replace")
+        except OSError:
+            return ""
+
+    def starts(self, name: str) -> int:
+        return sum(1 for line in self.log(name).splitlines() if line.startswith("=== "))
+
+    def rows(self, name: str) -> list[dict]:
+        try:
+            lines = (self.out / name).read_text().splitlines()
+        except OSError:
+            return []
+        if not lines:
+            return []
+        header = lines[0].split(",")  # a partial last line (written right now) is skipped
+        rows = csv.DictReader(lines[1:], fieldnames=header)
+        return [r for r in rows if None not in r.values() and r[header[0]] != header[0]]
+
+    def newest_checkpoint(self) -> int:
+        found = [int(m.group(1)) for p in (self.out / "checkpoints").glob("ckpt_*.pt")
+                 if (m := re.match(r"ckpt_(\d+)\.pt", p.name))]
+        return max(found, default=0)
+
+    def sessions(self) -> dict[tuple[int, str], dict]:
+        """Authentic batches per (actor, session), merged over the learner's incarnations:
+        accepted, rejected and the runs of sequences seen."""
+        merged: dict[tuple[int, str], dict] = {}
+        for data in self.ingest_files():
+            for s in data["sessions"]:
+                m = merged.setdefault((s["actor_id"], s["session"]),
+                                      {"accepted": 0, "rejected": 0, "runs": []})
+                m["accepted"] += s["accepted"]
+                m["rejected"] += s["rejected"]
+                m["runs"] += s["runs"]
+        return merged
+
+    def accepted(self, actor: int) -> int:
+        return sum(v["accepted"] for (a, _), v in self.sessions().items() if a == actor)
+
+    def ingest_files(self) -> list[dict]:
+        docs = []
+        for path in sorted((self.out / "ingest").glob("*.json")):
+            try:
+                docs.append(json.loads(path.read_text()))
+            except (OSError, ValueError):
+                pass
+        return docs
+
+
+def run_processes(out: Path) -> list[int]:
+    """Live processes marked as part of the run (train.sh exports HYDRONE_RUN_DIR)."""
+    marker, found = f"HYDRONE_RUN_DIR={out}".encode(), []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and int(entry.name) != os.getpid():
+            try:
+                if marker in (entry / "environ").read_bytes().split(b"\0"):
+                    state = (entry / "stat").read_text().rsplit(")", 1)[1].split()[0]
+                    if state != "Z":
+                        found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
+class Recovery:
+    """A fault waiting for its process's function to come back."""
+
+    def __init__(self, run: Run, event: dict) -> None:
+        self.run, self.event, self.t0 = run, event, event["wall"]
+        name = event["target"]
+        self.kind, self.index = re.match(r"([a-z]+)(\d*)", name).groups()
+        self.index = int(self.index or 0)
+        self.explorer = self.index >= 1
+        self.baseline_sessions = set(run.sessions())
+        self.baseline_accepted = run.accepted(self.index) if self.explorer else 0
+        self.checkpoint = run.newest_checkpoint()
+
+    def done(self) -> bool:
+        run = self.run
+        if self.kind == "learner":
+            return any(float(r["wall_time"]) > self.t0 and int(r["updates"]) > self.checkpoint
+                       for r in run.rows("metrics.csv")[-5:])
+        if self.explorer and self.kind == "actor":
+            return any(a == self.index and key not in self.baseline_sessions and v["accepted"]
+                       for key, v in run.sessions().items() for a in [key[0]])
+        if self.explorer:  # its sim: the actor's data flows again
+            return run.accepted(self.index) >= self.baseline_accepted + 2
+        return any(r["actor_id"] == "0" and float(r["wall_time"]) > self.t0
+                   for r in run.rows("episodes.csv")[-20:])
+
+
+def signal_target(run: Run, name: str, sig: int) -> int | None:
+    pid = run.pid(name)
+    if pid is None:
+        return None
+    try:
+        os.killpg(pid, sig)  # train.sh gives each process its own group
+        return pid
+    except (ProcessLookupError, PermissionError):
+        return None
+
+
+LOG_LINE = re.compile(r"^\[\w+\] \[(\d+\.\d+)\] \[actor_\d+\]: (.*)$")
+
+
+def actor_sessions(log: str) -> dict[str, list[tuple[float, int]]]:
+    """Per session of an actor's log (one per process): [(wall time, batches sent)]."""
+    sessions: dict[str, list[tuple[float, int]]] = {}
+    current = None
+    for line in log.splitlines():
+        if line.startswith("=== "):
+            current = None
+        elif (m := LOG_LINE.match(line)):
+            if (s := re.search(r"session ([0-9a-f]{16})", m.group(2))):
+                current = s.group(1)
+                sessions[current] = [(float(m.group(1)), 0)]
+            elif current and (s := re.search(r"sent (\d+) batches", m.group(2))):
+                sessions[current].append((float(m.group(1)), int(s.group(1))))
+    return sessions
+
+
+def actor_accounting(run: Run, actors: int, outages: list[tuple[float, float]]) -> dict:
+    """Per explorer: batches sent, accepted, rejected and lost; each lost one (a sequence the
+    learner never saw) by cause: learner_down (sent while a killed learner was away or had not
+    yet recorded it: see outages), learner_finished (flushed by an actor stopping after the
+    learner's last update), actor_killed (queued when its actor was SIGKILLed: the session's
+    tail) or other."""
+    seen = run.sessions()
+    files = list((run.out / "ingest").glob("*.json"))
+    finished = max((p.stat().st_mtime for p in files), default=float("inf"))  # written at close
+    report = {}
+    for i in range(1, actors):
+        logged = actor_sessions(run.log(f"actor{i}"))
+        keys = set(logged) | {s for a, s in seen if a == i}
+        totals = {"sessions": len(keys), "sent": 0, "accepted": 0, "rejected": 0, "lost": 0,
+                  "lost_by_cause": {"learner_down": 0, "learner_finished": 0,
+                                    "actor_killed": 0, "other": 0}}
+        for key in keys:
+            entry = seen.get((i, key), {"accepted": 0, "rejected": 0, "runs": []})
+            times = logged.get(key, [])
+            got = set()
+            for first, last in entry["runs"]:
+                got.update(range(first, last + 1))
+            sent = max([n for _, n in times] + [max(got, default=-1) + 1])
+            for sequence in sorted(set(range(sent)) - got):
+                later = [t for t, n in times if n > sequence]  # logged after it was queued
+                earlier = [t for t, n in times if n <= sequence]
+                lo = earlier[-1] if earlier else (later[0] - 5.0 if later else 0.0)
+                if lo >= finished - 1.0:
+                    cause = "learner_finished"
+                elif not later:
+                    cause = "actor_killed"
+                else:
+                    down = any(lo <= end and later[0] >= begin for begin, end in outages)
+                    cause = "learner_down" if down else "other"
+                totals["lost_by_cause"][cause] += 1
+            totals["sent"] += sent
+            totals["accepted"] += entry["accepted"]
+            totals["rejected"] += entry["rejected"]
+            totals["lost"] += sent - len(got)
+        report[f"actor{i}"] = totals
+    return report
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pdsac_learner.chaos",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--short", action="store_true", help="~90 s version (make test)")
+    parser.add_argument("--updates", type=int, help="default 16000, train.sh's (--short: "
+                        "1500)")
+    parser.add_argument("--actors", type=int, help="default 5 (--short: 2)")
+    parser.add_argument("--out", type=Path, help="run dir (default runs/chaos-<time>)")
+    parser.add_argument("--learner-domain", type=int, default=int(os.environ.get(
+        "HYDRONE_CHAOS_DOMAIN", "60")))
+    parser.add_argument("--recover-timeout", type=float, default=180.0)
+    parser.add_argument("--timeout", type=float, default=2400.0,
+                        help="s before the run is stopped (default 2400)")
+    a = parser.parse_args(argv)
+    updates = a.updates or (1500 if a.short else 16000)
+    actors = a.actors or (2 if a.short else 5)
+    out = (a.out or REPO / "runs" / time.strftime("chaos-%Y%m%d-%H%M%S")).resolve()
+    if (out / "checkpoints").exists() or (out / "metrics.csv").exists():
+        print(f"chaos: {out} already holds a run; choose another --out", file=sys.stderr)
+        return 2
+    if not 0 <= a.learner_domain <= 232 - actors:
+        print(f"chaos: --learner-domain must be in 0..{232 - actors}", file=sys.stderr)
+        return 2
+    out.mkdir(parents=True, exist_ok=True)
+    key = out / "auth.key"
+    if not key.exists():
+        write_key(key)
+    cmd = ["bash", str(REPO / "scripts" / "train.sh"), "--method", "pdsac-p", "--world",
+           "env1", "--actors", str(actors), "--updates", str(updates), "--out", str(out),
+           "--learner-domain", str(a.learner_domain), "--sim-domain-base",
+           str(a.learner_domain + 1), "--seed", str(a.seed), "--auth-key-file", str(key),
+           "--param", "log_every:=2.0", "--actor-param", "log_every:=2.0",
+           "--actor-param", "step_timeout:=2.0", "--actor-param", "max_backoff:=1.0"]
+    if a.short:
+        cmd += ["--no-final-eval", "--sim-param", "max_steps:=60"]
+        for param in SHORT_PARAMS:
+            cmd += ["--param", param]
+    else:
+        cmd += ["--param", "checkpoint_every:=1000"]  # a learner kill loses <= 1000 updates
+    events, rng, paused = schedule(a.seed, actors, a.short)
+    gap = (8.0, 14.0) if a.short else (20.0, 40.0)
+    pause = 5.0 if a.short else 10.0
+    victims = [f"{kind}{i}" for i in range(actors) for kind in ("sim", "actor")]
+    with open(out / "train.log", "a") as log:
+        train = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                 start_new_session=True, cwd=REPO)
+    run, t_start, done_events, pending = Run(out), time.time(), [], []
+    next_kill, resume_at = rng.uniform(*gap), None
+    deadline = t_start + a.timeout
+    try:
+        while train.poll() is None and time.time() < deadline:
+            now = time.time() - t_start
+            rows = run.rows("metrics.csv")
+            progress = int(rows[-1]["updates"]) / updates if rows else 0.0
+            due = []
+            while events and events[0][0] <= progress:
+                due.append(events.pop(0)[1:])
+            if progress < 0.85 and now >= next_kill:  # not the paused sim: its pause counts
+                due.append(("kill", rng.choice([v for v in victims
+                                                if resume_at is None or v != paused])))
+                next_kill = now + rng.uniform(*gap)
+            if resume_at is not None and now >= resume_at:
+                due.append(("cont", paused))
+                resume_at = None
+            for action, target in due:
+                event = {"t": round(now, 1), "progress": round(progress, 3), "action": action,
+                         "target": target, "wall": time.time()}
+                if action == "flood":
+                    event["messages"] = flood(a.learner_domain, rogue_messages, timeout=10.0)
+                else:
+                    sig = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP,
+                           "cont": signal.SIGCONT}[action]
+                    event["pid"] = signal_target(run, target, sig)
+                    if action == "stop":
+                        resume_at = now + pause
+                    elif event["pid"]:
+                        event["recover_s"] = None
+                        pending.append((Recovery(run, event), event))
+                done_events.append(event)
+            for item in list(pending):
+                recovery, event = item
+                if recovery.done():
+                    event["recover_s"] = round(time.time() - event["wall"], 1)
+                    pending.remove(item)
+                elif time.time() - event["wall"] > a.recover_timeout:
+                    pending.remove(item)
+            time.sleep(0.5)
+        timed_out = train.poll() is None
+        if timed_out:
+            os.killpg(train.pid, signal.SIGINT)
+            train.wait(timeout=120)
+    finally:
+        if train.poll() is None:
+            os.killpg(train.pid, signal.SIGKILL)
+            train.wait()
+        for name in [f"sim{i}" for i in range(actors)]:
+            signal_target(run, name, signal.SIGCONT)  # nothing stays stopped
+    time.sleep(1.0)
+    metrics = run.rows("metrics.csv")
+    ingest = run.ingest_files()
+    kinds: dict[str, int] = {}
+    for doc in ingest:
+        for kind, n in doc["reject_kinds"].items():
+            kinds[kind] = kinds.get(kind, 0) + n
+    evaluation = out / "eval" / "eval_env1.json"
+    success = (json.loads(evaluation.read_text())["summary"]["success_rate"]
+               if evaluation.exists() else None)
+    names = ["learner"] + [f"{k}{i}" for i in range(actors) for k in ("sim", "actor")]
+    # A killed learner: away from its kill (less the 2 s its ingest file may lag) until it
+    # trained again (or 60 s when it never did).
+    outages = [(e["wall"] - 3.0, e["wall"] + (e.get("recover_s") or 60.0))
+               for e in done_events if e["target"] == "learner" and e["action"] == "kill"]
+    report = {
+        "command": " ".join(["python -m pdsac_learner.chaos", *(argv or sys.argv[1:])]),
+        "seed": a.seed, "out": str(out), "train_rc": train.returncode, "timed_out": timed_out,
+        "wall_s": round(time.time() - t_start, 1),
+        "updates": int(metrics[-1]["updates"]) if metrics else 0, "updates_target": updates,
+        "restarts": {n: max(0, run.starts(n) - 1) for n in names},
+        "faults": [{k: v for k, v in e.items() if k != "wall"} for e in done_events],
+        "batches": actor_accounting(run, actors, outages),
+        "rejected_batches_by_kind": kinds,
+        "rejected_episodes": sum(d["rejected_episodes"] for d in ingest),
+        "learner_runs": len(ingest),
+        "final_success_rate": success,
+        "orphans": run_processes(out),
+    }
+    print(json.dumps(report, indent=1))
+    (out / "chaos.json").write_text(json.dumps(report, indent=1) + "\n")
+    return 0 if train.returncode == 0 and not report["orphans"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
