@@ -22,6 +22,11 @@
   (pdsac_actor.lockstep.BatchLockstepSim): one policy forward for all N per step, per env the
   NavTask and an NStepBuilder (pdsac_actor.batch.BatchEpisodes), finished envs reset in the
   next command. A sim timeout aborts all N episodes and resets them with backoff.
+- Every sim state is checked with NavTask.check_state before it becomes an observation: values
+  the world cannot produce abort the episode(s) (counted, throttled warning).
+- auth_key_file (or $HYDRONE_AUTH_KEY_FILE) set: weights are taken only when signed by the
+  learner and not replayed (pdsac_learner.auth.WeightsGuard); batches and episodes are signed
+  for the learner's run nonce when sent (batches wait in the outbox until a nonce is known).
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
   at exit), exit code 0.
 """

@@ -12,6 +12,10 @@
   PolicyWeights every `weights_every` updates (reliable + transient local, depth 1), writes a
   checkpoint every `checkpoint_every` updates and at exit (atomic, newest `keep_checkpoints`
   kept), and stops at `max_updates` or SIGINT / SIGTERM.
+- auth_key_file (or $HYDRONE_AUTH_KEY_FILE) set: only experience and episodes signed for this
+  process's run nonce, not replayed, are taken (pdsac_learner.auth); weights are signed, and a
+  version-0 PolicyWeights without data announces the nonce at start. Per actor session
+  bookkeeping and rejections by kind: run_dir/ingest/<nonce>.json.
 - After max_updates it waits for `final_eval_episodes` evaluator episodes played with the final
   weights and writes their success rate to run_dir/final_eval.json.
 - `resume:=true` continues from the newest checkpoint in run_dir: update counter, optimizers,
@@ -338,9 +342,10 @@ class Learner:
         self.last_sequence: dict[int, int] = {}
         self.missing_batches = 0
         # Authentic batches per (actor_id, actor_session): run_dir/ingest/<nonce>.json
-        self.sessions: dict[tuple[int, int], dict[str, int]] = {}
+        from pdsac_learner.ingest import IngestLog
+
+        self.ingest = IngestLog(self.run_dir / "ingest", self.auth.nonce, self.auth.enabled)
         self.rejected_episodes = 0
-        self._ingest_written = 0.0
         self.eval_returns: deque = deque(maxlen=100)  # the paper's moving-average window
         self.eval_successes: deque = deque(maxlen=100)
         self.final_eval: list[tuple[float, bool]] = []
@@ -427,14 +432,14 @@ class Learner:
         if forged:
             self._reject(forged)
             return
-        session = self._session(msg)
+        session = self.ingest.seen(msg.actor_id, msg.actor_session, msg.sequence)
         try:
             rows = self.validate(msg)
         except InvalidBatch as err:
-            session["rejected"] += 1
+            self.ingest.count(session, accepted=False)
             self._reject(str(err))
             return
-        session["accepted"] += 1
+        self.ingest.count(session, accepted=True)
         self.replay.add(rows["obs"], rows["actions"], rows["rewards"], rows["next_obs"],
                         rows["n_steps"], rows["terminated"], rows.get("priorities"))
         with self.lock:
@@ -447,42 +452,14 @@ class Learner:
                 self.missing_batches += msg.sequence - previous - 1
             self.last_sequence[msg.actor_id] = int(msg.sequence)
         self.data_ready.set()
-        if time.monotonic() - self._ingest_written >= 2.0:
+        if self.ingest.due():
             self.write_ingest()
 
-    def _session(self, msg) -> dict:
-        """Bookkeeping of an authentic batch's (actor_id, actor_session): the runs of
-        consecutive sequences seen (at most 256 kept), so that gaps can be told apart."""
-        key, sequence = (int(msg.actor_id), int(msg.actor_session)), int(msg.sequence)
-        with self.lock:
-            entry = self.sessions.get(key)
-            if entry is None:
-                if len(self.sessions) >= 4096:  # bounded: unsigned graphs accept any session
-                    self.sessions.pop(next(iter(self.sessions)))
-                entry = self.sessions[key] = {"accepted": 0, "rejected": 0, "runs": []}
-            runs = entry["runs"]
-            if runs and runs[-1][1] + 1 == sequence:
-                runs[-1][1] = sequence
-            else:
-                runs.append([sequence, sequence])
-                del runs[:-256]
-        return entry
-
     def write_ingest(self) -> None:
-        """run_dir/ingest/<run nonce>.json: per (actor, session) the batches seen, and the
-        rejection counts by kind (read by pdsac_learner.chaos across learner restarts)."""
-        self._ingest_written = time.monotonic()
+        """run_dir/ingest/<run nonce>.json (pdsac_learner.ingest; read by pdsac_learner.chaos)."""
         with self.lock:
-            data = {"nonce": f"{self.auth.nonce:016x}", "signed": self.auth.enabled,
-                    "rejected_batches": self.rejected, "reject_kinds": dict(self.reject_reasons),
-                    "rejected_episodes": self.rejected_episodes,
-                    "sessions": [{"actor_id": a, "session": f"{s:016x}",
-                                  "accepted": v["accepted"], "rejected": v["rejected"],
-                                  "runs": [list(r) for r in v["runs"]]}
-                                 for (a, s), v in self.sessions.items()]}
-        path = self.run_dir / "ingest" / f"{data['nonce']}.json"
-        path.parent.mkdir(exist_ok=True)
-        write_json_atomic(path, data)
+            counts = (self.rejected, dict(self.reject_reasons), self.rejected_episodes)
+        self.ingest.write(*counts)
 
     def _reject(self, reason: str) -> None:
         with self.lock:
