@@ -159,3 +159,16 @@ def test_digest_covers_every_field_but_the_signature():
     changed = batch("valid")
     changed.header.stamp.sec = 1
     assert signer.digest(changed) != base
+
+
+def test_train_sh_refuses_a_bad_key_file_before_starting_anything(tmp_path):
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    loose = key_file(tmp_path, mode=0o644)
+    for args, message in ((["--auth-key-file", str(loose)], "chmod 600"),
+                          (["--auth-key-file", str(tmp_path / "none.key")], "does not exist")):
+        done = subprocess.run(["bash", os.path.join(repo, "scripts", "train.sh"), "--out",
+                               str(tmp_path / "run"), *args], capture_output=True, text=True,
+                              timeout=120)
+        assert done.returncode == 2 and message in done.stderr, done.stderr
+        assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+        assert not (tmp_path / "run" / "logs" / "learner.log").exists()  # nothing started
