@@ -355,10 +355,11 @@ class BatchClient:
     """The test's side of batch/cmd -> batch/state: the project's BatchLockstepClient (one per
     batch size, so a batch that does not fit can be sent), whose raw replies the test reads."""
 
-    def __init__(self, domain: int, namespace: str = "/hydrone") -> None:
+    def __init__(self, domain: int, n_envs: int, namespace: str = "/hydrone") -> None:
         self.conn = SimConnection(domain, "test_batch_client", namespace)
         self.node = self.conn.node
         self.clients: dict[int, BatchLockstepClient] = {}
+        self.client(n_envs)
 
     def client(self, n_envs: int) -> BatchLockstepClient:
         if n_envs not in self.clients:
@@ -402,8 +403,7 @@ def test_batch_topics_equal_in_process_envs_and_env0_single_interface(
 
     n = 3
     proc = procs.start(sim_command("-p", "world:=env2", "-p", f"n_envs:={n}"), env=ros_env)
-    batch = BatchClient(ros_domain_env)
-    batch.client(n)
+    batch = BatchClient(ros_domain_env, n)
     envs = [HydroneNavEnv(world="env2") for _ in range(n)]
     try:
         assert batch.spin_until(batch.connected, 30.0), "batch topics not matched"
@@ -492,8 +492,7 @@ def test_vertical_rangefinders_through_ros_equal_in_process_env(procs, ros_env,
     cfg = {"vertical_rangefinders": True}
     envs = [HydroneNavEnv(world="env3", sim_config=cfg) for _ in range(2)]
     sim = client(vertical=True)
-    batch = BatchClient(ros_domain_env)
-    batch.client(2)
+    batch = BatchClient(ros_domain_env, 2)
     try:
         sim.wait_connected(30.0)
         obs, info = envs[0].reset(seed=3)

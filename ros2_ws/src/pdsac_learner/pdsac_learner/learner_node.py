@@ -3,14 +3,19 @@
 `ros2 run pdsac_learner learner --ros-args -p method:=pdsac-p -p world:=env1 -p run_dir:=runs/x`
 
 - Ingestion runs on its own executor thread: every /pdsac/experience TransitionBatch is
-  validated (dimensions, lengths, finite numbers, actions in [-1, 1], n-step rewards within the
-  task's bounds, n_steps in 1..n_step, known exploring actor) and either added to the
+  validated (dimensions, lengths, finite numbers, actions in [-1, 1], observations within the
+  task's NavTask.observation_bounds(), n-step rewards within the task's bounds, n_steps in
+  1..n_step, known exploring actor) and either added to the
   (thread-safe) replay or dropped with a counter and a throttled log line.
 - The main thread trains at `replay_ratio` updates per inserted transition once the replay holds
   `min_replay` (sac.ReplayRatio: the learner waits when the actors are behind), publishes
   PolicyWeights every `weights_every` updates (reliable + transient local, depth 1), writes a
   checkpoint every `checkpoint_every` updates and at exit (atomic, newest `keep_checkpoints`
   kept), and stops at `max_updates` or SIGINT / SIGTERM.
+- auth_key_file (or $HYDRONE_AUTH_KEY_FILE) set: only experience and episodes signed for this
+  process's run nonce, not replayed, are taken (pdsac_learner.auth); weights are signed, and a
+  version-0 PolicyWeights without data announces the nonce at start. Per actor session
+  bookkeeping and rejections by kind: run_dir/ingest/<nonce>.json.
 - After max_updates it waits for `final_eval_episodes` evaluator episodes played with the final
   weights and writes their success rate to run_dir/final_eval.json.
 - `resume:=true` continues from the newest checkpoint in run_dir: update counter, optimizers,
@@ -74,9 +79,18 @@ class BatchValidator:
     """Turns a TransitionBatch into replay rows, or raises InvalidBatch (no per-element loops)."""
 
     def __init__(self, obs_dim: int, act_dim: int, n_step: int, bounds, explorer_ids,
-                 max_rows: int) -> None:
+                 max_rows: int, obs_bounds=None) -> None:
         self.obs_dim, self.act_dim, self.n_step = obs_dim, act_dim, n_step
         self.low, self.high = bounds
+        # NavTask.observation_bounds(): what the actors' task can produce (float32 rounding
+        # of the normalisation and of pi kept as slack).
+        self.obs_low = self.obs_high = None
+        if obs_bounds is not None:
+            low, high = (np.asarray(b, np.float32) for b in obs_bounds)
+            if low.shape != (obs_dim,) or high.shape != (obs_dim,):
+                raise ValueError(f"observation bounds of shape {low.shape}, expected ({obs_dim},)")
+            slack = 1e-5 * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
+            self.obs_low, self.obs_high = low - slack, high + slack
         self.explorer_ids = frozenset(explorer_ids)
         self.max_rows = max_rows
 
@@ -109,6 +123,16 @@ class BatchValidator:
                 raise InvalidBatch(f"{name} has NaN or inf")
         if np.abs(rows["actions"]).max() > 1.0 + 1e-6:
             raise InvalidBatch("actions outside [-1, 1]")
+        if self.obs_low is not None:
+            for name in ("obs", "next_obs"):
+                out = (rows[name] < self.obs_low) | (rows[name] > self.obs_high)
+                if out.any():
+                    column = int(np.flatnonzero(out.any(axis=0))[0])
+                    raise InvalidBatch(f"{name} outside the task's observation bounds "
+                                       f"(column {column}: {float(rows[name][:, column].min()):.4g}"
+                                       f"..{float(rows[name][:, column].max()):.4g}, allowed "
+                                       f"{float(self.obs_low[column]):.4g}.."
+                                       f"{float(self.obs_high[column]):.4g})")
         k = rows["n_steps"]
         if k.min() < 1 or k.max() > self.n_step:
             raise InvalidBatch(f"n_steps outside 1..{self.n_step}")
@@ -271,8 +295,13 @@ class Learner:
         self.validate = BatchValidator(
             self.obs_dim, self.act_dim, cfg["n_step"],
             reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
-            explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"])
+            explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"],
+            obs_bounds=task.observation_bounds())
         self.known_actors = frozenset(range(n_actors))
+        from pdsac_learner.auth import Authenticator, key_file, load_key
+
+        key_path = key_file(params["auth_key_file"])  # AuthError (a ValueError): one line
+        self.auth = Authenticator(load_key(key_path) if key_path else None)
         self.agent = Agent(cfg, self.obs_dim, self.act_dim, mirror=task.mirror(),
                            log=self.log.warning)  # compile fallback: one warning line
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
@@ -299,6 +328,11 @@ class Learner:
         self.lag_sum = self.lag_batches = 0
         self.last_sequence: dict[int, int] = {}
         self.missing_batches = 0
+        # Authentic batches per (actor_id, actor_session): run_dir/ingest/<nonce>.json
+        from pdsac_learner.ingest import IngestLog
+
+        self.ingest = IngestLog(self.run_dir / "ingest", self.auth.nonce, self.auth.enabled)
+        self.rejected_episodes = 0
         self.eval_returns: deque = deque(maxlen=100)  # the paper's moving-average window
         self.eval_successes: deque = deque(maxlen=100)
         self.final_eval: list[tuple[float, bool]] = []
@@ -314,8 +348,10 @@ class Learner:
         node.create_subscription(EpisodeStats, "/pdsac/episodes", self.on_episode, reliable)
 
         self._open_logs()
-        if self.version > 0:  # resumed: actors get the restored weights at once
-            self.publish_weights(bump=False)
+        if self.version > 0 or self.auth.enabled:  # resumed: actors get the restored weights
+            self.publish_weights(bump=False)  # at once; version 0: announces the run nonce
+        self.log.info(f"experience and weights {'signed' if self.auth.enabled else 'NOT signed'}"
+                      f" (auth key {key_path or 'none'}), run nonce {self.auth.nonce:016x}")
 
     # --- checkpoints -----------------------------------------------------------------------
     def _restore_or_refuse(self) -> None:
@@ -379,11 +415,18 @@ class Learner:
 
     # --- ingestion (executor thread) -------------------------------------------------------
     def on_batch(self, msg) -> None:
+        forged = self.auth.check(msg, msg.sequence)
+        if forged:
+            self._reject(forged)
+            return
+        session = self.ingest.seen(msg.actor_id, msg.actor_session, msg.sequence)
         try:
             rows = self.validate(msg)
         except InvalidBatch as err:
+            self.ingest.count(session, accepted=False)
             self._reject(str(err))
             return
+        self.ingest.count(session, accepted=True)
         self.replay.add(rows["obs"], rows["actions"], rows["rewards"], rows["next_obs"],
                         rows["n_steps"], rows["terminated"], rows.get("priorities"))
         with self.lock:
@@ -396,6 +439,14 @@ class Learner:
                 self.missing_batches += msg.sequence - previous - 1
             self.last_sequence[msg.actor_id] = int(msg.sequence)
         self.data_ready.set()
+        if self.ingest.due():
+            self.write_ingest()
+
+    def write_ingest(self) -> None:
+        """run_dir/ingest/<run nonce>.json (pdsac_learner.ingest; read by pdsac_learner.chaos)."""
+        with self.lock:
+            counts = (self.rejected, dict(self.reject_reasons), self.rejected_episodes)
+        self.ingest.write(*counts)
 
     def _reject(self, reason: str) -> None:
         with self.lock:
@@ -411,6 +462,13 @@ class Learner:
 
     def on_episode(self, msg) -> None:
         if msg.actor_id not in self.known_actors:
+            return
+        forged = self.auth.check(msg, msg.episode)
+        if forged:
+            with self.lock:
+                self.rejected_episodes += 1
+            self.log.warning(f"rejected {self.rejected_episodes} episode messages so far "
+                             f"(last: {forged})", throttle_duration_sec=5.0)
             return
         success = msg.outcome == type(msg).OUTCOME_ARRIVED  # the message's own constants
         row = {"wall_time": f"{time.time():.3f}", "learner_updates": self.agent.updates,
@@ -439,7 +497,11 @@ class Learner:
         if bump:
             self.version += 1
         stamp = self.node.get_clock().now().to_msg()
-        self.weights_pub.publish(policy_message(self.agent, self.version, stamp))
+        msg = policy_message(self.agent, self.version, stamp)
+        if self.version == 0:  # no weights yet: the message only announces the nonce
+            msg.architecture, msg.data = "", array.array("f")
+        self.auth.sign_weights(msg)
+        self.weights_pub.publish(msg)
 
     def owed_updates(self) -> int:
         with self.lock:
@@ -553,6 +615,7 @@ class Learner:
 
     def close(self) -> None:
         self.report()  # the final state is the last metrics.csv row
+        self.write_ingest()
         self.save_checkpoint()
         with self.lock:
             self.tb.close()
