@@ -19,6 +19,7 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
         python3-venv \
         python3-colcon-common-extensions \
         tini \
+        ros-jazzy-action-msgs \
         ros-jazzy-ament-cmake \
         ros-jazzy-ament-index-python \
         ros-jazzy-builtin-interfaces \
@@ -61,7 +62,9 @@ RUN pip install --no-cache-dir --disable-pip-version-check \
         rich==15.0.0 \
         tqdm==4.70.1 \
         rosbags==0.11.9 \
-        pyyaml==6.0.4
+        onnx==1.23.2 \
+        onnxruntime==1.32.0 \
+        pyyaml==6.0.5
 
 # The workspace, built by colcon running on the venv's Python (colcon builds with
 # sys.executable), so the executables' shebangs name the venv interpreter and `ros2 run` starts

@@ -6,6 +6,7 @@ find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TransitionBatch.msg"
@@ -15,13 +16,16 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/CommandBatch.msg"
   "msg/StateBatch.msg"
   "srv/ResetSim.srv"
-  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
+  "action/NavigateToPoint.action"
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs action_msgs
 )
 
 # The pip wheels of ROS 2 Jazzy record the include directory of the machine that built them
 # (/opt/python/cp311-cp311/include/python3.11) in their exported CMake targets, so CMake's
 # generate step fails with "non-existent path". Drop include directories that do not exist
 # from every imported target; on a normal ROS install every path exists and nothing changes.
+# An action pulls in action_msgs, unique_identifier_msgs and builtin_interfaces, whose targets
+# are imported into this directory too, so the same pass covers them.
 function(hydrone_drop_missing_include_dirs)
   get_property(_targets DIRECTORY PROPERTY IMPORTED_TARGETS)
   foreach(_dir ${ARGN})

@@ -3,7 +3,7 @@
 <package format="3">
   <name>hydrone_msgs</name>
   <version>0.1.0</version>
-  <description>Interfaces of the Hydrone PDSAC node graph: experience batches, policy weights, episode statistics and the simulator's reset service.</description>
+  <description>Interfaces of the Hydrone PDSAC node graph: experience batches, policy weights, episode statistics, the simulator's reset service and the navigator's NavigateToPoint action.</description>
   <maintainer email="maintainers@hydrone-pdsac.org">Hydrone PDSAC maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -13,6 +13,7 @@
   <depend>builtin_interfaces</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>action_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
   <member_of_group>rosidl_interface_packages</member_of_group>

@@ -14,6 +14,7 @@
   <exec_depend>hydrone_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-onnx-pip</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -27,6 +27,7 @@ setup(
             "eval_run = pdsac_learner.eval_run:main",
             "episode_stats = pdsac_learner.episode_stats:main",
             "q_grid = pdsac_learner.q_grid:main",
+            "export = pdsac_learner.export:main",
         ],
     },
 )

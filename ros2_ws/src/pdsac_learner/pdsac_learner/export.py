@@ -1,0 +1,315 @@
+"""Export a checkpoint's deterministic policy (tanh of the Gaussian mean) as ONNX, with what a
+robot needs to feed it inside the file.
+
+    python -m pdsac_learner.export --checkpoint runs/NAME/checkpoints/ckpt_000016000.pt \
+        --out policy.onnx [--sim-config runs/NAME/sim_params.yaml]
+    ros2 run pdsac_learner export --ros-args -p checkpoint:=CKPT -p out:=policy.onnx \
+        [-p sim_config:=FILE]
+
+The graph: input `obs` float32[batch, obs_dim] -> output `action` float32[batch, act_dim] in
+[-1, 1], order [linear_x, angular_z, linear_z] (hydrone_sim.task), made by torch.onnx's
+TorchScript exporter (dynamo=False: the dynamo exporter needs onnxscript, and an MLP gains
+nothing from it). The metadata is one JSON document in the model's metadata_props under
+METADATA_KEY (onnxruntime: session.get_modelmeta().custom_metadata_map):
+
+    format, version          "hydrone-policy", 1
+    obs_dim, act_dim
+    observation              n_beams, fov, angle_min, angle_increment (the lidar fan, as
+                             hydrone_sim.physics lays it out), range_min, range_max,
+                             vertical_rangefinders, include_prev_action, layout (name, start,
+                             size of each block, as NavTask.observe writes them)
+    action                   order, low/high (-1, 1), limits (m/s, rad/s, m/s: the scale of
+                             NavTask.action_to_cmd)
+    control_period           s per control step the policy was trained at
+    sim_config, task_config  every SimConfig / TaskConfig field the policy was trained with
+    task_source              the file those came from (the run's sim_params.yaml when train.sh
+                             wrote one, else config/sim.yaml's defaults)
+    training                 method, world, updates (the checkpoint's learner updates),
+                             env_steps, policy_version, checkpoint (path, sha256)
+
+The task settings: a checkpoint holds the learner config (world, method) but not the sim
+settings; train.sh writes those to <run>/sim_params.yaml only when --sim-param was given, so
+the default is that file when it sits in the checkpoint's run folder, else config/sim.yaml.
+The observation size they give must equal the policy's input size, or the export refuses.
+
+Library API: build_metadata(checkpoint, sim_config=None) -> (metadata dict, CheckpointPolicy);
+export_policy(checkpoint, out, sim_config=None) -> (Path, metadata); lidar_fan(n_beams, fov);
+ExportError. The reader is pdsac_actor.onnx_policy (onnxruntime, no torch). The file is written atomically (pdsac_learner.atomic).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import hashlib
+import io
+import json
+import math
+import sys
+from pathlib import Path
+
+METADATA_KEY = "hydrone_policy"
+FORMAT = "hydrone-policy"
+VERSION = 1
+OPSET = 17
+ACTION_ORDER = ("linear_x", "angular_z", "linear_z")
+
+
+class ExportError(Exception):
+    """Bad input; the message is the one line the user sees."""
+
+
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split()) or type(err).__name__
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def default_sim_config(checkpoint: Path) -> Path | None:
+    """<run>/sim_params.yaml for runs/<run>/checkpoints/ckpt_*.pt (or a file next to the
+    checkpoint), when it exists."""
+    run = checkpoint.parent.parent if checkpoint.parent.name == "checkpoints" else checkpoint.parent
+    for candidate in (run / "sim_params.yaml", checkpoint.parent / "sim_params.yaml"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def lidar_fan(n_beams: int, fov: float) -> tuple[float, float]:
+    """(angle_min, angle_increment) of the fan hydrone_sim.physics.DroneSim casts: centred on
+    the heading; a full circle spaces n beams by fov / n, a partial fan by fov / (n - 1)."""
+    full = fov >= 2 * math.pi - 1e-9
+    increment = fov / n_beams if full else fov / max(n_beams - 1, 1)
+    return -increment * (n_beams - 1) / 2, increment
+
+
+def observation_layout(task) -> list[dict]:
+    """The blocks of NavTask.observe's output, in order."""
+    blocks = [("ranges", task.n_beams, "horizontal lidar / range_max, clipped to [0, 1]")]
+    if task.n_ranges > task.n_beams:
+        blocks.append(("vertical_ranges", 2, "up, down rangefinders / range_max"))
+    blocks += [("distance", 1, "m, 3-D distance to the goal"),
+               ("yaw_error", 1, "rad, atan2(dy, dx) - yaw, wrapped"),
+               ("elevation_error", 1, "rad, atan2(dz, hypot(dx, dy)) - pitch, wrapped")]
+    if task.config.include_prev_action:
+        blocks.append(("prev_action", 3, "previous action in [-1, 1]"))
+    out, start = [], 0
+    for name, size, doc in blocks:
+        out.append({"name": name, "start": start, "size": size, "doc": doc})
+        start += size
+    return out
+
+
+def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None):
+    """(metadata, CheckpointPolicy) of a checkpoint; ExportError with one line when the
+    checkpoint is unusable or the task settings do not fit its policy."""
+    from hydrone_sim.config import default_params_path, load_sim_params
+    from hydrone_sim.task import NavTask
+
+    from pdsac_learner.evaluate import CheckpointPolicy, EvaluationError
+
+    checkpoint = Path(checkpoint).expanduser()
+    try:
+        policy = CheckpointPolicy(checkpoint)
+    except EvaluationError as err:
+        raise ExportError(str(err)) from None
+    source = Path(sim_config).expanduser() if sim_config else default_sim_config(checkpoint)
+    world = policy.config.get("world") or policy.extra.get("world") or "env1"
+    try:
+        sim_cfg, task_cfg = load_sim_params(source, {"world": str(world)})
+    except ValueError as err:
+        raise ExportError(_one_line(err)) from None
+    task = NavTask(None, task_cfg, sim_cfg)
+    if task.obs_dim != policy.policy.obs_dim or task.act_dim != policy.policy.act_dim:
+        raise ExportError(
+            f"checkpoint {checkpoint} has a policy for {policy.policy.obs_dim} inputs, but the "
+            f"task settings of {source or default_params_path()} give {task.obs_dim}; pass the "
+            f"run's settings with --sim-config / -p sim_config:=FILE")
+    angle_min, increment = lidar_fan(sim_cfg.n_beams, sim_cfg.fov)
+    extra = policy.extra
+    meta = {
+        "format": FORMAT,
+        "version": VERSION,
+        "obs_dim": task.obs_dim,
+        "act_dim": task.act_dim,
+        "observation": {
+            "n_beams": sim_cfg.n_beams, "fov": sim_cfg.fov, "angle_min": angle_min,
+            "angle_increment": increment, "range_min": sim_cfg.range_min,
+            "range_max": sim_cfg.range_max,
+            "vertical_rangefinders": sim_cfg.vertical_rangefinders,
+            "include_prev_action": task_cfg.include_prev_action,
+            "layout": observation_layout(task),
+        },
+        "action": {
+            "order": list(ACTION_ORDER), "low": -1.0, "high": 1.0,
+            "limits": {"linear_x": sim_cfg.max_linear, "angular_z": sim_cfg.max_angular,
+                       "linear_z": sim_cfg.max_vertical},
+            "units": {"linear_x": "m/s", "angular_z": "rad/s", "linear_z": "m/s"},
+        },
+        "control_period": sim_cfg.control_period,
+        "sim_config": dataclasses.asdict(sim_cfg),
+        "task_config": dataclasses.asdict(task_cfg),
+        "task_source": str(source) if source else f"defaults ({default_params_path()})",
+        "training": {
+            "method": policy.config.get("method", extra.get("method", "")),
+            "world": str(world),
+            "updates": policy.updates,
+            "env_steps": int(extra.get("env_steps", 0)),
+            "policy_version": int(extra.get("policy_version", 0)),
+            "checkpoint": str(checkpoint),
+            "checkpoint_sha256": _sha256(checkpoint),
+        },
+    }
+    return meta, policy
+
+
+def deterministic_module(policy):
+    """The torch module obs -> tanh(mean(obs)) (GaussianPolicy.deterministic) to export."""
+    from torch import nn
+
+    class DeterministicActor(nn.Module):
+        def __init__(self) -> None:
+            super().__init__()
+            self.net, self.act_dim = policy.net, policy.act_dim
+
+        def forward(self, obs):
+            return (self.net(obs)[..., : self.act_dim]).tanh()
+
+    return DeterministicActor().eval()
+
+
+def onnx_bytes(policy, meta: dict) -> bytes:
+    """The serialized ONNX model of policy's deterministic action, metadata attached."""
+    import warnings
+
+    import onnx
+    import torch
+
+    actor = deterministic_module(policy)
+    buf = io.BytesIO()
+    with warnings.catch_warnings():  # the TorchScript exporter's deprecation notice
+        warnings.simplefilter("ignore")
+        torch.onnx.export(actor, (torch.zeros(1, policy.obs_dim),), buf, dynamo=False,
+                          input_names=["obs"], output_names=["action"], opset_version=OPSET,
+                          dynamic_axes={"obs": {0: "batch"}, "action": {0: "batch"}})
+    model = onnx.load_from_string(buf.getvalue())
+    model.producer_name = "pdsac_learner.export"
+    model.doc_string = ("Hydrone PDSAC deterministic policy: obs float32[batch, obs_dim] -> "
+                        "action float32[batch, act_dim] in [-1, 1]; metadata_props "
+                        f"'{METADATA_KEY}' holds the observation layout and task (JSON).")
+    entry = model.metadata_props.add()
+    entry.key, entry.value = METADATA_KEY, json.dumps(meta, sort_keys=True)
+    onnx.checker.check_model(model)
+    return model.SerializeToString()
+
+
+def export_policy(checkpoint: str | Path, out: str | Path, sim_config: str | Path | None = None):
+    """Writes the ONNX file atomically; returns (path, metadata)."""
+    from pdsac_learner.atomic import write_atomic
+
+    meta, policy = build_metadata(checkpoint, sim_config)
+    data = onnx_bytes(policy.policy, meta)
+    out = Path(out).expanduser()
+    if out.is_dir():
+        raise ExportError(f"output {out} is a folder; give a file name such as policy.onnx")
+    try:
+        write_atomic(out, lambda f: f.write(data))
+    except OSError as err:
+        raise ExportError(f"cannot write {out}: {err.strerror or _one_line(err)}") from None
+    return out, meta
+
+
+# --- command line ---------------------------------------------------------------------------
+
+PARAMS = {  # name -> description (all strings, default "")
+    "checkpoint": "learner checkpoint (.pt) to export",
+    "out": "ONNX file to write; empty: the checkpoint's name with .onnx",
+    "sim_config": "task settings the policy was trained with (a run's sim_params.yaml); "
+                  "empty: <run>/sim_params.yaml when present, else config/sim.yaml",
+}
+
+
+def params_from_ros_args(argv: list[str]) -> dict:
+    """-p name:=value / --params-file, read by a node that declares each with a descriptor."""
+    import rclpy
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.exceptions import ParameterException
+
+    for i, arg in enumerate(argv[:-1]):  # rclpy ignores overrides of undeclared parameters
+        if arg in ("-p", "--param") and argv[i + 1].partition(":=")[0] not in PARAMS:
+            raise ExportError(f"unknown parameter {argv[i + 1].partition(':=')[0]!r} "
+                              f"(parameters: {', '.join(PARAMS)})")
+    context = rclpy.context.Context()
+    try:
+        rclpy.init(args=argv, context=context)
+    except Exception as err:  # rclpy's RCLInvalidROSArgsError is in a private module
+        raise ExportError(f"bad ROS arguments: {_one_line(err).split(', at /')[0]}") from None
+    try:
+        node = rclpy.create_node("export", context=context)
+        params = {}
+        for name, doc in PARAMS.items():
+            try:
+                params[name] = node.declare_parameter(
+                    name, "", ParameterDescriptor(description=doc, read_only=True)).value
+            except ParameterException as err:
+                raise ExportError(f"parameter {name}: {_one_line(err)}") from None
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+    return params
+
+
+def params_from_cli(argv: list[str]) -> dict:
+    parser = argparse.ArgumentParser(
+        prog="export", description="Export a checkpoint's deterministic policy as ONNX, "
+        "with its observation layout and task settings in the file's metadata.")
+    parser.add_argument("--checkpoint", default="", help=PARAMS["checkpoint"])
+    parser.add_argument("--out", default="", help=PARAMS["out"])
+    parser.add_argument("--sim-config", dest="sim_config", default="", help=PARAMS["sim_config"])
+    return vars(parser.parse_args(argv))
+
+
+def run(params: dict) -> int:
+    if not params["checkpoint"]:
+        raise ExportError("no checkpoint given (--checkpoint PATH or -p checkpoint:=PATH)")
+    checkpoint = Path(params["checkpoint"]).expanduser()
+    out = Path(params["out"]) if params["out"] else checkpoint.with_suffix(".onnx")
+    path, meta = export_policy(checkpoint, out, params["sim_config"] or None)
+    obs = meta["observation"]
+    print(f"{path}: obs_dim {meta['obs_dim']} ({obs['n_beams']} beams, fov {obs['fov']:.4f} "
+          f"rad, vertical {str(obs['vertical_rangefinders']).lower()}, prev action "
+          f"{str(obs['include_prev_action']).lower()}), act_dim {meta['act_dim']}, "
+          f"{meta['training']['updates']} updates, task from {meta['task_source']}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    try:
+        if "--ros-args" in argv:
+            from rclpy.utilities import remove_ros_args
+
+            extra = remove_ros_args(argv)[1:]
+            if extra:
+                raise ExportError(f"unexpected arguments {extra}; use --ros-args "
+                                  "-p name:=value (or the plain --name value CLI)")
+            params = params_from_ros_args(argv)
+        else:
+            params = params_from_cli(argv[1:])
+        return run(params)
+    except ExportError as err:
+        print(f"export: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("export: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
