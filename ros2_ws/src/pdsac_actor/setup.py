@@ -17,11 +17,13 @@ setup(
     zip_safe=True,
     maintainer="Hydrone PDSAC maintainers",
     maintainer_email="maintainers@hydrone-pdsac.org",
-    description="PDSAC actor: runs episodes against its own sim on its own ROS domain and sends experience to the learner.",
+    description="PDSAC actor: runs episodes against its own sim on its own ROS domain and sends experience to the learner; the navigator flies an exported policy in real time.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
             "actor = pdsac_actor.actor_node:main",
+            "navigator = pdsac_actor.navigator_node:main",
+            "send_goal = pdsac_actor.goal_client:main",
         ],
     },
 )
