@@ -233,10 +233,12 @@ class NavigatorNode(Node):
                                           time_flown=float(out.feedback.time_flown))
             self._goals[out.feedback.goal_id][0].publish_feedback(fb)
         for end in out.ended:
-            log = self.get_logger().info if end.outcome == "arrived" else \
-                self.get_logger().warning
-            log(f"goal {end.goal_id}: {end.message} (distance {end.distance:.2f} m, "
-                f"{end.time_flown:.1f} s flown)")
+            text = (f"goal {end.goal_id}: {end.message} (distance {end.distance:.2f} m, "
+                    f"{end.time_flown:.1f} s flown)")
+            if end.outcome == "arrived":  # one call site per severity (rclpy requires it)
+                self.get_logger().info(text)
+            else:
+                self.get_logger().warning(text)
             if end.goal_id in self._goals:
                 self._goals[end.goal_id][1].set_result(end)
 
