@@ -4,7 +4,7 @@ SHELL := /bin/bash
 IN_ENV := scripts/in_env.sh
 ARGS ?=
 
-.PHONY: setup test lint train bench-sim bench-learner bench-graph reproduce lock clean
+.PHONY: setup test lint train bench-sim bench-learner bench-graph bench-navigator reproduce lock clean
 
 setup:
 	@scripts/bootstrap.sh
@@ -26,6 +26,9 @@ bench-learner: setup
 
 bench-graph: setup
 	@$(IN_ENV) python -m pdsac_learner.bench_graph $(ARGS)
+
+bench-navigator: setup
+	@$(IN_ENV) python -m pdsac_actor.bench_navigator $(ARGS)
 
 reproduce: setup
 	@scripts/reproduce.sh $(ARGS)

@@ -35,10 +35,10 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import PointStamped, Twist
 from hydrone_msgs.action import NavigateToPoint
+from hydrone_sim.sim_node import FastSpinner
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
@@ -122,8 +122,9 @@ class NavigatorNode(Node):
 
         self.cmd_pub = self.create_publisher(
             Twist, "cmd_vel", QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        self.create_subscription(LaserScan, "scan", self.on_scan, qos_profile_sensor_data)
-        self.create_subscription(Odometry, "odom", self.on_odom, qos_profile_sensor_data)
+        self.hot = [  # taken by the spinner directly (see main)
+            self.create_subscription(LaserScan, "scan", self.on_scan, qos_profile_sensor_data),
+            self.create_subscription(Odometry, "odom", self.on_odom, qos_profile_sensor_data)]
         for i, name in enumerate(("range/up", "range/down")[: self.core.n_vertical]):
             self.create_subscription(Range, name, lambda m, i=i: self.on_range(i, m),
                                      qos_profile_sensor_data)
@@ -133,8 +134,10 @@ class NavigatorNode(Node):
             self, NavigateToPoint, "navigate_to_point", execute_callback=self.execute,
             goal_callback=self.on_goal_request, handle_accepted_callback=self.on_accepted,
             cancel_callback=self.on_cancel)
-        # A steady clock: the timer runs in wall time even with use_sim_time.
-        self.create_timer(1.0 / rate, self.on_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.timer_period = 1.0 / rate  # the wall-clock timer of main's loop (on_timer)
+        # Until then main's loop also spins the executor itself: the action server's tasks
+        # (execute, result replies) run there, and the FastSpinner wakes it only for entities.
+        self.executor_due = 0.0
         obs = meta["observation"]
         self.get_logger().info(
             f"{loaded.kind} policy {p['policy']}: {obs['n_beams']} beams, obs_dim "
@@ -200,6 +203,7 @@ class NavigatorNode(Node):
         self.get_logger().info(f"goal {goal_id} (action): {xyz.round(3).tolist()}")
         self.apply(out)  # the preempted goal ends first
         handle.execute()
+        self.executor_due = time.monotonic() + 1.0
 
     def on_cancel(self, handle) -> CancelResponse:
         goal_id = self._handle_ids.get(bytes(handle.goal_id.uuid))
@@ -241,6 +245,7 @@ class NavigatorNode(Node):
                 self.get_logger().warning(text)
             if end.goal_id in self._goals:
                 self._goals[end.goal_id][1].set_result(end)
+                self.executor_due = time.monotonic() + 1.0
 
     def shutdown(self) -> None:
         """Zero command, the running goal aborted, results delivered; then the publisher
@@ -275,8 +280,18 @@ def main(argv: list[str] | None = None) -> int:
         node = NavigatorNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        # The hot subscriptions (scan, odom) are taken straight from the wait set, and the
+        # wall-clock timer (time.monotonic) runs in this loop: an rclpy timer and the executor's
+        # path for each message cost ~0.5 ms of CPU per control step more (bench_navigator).
+        spinner = FastSpinner(node, executor, hot=node.hot)
+        next_tick = time.monotonic() + node.timer_period
         while not stop and not node.fatal:
-            executor.spin_once(timeout_sec=0.1)
+            spinner.spin_once(timeout_sec=max(0.0, min(0.1, next_tick - time.monotonic())))
+            if time.monotonic() >= next_tick:
+                node.on_timer()
+                next_tick = max(next_tick + node.timer_period, time.monotonic())
+            if time.monotonic() < node.executor_due:
+                executor.spin_once(timeout_sec=0)
         node.shutdown()
         if node.fatal:
             print(f"navigator: {node.fatal}", file=sys.stderr)
