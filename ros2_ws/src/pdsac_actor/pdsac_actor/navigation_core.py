@@ -21,8 +21,11 @@ stamp in seconds (simulated time in the sim): ages and staleness use `now`, time
 `stamp`.
 
 Control step: one per scan, as the policy was trained (one step per scan): a scan whose
-odometry of the same stamp or later is in hand acts at once, else at the next odometry message
-(the sim publishes the scan first). The step asks NavTask.outcome first (with the goal's step
+odometry of the same stamp or later is in hand acts at once, else when that odometry comes (the
+sim publishes the scan first); a newer scan replaces a waiting one (the navigator is behind:
+act on the newest). Clocks that never give the odometry a stamp as new as the scan's do not
+stall it: after half a control period of waiting (wall time) the scan acts with the latest
+odometry, at the next odometry message or timer tick. The step asks NavTask.outcome first (with the goal's step
 count, so a timeout is the task's max_steps) and ends the goal on arrival, collision or
 timeout; otherwise NavTask.observe -> policy -> action_to_cmd, scaled by speed_scale. The
 timer (control_rate) keeps cmd_vel flowing when scans are late: it repeats the command when
@@ -148,6 +151,12 @@ class NavigationCore:
         self._pending = True
         return Output()
 
+    def _pending_due(self, now: float) -> bool:
+        """A waiting scan acts now: its odometry came, or it waited half a period."""
+        if not self._pending or self._odom is None:
+            return False
+        return self._odom_stamp >= self._scan_stamp or now - self._scan_time >= 0.5 * self.period
+
     def on_odom(self, position, quaternion, stamp: float, now: float) -> Output:
         position = np.asarray(position, dtype=np.float64)
         quaternion = np.asarray(quaternion, dtype=np.float64)
@@ -155,7 +164,7 @@ class NavigationCore:
         if not (np.isfinite(position).all() and np.isfinite(quaternion).all()):
             self._pending = False
             return self._end_active("aborted", "the odometry holds NaN or inf", now)
-        if self._pending:
+        if self._pending_due(now):
             self._pending = False
             return self._step(now)
         return Output()
@@ -197,6 +206,9 @@ class NavigationCore:
         stale = self._stale(now, goal.started)
         if stale:
             return self._end_active("aborted", stale, now)
+        if self._pending_due(now):
+            self._pending = False
+            return self._step(now)
         if now - self._last_publish >= _REPEAT_PERIODS * self.period:
             self._last_publish = now
             return Output(cmd=goal.cmd.copy())

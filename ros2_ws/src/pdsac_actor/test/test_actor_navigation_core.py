@@ -80,6 +80,36 @@ def test_a_scan_newer_than_the_odometry_waits_and_time_flown_uses_stamps():
     assert out.cmd is not None and out.feedback.time_flown == pytest.approx(0.2)
 
 
+def test_a_burst_pairs_the_newest_scan_with_its_own_odometry():
+    """Late: scans k and k+1 are both taken before their odometry (the spinner drains each
+    topic in turn). The step waits for odometry k+1 rather than pair scan k+1 with pose k."""
+    policy = Recorder()
+    core, task = make_core(policy)
+    goal = np.array([3.0, 3.0, 1.5])
+    core.set_goal(goal, 0.0)
+    moved = START + [0.05, 0.0, 0.0]
+    assert core.on_scan(FAR, 0.2, 0.1).cmd is None
+    assert core.on_scan(FAR, 0.4, 0.1).cmd is None
+    assert core.on_odom(START, LEVEL, 0.2, 0.1).cmd is None  # pose of 0.2: not scan 0.4's
+    out = core.on_odom(moved, LEVEL, 0.4, 0.1)
+    assert out.cmd is not None and core.steps == 1
+    assert np.array_equal(policy.seen[0], task.observe(FAR, moved, LEVEL, goal, np.zeros(3)))
+
+
+def test_odometry_on_another_clock_does_not_stall_the_scan():
+    """Odometry stamps that never reach the scan's: after half a period the scan acts."""
+    core, _ = make_core()  # 5 Hz: half a period is 0.1 s
+    core.set_goal([3.0, 3.0, 1.5], 0.0)
+    assert core.on_scan(FAR, 1000.0, 0.0).cmd is None
+    assert core.on_odom(START, LEVEL, 5.0, 0.05).cmd is None  # waited 0.05 s: still waits
+    core.tick(0.08)
+    assert core.steps == 0
+    out = core.tick(0.11)
+    assert core.steps == 1 and np.any(out.cmd != 0) and out.feedback is not None
+    assert core.on_scan(FAR, 1000.2, 0.2).cmd is None
+    assert core.on_odom(START, LEVEL, 5.2, 0.31).cmd is not None and core.steps == 2
+
+
 def test_speed_scale_scales_every_command_and_is_checked():
     policy = Recorder((1.0, -1.0, 1.0))
     core, task = make_core(policy, speed_scale=0.5)

@@ -144,7 +144,9 @@ def test_action_goal_feedback_arrival_preemption_topic_goal_and_cancel(
     assert handle.accepted
     robot.spin_until(lambda: len(feedback) >= 3, 10, "feedback")
     assert feedback[0].distance_left == pytest.approx(3.0, abs=1e-5)
-    assert feedback[2].time_flown == pytest.approx(0.4, abs=1e-3)  # sensor stamps, 0.2 s apart
+    flown = [fb.time_flown / 0.2 for fb in feedback[:3]]  # sensor stamps, 0.2 s apart
+    assert flown[0] == 0.0 and flown[0] < flown[1] < flown[2]
+    assert all(abs(f - round(f)) < 1e-3 for f in flown)
     linear, angular, vertical = robot.cmds[-1][1]
     assert linear == pytest.approx(0.25 * math.tanh(3.0)) and angular == vertical == 0.0
     robot.position = [2.5, 0.0, 2.5]  # 0.5 m from the goal: arrived
@@ -156,8 +158,8 @@ def test_action_goal_feedback_arrival_preemption_topic_goal_and_cancel(
     # 2. A second action goal preempts the first; the goal topic preempts that one.
     robot.position = [0.0, 0.0, 2.5]
     first, _ = robot.send((0.0, 3.0, 2.5))
-    robot.spin(0.3)
-    assert robot.cmds[-1][1][1] == pytest.approx(0.1 * math.tanh(10 * math.pi / 2))  # turns left
+    robot.spin_until(lambda: robot.cmds[-1][1][1] > 0, 10, "a left turn to the first goal")
+    assert robot.cmds[-1][1][1] == pytest.approx(0.1 * math.tanh(10 * math.pi / 2))
     second, _ = robot.send((0.0, -3.0, 2.5))
     outcome, result = robot.result(first)
     assert (outcome, result.message) == ("aborted", "preempted by a new goal")
