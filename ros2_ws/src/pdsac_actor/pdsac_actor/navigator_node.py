@@ -100,7 +100,8 @@ class NavigatorNode(Node):
                 p[name] = self.declare_parameter(name, default,
                                                  _descriptor(name, doc, bounds)).value
             except ParameterException as err:
-                raise StartupError(f"parameter {name}: {' '.join(str(err).split())}") from None
+                why = " ".join(str(err).split()).removesuffix(f": {name}")
+                raise StartupError(f"parameter {name}: {why}") from None
         if not p["policy"]:
             raise StartupError("no policy given (-p policy:=policy.onnx or a checkpoint .pt)")
         try:
