@@ -7,7 +7,7 @@ ARGS ?=
 test-fast: setup
 	@scripts/test.sh --fast $(ARGS)
 
-.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-auth chaos reproduce lock clean
+.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-navigator bench-auth chaos reproduce lock clean
 
 setup:
 	@scripts/bootstrap.sh
@@ -37,6 +37,9 @@ bench-auth: setup
 # ~8-10 min: env1 PDSAC-P under a seeded fault schedule (kills, a rogue node, SIGSTOP); JSON.
 chaos: setup
 	@$(IN_ENV) python -m pdsac_learner.chaos $(ARGS)
+
+bench-navigator: setup
+	@$(IN_ENV) python -m pdsac_actor.bench_navigator $(ARGS)
 
 reproduce: setup
 	@scripts/reproduce.sh $(ARGS)

@@ -2,7 +2,9 @@
 and the ROS actor node, so both compute the very same numbers).
 
 API:
-    NavTask(world, config=TaskConfig(), sim_config=SimConfig())
+    NavTask(world, config=TaskConfig(), sim_config=SimConfig())   world None: mapless (a robot's
+        navigator): observe / outcome / action_to_cmd / check_state work, goal sampling and
+        eval targets do not, and positions and goals are only checked to be finite
       obs_dim, act_dim = 3, n_ranges (n_beams, + 2 with vertical_rangefinders)
       eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
       action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,
@@ -113,7 +115,7 @@ class NavTask:
 
     def __init__(
         self,
-        world: World,
+        world: World | None,
         config: TaskConfig | None = None,
         sim_config: SimConfig | None = None,
     ) -> None:
@@ -128,7 +130,9 @@ class NavTask:
         # Ranges are float32 (LaserScan's type): compare them with the float32 threshold, so a
         # return of exactly collision_range is not a collision.
         self._collision_range = float(np.float32(self.config.collision_range))
-        self._extent = world.extent()  # where a drone or goal of this world can be
+        # Where a drone or goal of this world can be; None (no world: a robot's navigator,
+        # mapless): positions and goals need only be finite.
+        self._extent = world.extent() if world is not None else None
 
     @property
     def eval_targets(self) -> np.ndarray:
@@ -259,7 +263,8 @@ class NavTask:
         n = self.n_ranges
         low = np.zeros(self.obs_dim, dtype=np.float32)
         high = np.ones(self.obs_dim, dtype=np.float32)
-        high[n] = self.world.extent_diagonal()  # no position in the room is farther
+        # No position in the room is farther; without a world, any finite distance.
+        high[n] = self.world.extent_diagonal() if self.world is not None else np.inf
         low[n + 1 : n + 3], high[n + 1 : n + 3] = -math.pi, math.pi
         if self.config.include_prev_action:
             low[n + 3 :] = -1.0
@@ -293,9 +298,11 @@ class NavTask:
 
     def _inside(self, what: str, points) -> None:
         points = np.asarray(points, dtype=np.float64)
-        low, high = self._extent
         if not np.isfinite(points).all():
             raise OutOfBounds(f"a {what} has NaN or inf")
+        if self._extent is None:
+            return
+        low, high = self._extent
         if ((points < low - 1e-6) | (points > high + 1e-6)).any():
             raise OutOfBounds(f"a {what} lies outside the world's extent "
                               f"{np.round(low, 2).tolist()}..{np.round(high, 2).tolist()} m")

@@ -226,7 +226,7 @@ class WeightsGuard:
 
 def bench(repeats: int = 200, seconds: float = 2.0) -> dict:
     """Sign and verify costs (us) of a 50-row TransitionBatch (obs_dim 26) and of the graph's
-    PolicyWeights (learner.yaml's 2 x 256 policy), and the learner's share of them per update:
+    PolicyWeights (the tuned profile's 2 x 256 policy), and the learner's share of them per update:
     verifying the batches of an update (replay_ratio: 1 / ratio transitions, in 50-row
     batches) and signing weights every weights_every updates, against one Agent.update of
     the graph's PDSAC-P settings here (one torch thread), in percent."""

@@ -33,16 +33,17 @@ import os
 import random
 import re
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
+
+from hydrone_sim.ros_util import start_group, stop_group
 
 from pdsac_learner.auth import Signer, write_key
 from pdsac_learner.rogue import KINDS, batch, flood
 
 REPO = Path(os.environ.get("HYDRONE_ROOT") or Path(__file__).resolve().parents[4])
-# --short: tiny networks; data-bound at learner.yaml's replay_ratio 0.25 (1 explorer), so the
+# --short: tiny networks; data-bound at the tuned profile's replay_ratio 0.25 (1 explorer), so the
 # run lasts about as long on a busy machine as on an idle one.
 SHORT_PARAMS = ("actor_hidden:=[32,32]", "critic_hidden:=[32,32]", "min_replay:=300",
                 "weights_every:=25", "checkpoint_every:=50", "batch_size:=64")
@@ -296,8 +297,7 @@ def main(argv: list[str] | None = None) -> int:
     pause = 5.0 if a.short else 10.0
     victims = [f"{kind}{i}" for i in range(actors) for kind in ("sim", "actor")]
     with open(out / "train.log", "a") as log:
-        train = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                                 start_new_session=True, cwd=REPO)
+        train = start_group(cmd, None, log, cwd=REPO)
     run, t_start, done_events, pending = Run(out), time.time(), [], []
     next_kill, resume_at = rng.uniform(*gap), None
     deadline = t_start + a.timeout
@@ -340,13 +340,8 @@ def main(argv: list[str] | None = None) -> int:
                     pending.remove(item)
             time.sleep(0.5)
         timed_out = train.poll() is None
-        if timed_out:
-            os.killpg(train.pid, signal.SIGINT)
-            train.wait(timeout=120)
     finally:
-        if train.poll() is None:
-            os.killpg(train.pid, signal.SIGKILL)
-            train.wait()
+        stop_group(train, timeout=120.0)  # SIGINT (train.sh stops its graph), then SIGKILL
         for name in [f"sim{i}" for i in range(actors)]:
             signal_target(run, name, signal.SIGCONT)  # nothing stays stopped
     time.sleep(1.0)
