@@ -4,7 +4,8 @@
 /**:
   ros__parameters:
     # --- simulator (SimConfig) ---
-    world: env1
+    world: env1                # or random / a generator spec file (docs/worlds.md)
+    world_every: 1             # episodes per generated room (world: random only)
     control_period: 0.2        # s of simulated time per control step
     max_substep: 0.1           # m between contact checks
     max_linear: 0.25           # m/s

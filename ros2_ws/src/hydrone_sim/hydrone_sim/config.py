@@ -46,7 +46,11 @@ def _f(default: Any, doc: str) -> Any:
 class SimConfig:
     """Physics and sensors of one simulated drone."""
 
-    world: str = _f("env1", "world name (hydrone_sim/worlds/<name>.yaml) or path to a world file")
+    world: str = _f(
+        "env1", "world name (hydrone_sim/worlds/<name>.yaml), path to a world file, 'random' or "
+        "a generator spec file (a fresh room every world_every episodes)"
+    )
+    world_every: int = _f(1, "episodes per generated room (generated worlds only)")
     control_period: float = _f(0.2, "s of simulated time per step() (one scan per period)")
     max_substep: float = _f(0.1, "m: longest move between two contact checks (anti-tunnelling)")
     max_linear: float = _f(0.25, "m/s, |linear.x| limit (commands are clipped)")
@@ -102,6 +106,7 @@ _POSITIVE = ("> 0", 0.0, math.inf, True)
 _NON_NEGATIVE = (">= 0", 0.0, math.inf, False)
 _AT_LEAST_ONE = ("an integer >= 1", 1, math.inf, False)
 FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
+    "world_every": _AT_LEAST_ONE,
     "control_period": _POSITIVE,
     "max_substep": _POSITIVE,
     "max_linear": _NON_NEGATIVE,

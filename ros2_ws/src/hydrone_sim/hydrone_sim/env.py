@@ -3,8 +3,10 @@
 API:
     HydroneNavEnv(world=None, sim_config=None, task_config=None, eval_mode=False,
                   render_mode=None)
-        world: a bundled world name, a path to a world file, or a World; None: sim_config's
-            world (default env1). sim_config / task_config: SimConfig / TaskConfig instances or
+        world: a bundled world name, a path to a world file, or a World; "random" or a
+            generator spec file (hydrone_sim.generator): a fresh room on the first reset and
+            then every sim_config.world_every resets, drawn from the env's np_random (so the
+            same seed gives the same rooms); None: sim_config's world (default env1). sim_config / task_config: SimConfig / TaskConfig instances or
             {field: value} dicts applied over config/sim.yaml. eval_mode: goals are the world's
             fixed evaluation targets in turn (target i on the i-th reset since the last
             seeded one) instead of samples.
@@ -18,7 +20,8 @@ API:
         order [linear_x, angular_z, linear_z].
     info: outcome ("running" | "arrived" | "collision" | "timeout"), position float64[3], goal
         float64[3], distance (m), step.
-    Attributes: task (NavTask), sim (DroneSim), world (World), sim_config, task_config, goal.
+    Attributes: task (NavTask), sim (DroneSim), world (World: the current room), source
+        (hydrone_sim.generator.WorldSource), sim_config, task_config, goal.
 Observation, reward and termination: hydrone_sim.task (truncation after max_steps is the
 task's, so no TimeLimit wrapper is registered).
 """
@@ -32,9 +35,10 @@ import gymnasium as gym
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig, make_configs
+from hydrone_sim.generator import world_source
 from hydrone_sim.physics import DroneSim
 from hydrone_sim.task import NavTask
-from hydrone_sim.world import World, load_world, quaternion_from_rpy
+from hydrone_sim.world import World, quaternion_from_rpy
 
 
 class HydroneNavEnv(gym.Env):
@@ -51,7 +55,8 @@ class HydroneNavEnv(gym.Env):
         if render_mode is not None:
             raise ValueError(f"render_mode {render_mode!r} is not supported (none is)")
         sim_cfg, task_cfg = make_configs(sim_config, task_config)
-        self.world = world if isinstance(world, World) else load_world(world or sim_cfg.world)
+        self.source = world_source(world or sim_cfg.world, sim_cfg.world_every)
+        self.world = self.source.initial
         if world is not None:  # keep the config's record of the world truthful
             source = str(self.world.path) if isinstance(world, World) else str(world)
             sim_cfg = dataclasses.replace(sim_cfg, world=source)
@@ -75,6 +80,10 @@ class HydroneNavEnv(gym.Env):
         unknown = sorted(set(options) - {"goal", "start"})
         if unknown:
             raise ValueError(f"unknown reset option {unknown[0]!r} (known: goal, start)")
+        room = self.source.next_world(self.np_random, self._resets)  # None: a fixed world
+        if room is not None:  # as VectorSim.reset_env: the room first, then the sim's seed
+            self.world = self.task.world = room
+            self.sim.set_world(room)
         self.sim.reseed_from(self.np_random)
         start = _start_pose(options["start"]) if "start" in options else None
         goal = None

@@ -81,10 +81,11 @@ from hydrone_sim.config import (
     load_sim_params,
     read_param_file,
 )
+from hydrone_sim.generator import world_source
 from hydrone_sim.ros_util import FastSpinner
 from hydrone_sim.scene import world_shapes
 from hydrone_sim.vector import VectorSim
-from hydrone_sim.world import WorldError, available_worlds, load_world
+from hydrone_sim.world import WorldError, available_worlds
 
 PACKAGE = "hydrone_sim"
 DEFAULT_NAMESPACE = "/hydrone"
@@ -201,10 +202,12 @@ class SimNode(Node):
         if self.n_envs > 1 and self.stepping != "lockstep":
             raise StartupError(f"parameter n_envs: {self.n_envs} envs need lockstep stepping")
 
-        self.world = load_world(sim_cfg.world)
+        # A world file, or "random" / a generator spec: a fresh room per world_every episodes.
+        self.source = world_source(sim_cfg.world, sim_cfg.world_every)
+        self.world = self.source.initial
         # Env i is seeded like HydroneNavEnv.reset(seed=env_seed(seed, i)) (gymnasium's
         # np_random is default_rng), so a reset with seed s gives the env's goal and noise.
-        self.envs = VectorSim(self.world, sim_cfg, task_cfg, self.n_envs, node_cfg["seed"])
+        self.envs = VectorSim(self.source, sim_cfg, task_cfg, self.n_envs, node_cfg["seed"])
         self.sim, self.task = self.envs.sims[0], self.envs.task
         self.period_ns = round(sim_cfg.control_period * 1e9)
 
@@ -430,6 +433,11 @@ class SimNode(Node):
         self.goal_msg.header.stamp = stamp
         self.goal_msg.point = g
         self.goal_pub.publish(self.goal_msg)
+        if self.envs.worlds[0] is not self.world:  # env 0 got a generated room: show it
+            self.world = self.envs.worlds[0]
+            markers = marker_array(self.world, self.goal_msg.header.frame_id, stamp)
+            markers.markers.insert(0, Marker(action=Marker.DELETEALL))  # the old room's go
+            self.markers_pub.publish(markers)
 
     def advance(self, cmd: tuple[float, float, float]) -> None:
         self.sim.step(cmd)

@@ -3,6 +3,8 @@ and the ROS actor node, so both compute the very same numbers).
 
 API:
     NavTask(world, config=TaskConfig(), sim_config=SimConfig())
+      world: the World goals are drawn in (an attribute: HydroneNavEnv and VectorSim set it
+          to the sim's room whenever a generated room replaces it).
       obs_dim, act_dim = 3, n_ranges (n_beams, + 2 with vertical_rangefinders)
       eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
       action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,

@@ -5,7 +5,10 @@ API:
     env_seed(seed, i) -> int: the seed of env i's stream for a node seed; env_seed(seed, 0) ==
         seed, so env 0 is seeded exactly as the single-env sim (and HydroneNavEnv.reset(seed)).
     VectorSim(world, sim_config, task_config, n_envs, seed=0)
-      sims (list of DroneSim), task (NavTask), rngs (one np.random.Generator per env),
+      world: a World or a hydrone_sim.generator.WorldSource (a generated room per env and
+          per sim_config.world_every resets, drawn from the env's stream as HydroneNavEnv does).
+      sims (list of DroneSim), tasks (one NavTask per env, its world the env's room), task
+          (tasks[0]), worlds (the envs' current rooms), rngs (one np.random.Generator per env),
       goals float64[N, 3], steps int64[N], episodes int64[N] (-1 before the first reset).
       reset_env(i, start=None, goal=None, seed=None): one env's reset, exactly as
           HydroneNavEnv.reset(seed=env_seed(seed, i), options=...) does for a training
@@ -20,8 +23,8 @@ API:
       close()
 
 Each env is a HydroneNavEnv without the task's bookkeeping: the same seed, the same resets and
-the same commands give the same ranges, poses and contacts bit for bit (tested). Envs share
-nothing but the world; each DroneSim is its own pybullet client.
+the same commands give the same ranges, poses and contacts bit for bit (tested), generated
+rooms included. Envs share nothing but a fixed world; each DroneSim is its own pybullet client.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.generator import WorldSource
 from hydrone_sim.quiet_import import import_drone_sim
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import World
@@ -59,7 +63,7 @@ class BatchState(NamedTuple):
 class VectorSim:
     def __init__(
         self,
-        world: World,
+        world: World | WorldSource,
         sim_config: SimConfig,
         task_config: TaskConfig,
         n_envs: int,
@@ -68,8 +72,12 @@ class VectorSim:
         if not isinstance(n_envs, int) or n_envs < 1:
             raise ValueError(f"n_envs must be an integer >= 1, got {n_envs!r}")
         drone_sim = import_drone_sim()
-        self.n_envs, self.world = n_envs, world
-        self.task = NavTask(world, task_config, sim_config)
+        self.source = world if isinstance(world, WorldSource) else WorldSource(world, None)
+        self.n_envs, self.world = n_envs, self.source.initial
+        world = self.world
+        self.worlds = [world] * n_envs
+        self.tasks = [NavTask(world, task_config, sim_config) for _ in range(n_envs)]
+        self.task = self.tasks[0]
         self.sims = []
         try:
             for _ in range(n_envs):
@@ -82,6 +90,7 @@ class VectorSim:
         self.goals = np.zeros((n_envs, 3))
         self.steps = np.zeros(n_envs, np.int64)
         self.episodes = np.full(n_envs, -1, np.int64)
+        self._since_seed = np.zeros(n_envs, np.int64)  # resets since the stream was seeded
         self._ranges = np.empty((n_envs, self.n_ranges), np.float32)
         self._positions = np.empty((n_envs, 3))
         self._quaternions = np.empty((n_envs, 4))
@@ -90,17 +99,23 @@ class VectorSim:
     def reseed(self, i: int, seed: int) -> None:
         """Restarts env i's stream from the node seed `seed` (as ResetSim's use_seed)."""
         self.rngs[i] = np.random.default_rng(env_seed(seed, i))
+        self._since_seed[i] = 0
 
     def reset_env(self, i: int, start=None, goal=None, seed: int | None = None) -> None:
         if seed is not None:
             self.reseed(i, seed)
-        rng, sim = self.rngs[i], self.sims[i]
+        rng, sim, task = self.rngs[i], self.sims[i], self.tasks[i]
+        room = self.source.next_world(rng, int(self._since_seed[i]))
+        self._since_seed[i] += 1
+        if room is not None:  # as HydroneNavEnv.reset: the room first, then the sim's seed
+            self.worlds[i] = task.world = room
+            sim.set_world(room)
         sim.reseed_from(rng)
         if start is None and goal is None:  # a training episode, as HydroneNavEnv.reset
-            start, goal = self.task.sample_episode(rng)
+            start, goal = task.sample_episode(rng)
         sim.reset(start)
         if goal is None:
-            goal = self.task.sample_goal(rng, start=sim.pose[0])
+            goal = task.sample_goal(rng, start=sim.pose[0])
         self.goals[i] = goal
         self.episodes[i] += 1
         self.steps[i] = 0

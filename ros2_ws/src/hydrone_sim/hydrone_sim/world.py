@@ -11,6 +11,15 @@ API:
         goal_low / goal_high float64[3] (training-goal region), eval_targets float64[n, 3],
         clearance(points[..., 3]) -> float64[...]: signed distance (m) from each point to the
         nearest obstacle surface (negative inside one); extent_diagonal() -> float (m).
+    reachable(world, clearance, z_range, cell=0.1) -> (axes, reached bool[nx, ny, nz]): the
+        grid cells (centres axes[i][k], inside the walls' inner faces at +-4.9 m) reachable from
+        the start by 6-neighbour steps through cells at least `clearance` from every obstacle
+        (flood fill); what env 3's targets and the generator's rooms are checked with.
+    flood_fill(free bool[nx, ny, nz], index) -> bool[...]: the cells connected to index.
+    world_to_dict(world) -> dict of the schema below; write_world(world, path) -> Path: the
+        world file, written atomically; load_world(write_world(w, p)) equals w exactly (angles
+        are written as the rpy_deg / yaw_deg they were read or generated from).
+    world_from_dict(data, path) -> World: the schema's checks on an in-memory mapping.
 
 World file schema (every key is checked; unknown keys are errors; lengths in m, angles in deg):
     name: env2                       # optional, default: the file's stem
@@ -25,7 +34,8 @@ World file schema (every key is checked; unknown keys are errors; lengths in m, 
     cylinder: {center: [x, y, z], radius: r, length: l, rpy_deg: [...]}  # axis = local z
 
 The ground (z = 0) is implicit: DroneSim adds it to the physics; clearance() leaves it out, so
-goal clearance counts obstacles and walls only. Orientation: rpy_deg are fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as in ROS);
+goal clearance counts obstacles and walls only. A name with a slash that is no file resolves
+under the bundled folder too: load_world("heldout/room03") is worlds/heldout/room03.yaml. Orientation: rpy_deg are fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as in ROS);
 a cylinder with rpy_deg [0, 90, 0] lies along x. Hand-written signed-distance functions (boxes,
 finite cylinders) serve goal sampling because the actor must check goals without a pybullet
 client.
@@ -34,6 +44,8 @@ client.
 from __future__ import annotations
 
 import math
+import os
+import tempfile
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -85,6 +97,7 @@ class Box:
     center: np.ndarray  # m, float64[3]
     size: np.ndarray  # m, full edge lengths along the local axes
     quaternion: np.ndarray  # xyzw
+    rpy_deg: np.ndarray | None = None  # as read (None: derive from the quaternion to write)
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         local = (points - self.center) @ rotation_from_quaternion(self.quaternion)
@@ -99,6 +112,7 @@ class Cylinder:
     radius: float  # m
     length: float  # m, along the local z axis
     quaternion: np.ndarray  # xyzw
+    rpy_deg: np.ndarray | None = None  # as read (None: derive from the quaternion to write)
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         local = (points - self.center) @ rotation_from_quaternion(self.quaternion)
@@ -106,6 +120,17 @@ class Cylinder:
         axial = np.abs(local[..., 2]) - self.length / 2
         outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
         return outside + np.minimum(np.maximum(radial, axial), 0.0)
+
+
+def shape_bounds(shape: Box | Cylinder) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) corners of the shape's exact axis-aligned bounding box (m)."""
+    rotation = rotation_from_quaternion(shape.quaternion)
+    if isinstance(shape, Box):
+        reach = np.abs(rotation) @ (shape.size / 2)
+    else:  # a finite cylinder along its local z axis
+        axis = rotation[:, 2]
+        reach = np.abs(axis) * shape.length / 2 + shape.radius * np.sqrt(np.maximum(1.0 - axis**2, 0))
+    return shape.center - reach, shape.center + reach
 
 
 @dataclass(frozen=True)
@@ -121,6 +146,7 @@ class World:
     goal_low: np.ndarray
     goal_high: np.ndarray
     eval_targets: np.ndarray
+    start_yaw_deg: float | None = None  # as read (None: degrees(start_yaw) to write)
 
     @property
     def obstacles(self) -> tuple[Box | Cylinder, ...]:
@@ -134,13 +160,7 @@ class World:
         """Diagonal (m) of a box holding every obstacle, the goal region, targets and start."""
         corners = [self.goal_low, self.goal_high, self.start_position, *self.eval_targets]
         for o in self.obstacles:
-            rotation = rotation_from_quaternion(o.quaternion)
-            if isinstance(o, Box):
-                reach = np.abs(rotation) @ (o.size / 2)
-            else:  # exact bounding box of a finite cylinder along its local z axis
-                axis = rotation[:, 2]
-                reach = np.abs(axis) * o.length / 2 + o.radius * np.sqrt(1.0 - axis**2)
-            corners += [o.center - reach, o.center + reach]
+            corners += list(shape_bounds(o))
         corners = np.array(corners)
         return float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
 
@@ -200,6 +220,95 @@ def available_worlds() -> list[str]:
     return sorted(p.stem for p in WORLDS_DIR.glob("*.yaml"))
 
 
+def reachable(
+    world: World, clearance: float, z_range: tuple[float, float], cell: float = 0.1
+) -> tuple[list[np.ndarray], np.ndarray]:
+    """Cells reachable from the start through points at least `clearance` from obstacles."""
+    axes = [np.arange(-4.9, 4.9 + 1e-9, cell), np.arange(-4.9, 4.9 + 1e-9, cell),
+            np.arange(z_range[0], z_range[1] + 1e-9, cell)]  # fmt: skip
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    index = tuple(int(round((world.start_position[i] - axes[i][0]) / cell)) for i in range(3))
+    return axes, flood_fill(world.clearance(grid) >= clearance, index)
+
+
+def flood_fill(free: np.ndarray, index: tuple[int, ...]) -> np.ndarray:
+    """The cells of the bool grid `free` connected to cell `index` by 6-neighbour steps
+    (all False when that cell is outside the grid or not free)."""
+    reached = np.zeros_like(free)
+    if not all(0 <= k < n for k, n in zip(index, free.shape, strict=True)) or not free[index]:
+        return reached
+    reached[index] = True
+    while True:  # flood fill by 6-neighbour dilation (numpy only: no scipy in the stack)
+        grown = reached.copy()
+        for axis in range(3):
+            grown[(slice(None),) * axis + (slice(1, None),)] |= reached[
+                (slice(None),) * axis + (slice(None, -1),)
+            ]
+            grown[(slice(None),) * axis + (slice(None, -1),)] |= reached[
+                (slice(None),) * axis + (slice(1, None),)]  # fmt: skip
+        grown &= free
+        if np.array_equal(grown, reached):
+            return reached
+        reached = grown
+
+
+def _shape_dict(shape: Box | Cylinder) -> dict:
+    if isinstance(shape, Box):
+        item = {"center": shape.center.tolist(), "size": shape.size.tolist()}
+    else:
+        item = {"center": shape.center.tolist(), "radius": float(shape.radius),
+                "length": float(shape.length)}  # fmt: skip
+    if shape.rpy_deg is not None:
+        item["rpy_deg"] = np.asarray(shape.rpy_deg, dtype=np.float64).tolist()
+    elif not np.array_equal(shape.quaternion, [0.0, 0.0, 0.0, 1.0]):
+        x, y, z, w = shape.quaternion.tolist()  # the ZYX Euler angles of the quaternion
+        roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+        pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+        yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+        item["rpy_deg"] = [math.degrees(roll), math.degrees(pitch), math.degrees(yaw)]
+    return item
+
+
+def world_to_dict(world: World) -> dict:
+    """The world file's mapping (plain Python floats: YAML writes each one exactly)."""
+    yaw = world.start_yaw_deg if world.start_yaw_deg is not None else math.degrees(world.start_yaw)
+    data = {
+        "name": world.name,
+        "description": world.description,
+        "start": {"position": world.start_position.tolist(), "yaw_deg": float(yaw)},
+        "goal_region": {axis: [float(world.goal_low[i]), float(world.goal_high[i])]
+                        for i, axis in enumerate("xyz")},  # fmt: skip
+        "eval_targets": world.eval_targets.tolist(),
+        "walls": [_shape_dict(w) for w in world.walls],
+    }
+    if world.boxes:
+        data["boxes"] = [_shape_dict(b) for b in world.boxes]
+    if world.cylinders:
+        data["cylinders"] = [_shape_dict(c) for c in world.cylinders]
+    return data
+
+
+def write_world(world: World, path: str | Path, header: str = "") -> Path:
+    """Writes the world file atomically (temp file + rename); returns its path. `header`:
+    comment lines put first. Hand-written rename rather than pdsac_learner.atomic: hydrone_sim
+    must not import the learner's package."""
+    path = Path(path)
+    text = "".join(f"# {line}\n" for line in header.splitlines())
+    text += yaml.safe_dump(world_to_dict(world), sort_keys=False, default_flow_style=None,
+                           width=100)  # fmt: skip
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)  # atomic: readers never see half a file
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
 def load_world(name_or_path: str | Path) -> World:
     """A bundled world by name, or the world file at a path; WorldError if neither works."""
     text = str(name_or_path)
@@ -208,6 +317,9 @@ def load_world(name_or_path: str | Path) -> World:
     )
     if looks_like_path:
         path = Path(text).expanduser()
+        bundled = WORLDS_DIR / (text if text.endswith((".yaml", ".yml")) else f"{text}.yaml")
+        if not path.is_file() and not path.is_absolute() and bundled.is_file():
+            path = bundled  # e.g. "heldout/room03": a bundled world in a subfolder
         if not path.is_file():
             raise WorldError(f"world file {text} does not exist")
     else:
@@ -271,30 +383,40 @@ class _Checker:
             raise self.fail(where, f"expected a list, got {type(value).__name__}")
         return value
 
-    def orientation(self, item: dict, where: str) -> np.ndarray:
-        rpy = self.vector(item.get("rpy_deg", [0, 0, 0]), f"{where}.rpy_deg")
-        return quaternion_from_rpy(*np.radians(rpy))
+    def orientation(self, item: dict, where: str) -> tuple[np.ndarray, np.ndarray | None]:
+        if "rpy_deg" not in item:
+            return quaternion_from_rpy(0.0, 0.0, 0.0), None
+        rpy = self.vector(item["rpy_deg"], f"{where}.rpy_deg")
+        return quaternion_from_rpy(*np.radians(rpy)), rpy
 
     def box(self, item: Any, where: str) -> Box:
         item = self.mapping(item, where, {"center", "size"}, {"rpy_deg"})
         return Box(
-            center=self.vector(item["center"], f"{where}.center"),
-            size=self.vector(item["size"], f"{where}.size", positive=True),
-            quaternion=self.orientation(item, where),
+            self.vector(item["center"], f"{where}.center"),
+            self.vector(item["size"], f"{where}.size", positive=True),
+            *self.orientation(item, where),
         )
 
     def cylinder(self, item: Any, where: str) -> Cylinder:
         item = self.mapping(item, where, {"center", "radius", "length"}, {"rpy_deg"})
         return Cylinder(
-            center=self.vector(item["center"], f"{where}.center"),
-            radius=self.number(item["radius"], f"{where}.radius", positive=True),
-            length=self.number(item["length"], f"{where}.length", positive=True),
-            quaternion=self.orientation(item, where),
+            self.vector(item["center"], f"{where}.center"),
+            self.number(item["radius"], f"{where}.radius", positive=True),
+            self.number(item["length"], f"{where}.length", positive=True),
+            *self.orientation(item, where),
         )
+
+
+def world_from_dict(data: Any, path: str | Path = "<memory>") -> World:
+    """The World of a schema mapping (every check of load_world; errors name `path`)."""
+    return _parse(data, Path(path))
 
 
 def _parse(data: Any, path: Path) -> World:
     check = _Checker(path)
+    if isinstance(data, dict) and "generator" in data:
+        raise check.fail("top level", "this is a generator spec, not a world (hydrone_sim."
+                         "generator reads it: world:=<spec path> or world:=random)")
     data = check.mapping(data, "top level", _TOP_REQUIRED, _TOP_OPTIONAL)
     name = data.get("name", path.stem)
     description = data.get("description", "")
@@ -307,6 +429,7 @@ def _parse(data: Any, path: Path) -> World:
     for axis, (low, high) in zip("xyz", bounds, strict=True):
         if low >= high:
             raise check.fail(f"goal_region.{axis}", f"lower bound {low} is not below {high}")
+    yaw_deg = check.number(start.get("yaw_deg", 0.0), "start.yaw_deg")
     targets = check.items(data["eval_targets"], "eval_targets")
     if not targets:
         raise check.fail("eval_targets", "expected at least one target")
@@ -327,10 +450,11 @@ def _parse(data: Any, path: Path) -> World:
             for i, c in enumerate(check.items(data.get("cylinders", []), "cylinders"))
         ),
         start_position=check.vector(start["position"], "start.position"),
-        start_yaw=math.radians(check.number(start.get("yaw_deg", 0.0), "start.yaw_deg")),
+        start_yaw=math.radians(yaw_deg),
         goal_low=np.array([b[0] for b in bounds]),
         goal_high=np.array([b[1] for b in bounds]),
         eval_targets=np.array(
             [check.vector(t, f"eval_targets[{i}]") for i, t in enumerate(targets)]
         ),
+        start_yaw_deg=yaw_deg,
     )

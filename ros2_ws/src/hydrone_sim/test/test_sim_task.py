@@ -9,7 +9,7 @@ import pybullet as pb
 import pytest
 from hydrone_sim.config import SimConfig, TaskConfig
 from hydrone_sim.task import NavTask
-from hydrone_sim.world import available_worlds, load_world, quaternion_from_rpy
+from hydrone_sim.world import available_worlds, load_world, quaternion_from_rpy, reachable
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 FAR = np.full(23, np.inf, dtype=np.float32)  # nothing in sight
@@ -221,30 +221,6 @@ EVAL_TARGETS = {
 }
 
 
-def _reachable(world, clearance: float, z_range: tuple[float, float], cell: float = 0.1):
-    """Cells reachable from the start through points at least `clearance` from obstacles."""
-    axes = [np.arange(-4.9, 4.9 + 1e-9, cell), np.arange(-4.9, 4.9 + 1e-9, cell),
-            np.arange(z_range[0], z_range[1] + 1e-9, cell)]  # fmt: skip
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-    free = world.clearance(grid) >= clearance
-    index = tuple(int(round((world.start_position[i] - axes[i][0]) / cell)) for i in range(3))
-    assert free[index], "the start itself is not free"
-    reached = np.zeros_like(free)
-    reached[index] = True
-    while True:  # flood fill by 6-neighbour dilation
-        grown = reached.copy()
-        for axis in range(3):
-            grown[(slice(None),) * axis + (slice(1, None),)] |= reached[
-                (slice(None),) * axis + (slice(None, -1),)
-            ]
-            grown[(slice(None),) * axis + (slice(None, -1),)] |= reached[
-                (slice(None),) * axis + (slice(1, None),)]  # fmt: skip
-        grown &= free
-        if np.array_equal(grown, reached):
-            return axes, reached
-        reached = grown
-
-
 @pytest.mark.parametrize("name", available_worlds())
 def test_eval_targets_are_the_papers_clear_and_reachable(name):
     task = make_task(name)
@@ -253,7 +229,8 @@ def test_eval_targets_are_the_papers_clear_and_reachable(name):
     assert task.world.clearance(targets).min() >= task.config.goal_clearance
     # Reachable along a path that never comes within 0.7 m of any obstacle (so neither the
     # 0.65 m range rule nor the body's contact can end it) between z 0.5 and 3.5.
-    axes, reached = _reachable(task.world, clearance=0.7, z_range=(0.5, 3.5))
+    assert task.world.clearance(task.world.start_position) > 0.7, "the start is not free"
+    axes, reached = reachable(task.world, clearance=0.7, z_range=(0.5, 3.5))
     for target in targets:
         index = tuple(int(round((target[i] - axes[i][0]) / 0.1)) for i in range(3))
         assert reached[index], f"{name}: target {target} cannot be reached"
