@@ -16,10 +16,9 @@ API:
       next_world(rng, resets) -> World | None: the room of a reset: a fresh one drawn from rng
           when random and resets % world_every == 0 (resets: resets since the last seeded one,
           this one excluded), else None (keep the current world; nothing is drawn).
-    heldout_world(i, spec=None) -> World: held-out room i, generate(spec, default_rng([HELDOUT_SEED,
-        i])); write_heldout(folder) writes rooms 00..19 (CLI below).
-CLI: python -m hydrone_sim.generator heldout [FOLDER]   (default: the bundled worlds/heldout)
-     python -m hydrone_sim.generator sample SPEC SEED PATH   (one room as a world file)
+    resolve_world(world) -> World: the world, or a spec's preview room (for a NavTask that
+        only needs the dimensions: the learner's, the actors').
+The held-out rooms and the command line: hydrone_sim.heldout.
 
 Spec schema (every key checked; lengths m, angles deg; [lo, hi] ranges are drawn uniformly):
     generator:
@@ -49,7 +48,6 @@ Values are rounded (positions and sizes to 1 cm, angles to 0.1 deg) so world fil
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -68,13 +66,9 @@ from hydrone_sim.world import (
     quaternion_from_rpy,
     shape_bounds,
     world_from_dict,
-    write_world,
 )
 
 SPECS_DIR = WORLDS_DIR / "generators"
-HELDOUT_DIR = WORLDS_DIR / "heldout"
-HELDOUT_SEED = 22_000_022  # no training run's seed: see docs/worlds.md
-HELDOUT_COUNT = 20
 PREVIEW_SEED = 0
 WALL_HEIGHT = 5.0
 WALLS = [  # env1.yaml's: 0.2 m thick, 5 m high, inner faces at +-4.9 m
@@ -409,42 +403,3 @@ def resolve_world(world: str | Path | World) -> World:
     """The one World a setting stands for: the world itself, or a spec's preview room (what the
     learner and the actors build their NavTask from: its shapes and targets do not matter)."""
     return world_source(world).initial
-
-
-# --- the held-out set -------------------------------------------------------------------------
-
-
-def heldout_world(i: int, spec: GeneratorSpec | None = None) -> World:
-    spec = spec or load_spec("random")
-    rng = np.random.default_rng([HELDOUT_SEED, i])
-    return generate(spec, rng, f"room{i:02d}", f"held-out room {i} (seed [{HELDOUT_SEED}, {i}])")
-
-
-def write_heldout(folder: str | Path = HELDOUT_DIR) -> list[Path]:
-    header = ("Held-out room for scoring only (docs/worlds.md): python -m hydrone_sim.generator "
-              "heldout regenerates it.")  # fmt: skip
-    return [write_world(heldout_world(i), Path(folder) / f"room{i:02d}.yaml", header)
-            for i in range(HELDOUT_COUNT)]  # fmt: skip
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    try:
-        if args[:1] == ["heldout"] and len(args) <= 2:
-            for path in write_heldout(*args[1:]):
-                print(path)
-            return 0
-        if args[:1] == ["sample"] and len(args) == 4 and args[2].isdigit():
-            world = generate(load_spec(args[1]), np.random.default_rng(int(args[2])))
-            print(write_world(world, args[3], f"{args[1]}, seed {args[2]}"))
-            return 0
-    except (WorldError, OSError) as err:
-        print(f"hydrone_sim.generator: {' '.join(str(err).split())}", file=sys.stderr)
-        return 2
-    print("usage: python -m hydrone_sim.generator heldout [FOLDER] | sample SPEC SEED PATH",
-          file=sys.stderr)  # fmt: skip
-    return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

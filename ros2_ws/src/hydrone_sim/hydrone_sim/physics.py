@@ -217,9 +217,6 @@ class DroneSim:
         client = self._client
         for body in self._contact_bodies + self._ray_bodies:
             pb.removeBody(body, physicsClientId=client)
-        for shape in self._shapes:
-            pb.removeCollisionShape(shape, physicsClientId=client)
-        self._shapes = []
         self.world = world
         self._contact_bodies, self._ray_bodies = self._build_world()
         self.reset()

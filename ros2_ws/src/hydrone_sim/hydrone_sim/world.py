@@ -238,18 +238,26 @@ def flood_fill(free: np.ndarray, index: tuple[int, ...]) -> np.ndarray:
     if not all(0 <= k < n for k, n in zip(index, free.shape, strict=True)) or not free[index]:
         return reached
     reached[index] = True
-    while True:  # flood fill by 6-neighbour dilation (numpy only: no scipy in the stack)
-        grown = reached.copy()
-        for axis in range(3):
-            grown[(slice(None),) * axis + (slice(1, None),)] |= reached[
-                (slice(None),) * axis + (slice(None, -1),)
-            ]
-            grown[(slice(None),) * axis + (slice(None, -1),)] |= reached[
-                (slice(None),) * axis + (slice(1, None),)]  # fmt: skip
-        grown &= free
-        if np.array_equal(grown, reached):
+    # Sweeps along each axis: a reached cell reaches its whole run of free cells on that line
+    # in one step (running maxima of the last reached / last blocked index), so the loop runs
+    # once per turn of the longest way, not once per cell of it. numpy only: no scipy here.
+    sweeps = []  # (axis, flipped, index along the axis, last blocked index): fixed per grid
+    for axis in range(3):
+        shape = [1, 1, 1]
+        shape[axis] = free.shape[axis]
+        idx = np.arange(free.shape[axis], dtype=np.int16).reshape(shape)
+        for flip in (False, True):
+            blocked = ~(np.flip(free, axis) if flip else free)
+            last = np.maximum.accumulate(np.where(blocked, idx, np.int16(-1)), axis=axis)
+            sweeps.append((axis, flip, idx, last))
+    while True:
+        before = int(np.count_nonzero(reached))
+        for axis, flip, idx, last_blocked in sweeps:
+            r = np.flip(reached, axis) if flip else reached
+            grown = np.maximum.accumulate(np.where(r, idx, np.int16(-1)), axis=axis) > last_blocked
+            reached = reached | (np.flip(grown, axis) if flip else grown)
+        if int(np.count_nonzero(reached)) == before:
             return reached
-        reached = grown
 
 
 def _shape_dict(shape: Box | Cylinder) -> dict:

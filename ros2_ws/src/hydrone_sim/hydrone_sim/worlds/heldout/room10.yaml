@@ -1,4 +1,4 @@
-# Held-out room for scoring only (docs/worlds.md): python -m hydrone_sim.generator heldout regenerates it.
+# Held-out room, for scoring only (docs/worlds.md); regenerate: python -m hydrone_sim.heldout write
 name: room10
 description: held-out room 10 (seed [22000022, 10])
 start:

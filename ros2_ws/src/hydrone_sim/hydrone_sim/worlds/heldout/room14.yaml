@@ -1,4 +1,4 @@
-# Held-out room for scoring only (docs/worlds.md): python -m hydrone_sim.generator heldout regenerates it.
+# Held-out room, for scoring only (docs/worlds.md); regenerate: python -m hydrone_sim.heldout write
 name: room14
 description: held-out room 14 (seed [22000022, 14])
 start:

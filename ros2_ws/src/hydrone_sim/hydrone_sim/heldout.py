@@ -1,0 +1,106 @@
+"""The held-out rooms (for scoring only) and the generator's command line.
+
+API:
+    HELDOUT_SEED, HELDOUT_COUNT (20), HELDOUT_DIR (hydrone_sim/worlds/heldout).
+    heldout_world(i, spec=None) -> World: room i, generate(spec or "random", default_rng(
+        [HELDOUT_SEED, i])), named room<ii>; load_world("heldout/room<ii>") reads the committed one.
+    write_heldout(folder=HELDOUT_DIR) -> list[Path]: rooms 00..19 as world files (atomic).
+    bench_reset(n=50) -> dict: what a generated room per episode costs (ms, medians).
+CLI (one-line errors, exit 2):
+    python -m hydrone_sim.heldout write [FOLDER]         the held-out set (default: the bundled)
+    python -m hydrone_sim.heldout sample SPEC SEED PATH  one room of a spec as a world file
+    python -m hydrone_sim.heldout bench [N]              bench_reset as JSON
+
+HELDOUT_SEED is used nowhere else: training rooms are drawn from each env's own seeded stream
+(after the seed's other draws), never from default_rng([HELDOUT_SEED, i]).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from hydrone_sim.generator import GeneratorSpec, generate, load_spec
+from hydrone_sim.world import WORLDS_DIR, World, WorldError, write_world
+
+HELDOUT_DIR = WORLDS_DIR / "heldout"
+HELDOUT_SEED = 22_000_022  # issue 22; no training seed: docs/worlds.md
+HELDOUT_COUNT = 20
+
+
+def heldout_world(i: int, spec: GeneratorSpec | None = None) -> World:
+    spec = spec or load_spec("random")
+    rng = np.random.default_rng([HELDOUT_SEED, i])
+    return generate(spec, rng, f"room{i:02d}", f"held-out room {i} (seed [{HELDOUT_SEED}, {i}])")
+
+
+def write_heldout(folder: str | Path = HELDOUT_DIR) -> list[Path]:
+    header = ("Held-out room, for scoring only (docs/worlds.md); regenerate: "
+              "python -m hydrone_sim.heldout write")  # fmt: skip
+    return [write_world(heldout_world(i), Path(folder) / f"room{i:02d}.yaml", header)
+            for i in range(HELDOUT_COUNT)]  # fmt: skip
+
+
+def _median_ms(fn, n: int) -> float:
+    times = []
+    for _ in range(n):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return round(1e3 * float(np.median(times)), 2)
+
+
+def bench_reset(n: int = 50) -> dict:
+    """Median ms of: drawing a room; DroneSim.set_world (same client); a new DroneSim (a new
+    client, the alternative); HydroneNavEnv.reset in env3 and with world=random."""
+    from hydrone_sim.env import HydroneNavEnv
+    from hydrone_sim.physics import DroneSim
+
+    spec, rng = load_spec("random"), np.random.default_rng(0)
+    rooms = [generate(spec, rng) for _ in range(n)]
+    sim = DroneSim(rooms[0])
+    cycle = iter(rooms * 2)
+    out = {
+        "generate_ms": _median_ms(lambda: generate(spec, rng), n),
+        "set_world_ms": _median_ms(lambda: sim.set_world(next(cycle)), n),
+        "new_drone_sim_ms": _median_ms(lambda: DroneSim(next(cycle)).close(), n),
+    }
+    sim.close()
+    for world in ("env3", "random"):
+        env = HydroneNavEnv(world=world)
+        env.reset(seed=0)
+        out[f"env_reset_{world}_ms"] = _median_ms(env.reset, n)
+        env.close()
+    out["random_over_env3_reset"] = round(out["env_reset_random_ms"] / out["env_reset_env3_ms"], 1)
+    out["n"] = n
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    try:
+        if args[:1] == ["write"] and len(args) <= 2:
+            for path in write_heldout(*args[1:]):
+                print(path)
+            return 0
+        if args[:1] == ["sample"] and len(args) == 4 and args[2].isdigit():
+            world = generate(load_spec(args[1]), np.random.default_rng(int(args[2])))
+            print(write_world(world, args[3], f"{args[1]}, seed {args[2]}"))
+            return 0
+        if args[:1] == ["bench"] and len(args) <= 2 and all(a.isdigit() for a in args[1:]):
+            print(json.dumps(bench_reset(*map(int, args[1:]))))
+            return 0
+    except (WorldError, OSError) as err:
+        print(f"hydrone_sim.heldout: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
+    print("usage: python -m hydrone_sim.heldout write [FOLDER] | sample SPEC SEED PATH | "
+          "bench [N]", file=sys.stderr)  # fmt: skip
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
