@@ -8,9 +8,11 @@ API:
           and the lag state go to zero; step count to 0; sim_time keeps running.
       reseed(seed): reseeds the command-noise and lidar-noise generators (two independent
           streams; lidar noise is drawn when a step's scan is first read).
-      set_world(world): replaces the room in the same pybullet client (its obstacle bodies and
-          shapes are removed and rebuilt; the drone's body stays), then reset(): what a
-          generated room per episode costs (docs/worlds.md has the figure).
+      set_world(world): replaces the room in the same pybullet client (its bodies are removed
+          and rebuilt; the drone's body stays), then reset(): what a generated room per
+          episode costs (docs/worlds.md: ~9 ms). pybullet never frees a mesh shape (it prints
+          "TODO: dealloc" for removeCollisionShape), so each change keeps ~170 kB: hence
+          world_every.
       reseed_from(rng): reseed(a seed drawn from the np.random.Generator rng): how an episode
           reset reseeds the sim on every path (gym env, VectorSim, evaluation).
       step(cmd): cmd = (linear_x m/s, angular_z rad/s, linear_z m/s) in the body frame, clipped
@@ -138,7 +140,6 @@ class DroneSim:
         self.config = config = config or SimConfig()
         self.reseed(seed)
         self._client = pb.connect(pb.DIRECT)
-        self._shapes: list[int] = []  # collision shapes of the room (freed by set_world)
         self._contact_bodies, self._ray_bodies = self._build_world()
         shape = pb.createCollisionShape(
             pb.GEOM_CYLINDER,
@@ -195,7 +196,6 @@ class DroneSim:
                 physicsClientId=client,
             )  # fmt: skip
             body = pb.createMultiBody(0, exact, physicsClientId=client)
-            self._shapes.append(exact)
             pb.setCollisionFilterGroupMask(body, -1, _CONTACT_GROUP, 0, physicsClientId=client)
             contact_bodies.append(body)
         for chunk in _mesh_chunks(shapes):
@@ -207,7 +207,6 @@ class DroneSim:
                 physicsClientId=client,
             )
             body = pb.createMultiBody(0, mesh, physicsClientId=client)
-            self._shapes.append(mesh)
             pb.setCollisionFilterGroupMask(body, -1, _RAY_GROUP, _RAY_GROUP, physicsClientId=client)
             ray_bodies.append(body)
         return contact_bodies, ray_bodies

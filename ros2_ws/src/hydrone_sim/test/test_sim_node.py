@@ -607,3 +607,45 @@ def test_markers_and_tf_for_a_viewer(procs, ros_env, client):
     t, r = tf.transform.translation, tf.transform.rotation
     assert (t.x, t.y, t.z, r.z, r.w) == (p.x, p.y, p.z, q.z, q.w)
     stop_cleanly(procs, proc)
+
+
+def test_random_world_gives_a_room_per_reset_equal_to_the_gym_env(procs, ros_env, client):
+    """world:=random: each reset draws a fresh room (the latched markers follow env 0's), from
+    the same seeded stream as HydroneNavEnv, so a seeded reset gives the env's room, goal and
+    scans bit for bit."""
+    from hydrone_sim.env import HydroneNavEnv
+    from hydrone_sim.scene import world_shapes
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    proc = procs.start(sim_command("-p", "world:=random"), env=ros_env)
+    sim = client()
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    arrays: list = []
+    sim.node.create_subscription(MarkerArray, "/hydrone/markers", arrays.append, latched)
+    sim.wait_connected(30.0)
+    env = HydroneNavEnv(world="random")
+    rooms = []
+    for seed in (11, None):
+        request = ResetSim.Request(use_seed=seed is not None, seed=seed or 0)
+        response, (scan, odom, status) = sim.reset_messages(request)
+        obs, info = env.reset(seed=seed)
+        room = [shape.position.tolist() for shape in world_shapes(env.world)]
+
+        def shown(room=room):
+            return bool(arrays) and [[m.pose.position.x, m.pose.position.y, m.pose.position.z]
+                                     for m in arrays[-1].markers[1:]] == room  # fmt: skip
+
+        assert sim.spin_until(shown, 10.0), f"seed {seed}: the markers do not show the room"
+        assert arrays[-1].markers[0].action == Marker.DELETEALL  # the previous room's go
+        rooms.append(room)
+        assert xyz(response.goal).tolist() == info["goal"].tolist()
+        for k in range(5):
+            ranges = np.frombuffer(scan.ranges, dtype=np.float32)
+            assert ranges.tobytes() == env.sim.scan().tobytes(), f"seed {seed} step {k}"
+            action = np.array([1.0, 0.5, 0.0], np.float32)
+            env.step(action)
+            scan, odom, status = sim.step_messages(env.task.action_to_cmd(action))
+    assert rooms[0] != rooms[1]
+    env.close()
+    stop_cleanly(procs, proc)
