@@ -12,7 +12,7 @@ usage() {
 usage: scripts/train.sh [options]        (make train ARGS="...")
 
   --method M           sac | sac-p | pdsac | pdsac-p                     (default pdsac-p)
-  --world W            env1 | env2 | env3 or a world file                (default env1)
+  --world W            env1 | env2 | env3 | random, a world or generator spec file (default env1)
   --actors K           sim + actor pairs incl. the evaluator, pdsac*: K-1 explorers
                        (sac and sac-p always use 1 explorer + the evaluator)  (default 5)
   --updates N          learner updates to run (default: sized for ~20 min on 2 cores)
@@ -109,8 +109,8 @@ if [ "$LEARNER_DOMAIN" -ge "$SIM_BASE" ] && [ "$LEARNER_DOMAIN" -lt $((SIM_BASE 
 fi
 case "$WORLD" in
   */*|*.yaml) [ -f "$WORLD" ] || die "world file '$WORLD' does not exist"; WORLD="$(cd "$(dirname "$WORLD")" && pwd)/$(basename "$WORLD")" ;;
-  env1|env2|env3) ;;
-  *) die "unknown world '$WORLD' (env1, env2, env3 or a path to a world file)" ;;
+  env1|env2|env3|random) ;;
+  *) die "unknown world '$WORLD' (env1, env2, env3, random or a path to a world or generator spec file)" ;;
 esac
 OUT="${OUT:-runs/$METHOD-$(basename "${WORLD%.yaml}")-$(date +%Y%m%d-%H%M%S)}"
 if ! $RESUME && [ -d "$OUT/checkpoints" ] && [ -n "$(ls -A "$OUT/checkpoints" 2>/dev/null)" ]; then
@@ -137,6 +137,15 @@ executable() {  # executable PKG EXE -> the command that runs it
 LEARNER_EXE=$(executable pdsac_learner learner)
 ACTOR_EXE=$(executable pdsac_actor actor)
 SIM_EXE=$(executable hydrone_sim sim)
+
+# A generated world (random or a generator spec, docs/worlds.md): the explorers' sims draw a
+# room per episode; the evaluator (sim0/actor0) and the final evaluation score one fixed room.
+EVAL_WORLD="$WORLD"
+if python -m hydrone_sim.heldout preview "$WORLD" "$OUT/eval_world.yaml" >/dev/null; then
+  EVAL_WORLD="$OUT/eval_world.yaml"
+elif [ $? -ne 1 ]; then exit 2  # a bad generator spec (the one-line error is printed)
+fi
+world_of() { [ "$1" = 0 ] && echo "$EVAL_WORLD" || echo "$WORLD"; }
 
 ros_params() { local p; for p in "$@"; do printf -- '-p\n%s\n' "$p"; done; }
 # --sim-param values go into one parameter file that the sims read (--params-file) and the
@@ -169,7 +178,7 @@ command_for() {
     sim*)
       i="${name#sim}"
       echo "ROS_DOMAIN_ID=$((SIM_BASE + i))"
-      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args "${SIM_FILE_ARGS[@]}" -p "world:=$WORLD" \
+      printf '%s\n' nice -n "$NICE" $SIM_EXE --ros-args "${SIM_FILE_ARGS[@]}" -p "world:=$(world_of "$i")" \
         -p "n_envs:=$(n_envs_of "$i")" ;;
     actor*)
       i="${name#actor}"
@@ -177,7 +186,7 @@ command_for() {
       mapfile -t extra < <(ros_params "${TASK_FILE_PARAMS[@]}" "${ACTOR_SHARED[@]}" "${ACTOR_PARAMS[@]}")
       echo "ROS_DOMAIN_ID=$LEARNER_DOMAIN"
       printf '%s\n' nice -n "$NICE" $ACTOR_EXE --ros-args -p "actor_id:=$i" -p "role:=$role" \
-        -p "method:=$METHOD" -p "world:=$WORLD" -p "learner_domain:=$LEARNER_DOMAIN" \
+        -p "method:=$METHOD" -p "world:=$(world_of "$i")" -p "learner_domain:=$LEARNER_DOMAIN" \
         -p "sim_domain_base:=$SIM_BASE" -p "n_envs:=$(n_envs_of "$i")" "${extra[@]}" ;;
   esac
 }
@@ -295,7 +304,7 @@ if $FINAL_EVAL; then
     for p in "${SIM_PARAMS[@]}"; do
       printf '%s\n' "${sim_fields[@]}" | grep -qx -- "${p%%:=*}" && eval_params+=(--sim-param "$p")
     done
-    python -m pdsac_learner.evaluate --checkpoint "$final_ckpt" --world "$WORLD" \
+    python -m pdsac_learner.evaluate --checkpoint "$final_ckpt" --world "$EVAL_WORLD" \
       --label "$METHOD" --out "$OUT/eval" "${eval_params[@]}" \
       || echo "train.sh: final evaluation failed" >&2
   fi

@@ -9,6 +9,9 @@ API:
 CLI (one-line errors, exit 2):
     python -m hydrone_sim.heldout write [FOLDER]         the held-out set (default: the bundled)
     python -m hydrone_sim.heldout sample SPEC SEED PATH  one room of a spec as a world file
+    python -m hydrone_sim.heldout preview WORLD PATH     a spec's preview room (WorldSource's
+        initial) as a world file, exit 0; exit 1 (nothing written) when WORLD is no spec:
+        how train.sh gives its evaluator a fixed room to score training on
     python -m hydrone_sim.heldout bench [N]              bench_reset as JSON
 
 HELDOUT_SEED is used nowhere else: training rooms are drawn from each env's own seeded stream
@@ -24,7 +27,14 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrone_sim.generator import GeneratorSpec, generate, load_spec
+from hydrone_sim.generator import (
+    PREVIEW_SEED,
+    GeneratorSpec,
+    generate,
+    is_generator_spec,
+    load_spec,
+    world_source,
+)
 from hydrone_sim.world import WORLDS_DIR, World, WorldError, write_world
 
 HELDOUT_DIR = WORLDS_DIR / "heldout"
@@ -91,6 +101,12 @@ def main(argv: list[str] | None = None) -> int:
             world = generate(load_spec(args[1]), np.random.default_rng(int(args[2])))
             print(write_world(world, args[3], f"{args[1]}, seed {args[2]}"))
             return 0
+        if args[:1] == ["preview"] and len(args) == 3:
+            if not is_generator_spec(args[1]):
+                return 1
+            preview = world_source(args[1]).initial
+            print(write_world(preview, args[2], f"preview room of {args[1]} (seed {PREVIEW_SEED})"))
+            return 0
         if args[:1] == ["bench"] and len(args) <= 2 and all(a.isdigit() for a in args[1:]):
             print(json.dumps(bench_reset(*map(int, args[1:]))))
             return 0
@@ -98,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"hydrone_sim.heldout: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
     print("usage: python -m hydrone_sim.heldout write [FOLDER] | sample SPEC SEED PATH | "
-          "bench [N]", file=sys.stderr)  # fmt: skip
+          "preview WORLD PATH | bench [N]", file=sys.stderr)  # fmt: skip
     return 2
 
 

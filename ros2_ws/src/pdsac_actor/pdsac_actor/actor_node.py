@@ -42,6 +42,7 @@ import rclpy
 import torch
 from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
 from hydrone_sim.config import load_sim_params
+from hydrone_sim.generator import resolve_world
 from hydrone_sim.lockstep_client import (
     SIM_NAMESPACE,
     BatchLockstepClient,
@@ -50,7 +51,7 @@ from hydrone_sim.lockstep_client import (
     SimUnavailable,
 )
 from hydrone_sim.task import NavTask
-from hydrone_sim.world import WorldError, load_world
+from hydrone_sim.world import WorldError
 from pdsac_learner.config import load_config
 from pdsac_learner.nstep import NStepBuilder
 from pdsac_learner.policy import ArchitectureMismatch, GaussianPolicy, load_flat
@@ -157,7 +158,7 @@ def actor_task(world: str, sim_config: str, role: str) -> NavTask:
     sim_cfg, task_cfg = load_sim_params(sim_config or None)
     if role == "evaluate":
         task_cfg = dataclasses.replace(task_cfg, shaping=0.0)
-    return NavTask(load_world(world), task_cfg, sim_cfg)
+    return NavTask(resolve_world(world), task_cfg, sim_cfg)  # random: the spec's preview room
 
 
 class Actor:

@@ -267,8 +267,8 @@ class Learner:
         import torch
         from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
         from hydrone_sim.config import load_sim_params
+        from hydrone_sim.generator import resolve_world
         from hydrone_sim.task import NavTask
-        from hydrone_sim.world import load_world
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
         from pdsac_learner.replay import make_replay
@@ -279,7 +279,7 @@ class Learner:
         torch.set_num_threads(cfg["torch_threads"])
         torch.manual_seed(cfg["seed"])
         sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
-        task = NavTask(load_world(cfg["world"]), task_cfg, sim_cfg)
+        task = NavTask(resolve_world(cfg["world"]), task_cfg, sim_cfg)  # random: a preview room
         self.obs_dim, self.act_dim = task.obs_dim, task.act_dim
         n_actors = params["n_actors"] or cfg["n_explorers"] + 1
         self.validate = BatchValidator(
