@@ -19,7 +19,15 @@
     fov: 6.283185307179586     # rad (360 deg)
     range_min: 0.5             # m
     range_max: 10.0            # m
-    lidar_noise: 0.0           # m
+    lidar_noise: 0.0           # m, std of Gaussian noise on finite returns
+    lidar_dropout: 0.0         # fraction of beams that read +inf, drawn per scan
+    # Domain randomisation (off): per episode, fixed value + uniform(0, randomize_*), drawn
+    # from the reset's seed (DroneSim.reseed), so the same seed gives the same drone.
+    randomize_lidar_noise: 0.0     # m, extra lidar_noise, up to this
+    randomize_lidar_dropout: 0.0   # extra lidar_dropout fraction, up to this
+    randomize_cmd_noise: 0.0       # extra cmd_noise (fraction of each limit), up to this
+    randomize_response_lag: 0.0    # s, extra response_lag, up to this
+    randomize_drone_size: 0.0      # drone_radius and drone_height x uniform(1 - this, 1 + this)
     vertical_rangefinders: false
     # --- task (TaskConfig) ---
     arrival_radius: 0.85       # m

@@ -18,6 +18,8 @@ API:
         (sim_config), so a task setting such as shaping reaches every process of a run.
         CLI: python -m hydrone_sim.config write PATH KEY:=VALUE ... (one-line error, exit 2).
     SIM_FIELDS, TASK_FIELDS: field name -> (type, doc) for the node's parameter descriptors.
+    episode_params(sim_config, rng=None) -> EpisodeParams(lidar_noise, lidar_dropout,
+        cmd_noise, response_lag, drone_scale): one episode's domain randomisation.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, get_type_hints
+from typing import Any, NamedTuple, get_type_hints
 
+import numpy as np
 import yaml
 
 # libyaml's loader when PyYAML has it: parsing the world files in pure Python takes ~0.1 s.
@@ -65,6 +68,16 @@ class SimConfig:
     range_min: float = _f(0.5, "m, returns closer than this read range_min")
     range_max: float = _f(10.0, "m, no return within range_max reads +inf")
     lidar_noise: float = _f(0.0, "m, std of Gaussian noise on finite returns")
+    lidar_dropout: float = _f(0.0, "fraction of beams that read +inf (no return), drawn per scan")
+    # Domain randomisation: per episode, each value is drawn from the reset seed's stream
+    # (DroneSim.reseed) as the fixed value + uniform(0, randomize_*); 0 draws nothing.
+    randomize_lidar_noise: float = _f(0.0, "m, per-episode extra lidar_noise, up to this")
+    randomize_lidar_dropout: float = _f(0.0, "per-episode extra lidar_dropout, up to this")
+    randomize_cmd_noise: float = _f(0.0, "per-episode extra cmd_noise, up to this")
+    randomize_response_lag: float = _f(0.0, "s, per-episode extra response_lag, up to this")
+    randomize_drone_size: float = _f(
+        0.0, "per-episode scale of drone_radius and drone_height: uniform(1 - this, 1 + this)"
+    )
     vertical_rangefinders: bool = _f(False, "extra up/down rangefinders (not in the paper)")
 
 
@@ -89,6 +102,36 @@ class TaskConfig:
     )
     start_radius: float = _f(
         3.0, "m, random starts lie within this distance of the episode's goal (0: anywhere)"
+    )
+
+
+class EpisodeParams(NamedTuple):
+    """What one episode's drone differs in (SimConfig's fixed values plus the randomize_*)."""
+
+    lidar_noise: float  # m
+    lidar_dropout: float  # fraction of beams
+    cmd_noise: float  # fraction of each limit
+    response_lag: float  # s
+    drone_scale: float  # factor on drone_radius and drone_height
+
+
+RANDOMIZED = ("randomize_lidar_noise", "randomize_lidar_dropout", "randomize_cmd_noise",
+              "randomize_response_lag", "randomize_drone_size")  # fmt: skip
+
+
+def episode_params(cfg: SimConfig, rng: np.random.Generator | None = None) -> EpisodeParams:
+    """The episode's values: with rng and any randomize_* > 0, five uniform draws from rng (in
+    the field order); otherwise the fixed values, and nothing is drawn."""
+    if rng is None or not any(getattr(cfg, name) > 0 for name in RANDOMIZED):
+        return EpisodeParams(cfg.lidar_noise, cfg.lidar_dropout, cmd_noise=cfg.cmd_noise,
+                             response_lag=cfg.response_lag, drone_scale=1.0)  # fmt: skip
+    u = rng.random(5)
+    return EpisodeParams(
+        cfg.lidar_noise + u[0] * cfg.randomize_lidar_noise,
+        cfg.lidar_dropout + u[1] * cfg.randomize_lidar_dropout,
+        cfg.cmd_noise + u[2] * cfg.randomize_cmd_noise,
+        cfg.response_lag + u[3] * cfg.randomize_response_lag,
+        1.0 + (2.0 * u[4] - 1.0) * cfg.randomize_drone_size,
     )
 
 
@@ -121,6 +164,12 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "range_min": _NON_NEGATIVE,
     "range_max": _POSITIVE,
     "lidar_noise": _NON_NEGATIVE,
+    "lidar_dropout": ("in [0, 1]", 0.0, 1.0, False),
+    "randomize_lidar_noise": _NON_NEGATIVE,
+    "randomize_lidar_dropout": ("in [0, 1]", 0.0, 1.0, False),
+    "randomize_cmd_noise": _NON_NEGATIVE,
+    "randomize_response_lag": _NON_NEGATIVE,
+    "randomize_drone_size": ("in [0, 0.5]", 0.0, 0.5, False),
     "arrival_radius": _POSITIVE,
     "collision_range": _NON_NEGATIVE,
     "max_steps": _AT_LEAST_ONE,
@@ -184,6 +233,8 @@ def _build(params: dict[str, Any]) -> tuple[SimConfig, TaskConfig]:
     sim = {k: _check(k, v, SIM_FIELDS[k][0]) for k, v in params.items() if k in SIM_FIELDS}
     task = {k: _check(k, v, TASK_FIELDS[k][0]) for k, v in params.items() if k in TASK_FIELDS}
     sim_cfg, task_cfg = SimConfig(**sim), TaskConfig(**task)
+    if sim_cfg.lidar_dropout + sim_cfg.randomize_lidar_dropout > 1.0:
+        raise ValueError("lidar_dropout + randomize_lidar_dropout must be <= 1")
     if sim_cfg.range_min >= sim_cfg.range_max:
         raise ValueError("range_min must be below range_max")
     if task_cfg.z_min >= task_cfg.z_max:

@@ -7,7 +7,10 @@ API:
           world's start. Only the quaternion's yaw is used (roll and pitch stay 0). Velocities
           and the lag state go to zero; step count to 0; sim_time keeps running.
       reseed(seed): reseeds the command-noise and lidar-noise generators (two independent
-          streams; lidar noise is drawn when a step's scan is first read).
+          streams; lidar noise and dropouts are drawn when a step's scan is first read) and
+          draws the episode's domain randomisation from a third (config.episode_params).
+      params -> EpisodeParams: this episode's lidar_noise, lidar_dropout, cmd_noise,
+          response_lag, drone_scale (the fixed SimConfig values when randomize_* are 0).
       set_world(world): replaces the room in the same pybullet client (its bodies are removed
           and rebuilt; the drone's body stays), then reset(): what a generated room per
           episode costs (docs/worlds.md: ~9 ms). pybullet never frees a mesh shape (it prints
@@ -61,7 +64,7 @@ import math
 import numpy as np
 import pybullet as pb
 
-from hydrone_sim.config import SimConfig
+from hydrone_sim.config import EpisodeParams, SimConfig, episode_params
 from hydrone_sim.world import Box, World, rotation_from_quaternion
 
 Pose = tuple[np.ndarray, np.ndarray]
@@ -138,19 +141,12 @@ class DroneSim:
     def __init__(self, world: World, config: SimConfig | None = None, seed: int | None = None):
         self.world = world
         self.config = config = config or SimConfig()
-        self.reseed(seed)
         self._client = pb.connect(pb.DIRECT)
         self._contact_bodies, self._ray_bodies = self._build_world()
-        shape = pb.createCollisionShape(
-            pb.GEOM_CYLINDER,
-            radius=config.drone_radius,
-            height=config.drone_height,
-            physicsClientId=self._client,
-        )
-        self._drone = pb.createMultiBody(0, shape, physicsClientId=self._client)
-        pb.setCollisionFilterGroupMask(
-            self._drone, -1, _DRONE_GROUP, 0, physicsClientId=self._client
-        )
+        self._drone, self._drone_scale = None, None
+        top_speed = math.hypot(config.max_linear, config.max_vertical)
+        self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
+        self.reseed(seed)  # the drone's body and this episode's parameters
 
         n = config.n_beams
         full_circle = config.fov >= 2 * math.pi - 1e-9
@@ -163,13 +159,6 @@ class DroneSim:
             for a in self.beam_angles.tolist()
         ]
 
-        top_speed = math.hypot(config.max_linear, config.max_vertical)
-        self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
-        self._lag_gain = (
-            1.0 - math.exp(-config.control_period / self._substeps / config.response_lag)
-            if config.response_lag > 0
-            else 1.0
-        )
         self._total_steps = 0  # since construction: the clock, kept exact as an integer
         self.reset()
 
@@ -240,10 +229,33 @@ class DroneSim:
     # --- state ------------------------------------------------------------------------------
 
     def reseed(self, seed: int | None) -> None:
-        # Two streams, so the command noise does not depend on how often the scan is read.
-        cmd_seed, lidar_seed = np.random.SeedSequence(seed).spawn(2)
+        # Two streams, so the command noise does not depend on how often the scan is read; a
+        # third for the episode's randomised parameters (spawn(3)'s first two equal spawn(2)'s).
+        cmd_seed, lidar_seed, episode_seed = np.random.SeedSequence(seed).spawn(3)
         self._cmd_rng = np.random.default_rng(cmd_seed)
         self._lidar_rng = np.random.default_rng(lidar_seed)
+        self._set_params(episode_params(self.config, np.random.default_rng(episode_seed)))
+
+    def _set_params(self, params: EpisodeParams) -> None:
+        """This episode's noise, dropout, lag and drone size (a new body when the size changes;
+        pybullet keeps ~2 kB of each old one)."""
+        cfg, client = self.config, self._client
+        self.params = params
+        lag = params.response_lag
+        self._lag_gain = 1.0 - math.exp(-cfg.control_period / self._substeps / lag) if lag > 0 else 1.0
+        if params.drone_scale == self._drone_scale:
+            return
+        if self._drone is not None:
+            pb.removeBody(self._drone, physicsClientId=client)
+        shape = pb.createCollisionShape(
+            pb.GEOM_CYLINDER,
+            radius=cfg.drone_radius * params.drone_scale,
+            height=cfg.drone_height * params.drone_scale,
+            physicsClientId=client,
+        )
+        self._drone = pb.createMultiBody(0, shape, physicsClientId=client)
+        pb.setCollisionFilterGroupMask(self._drone, -1, _DRONE_GROUP, 0, physicsClientId=client)
+        self._drone_scale = params.drone_scale
 
     def reseed_from(self, rng: np.random.Generator) -> None:
         self.reseed(int(rng.integers(2**63)))
@@ -315,8 +327,8 @@ class DroneSim:
         linear, angular, vertical = np.asarray(cmd, dtype=np.float64).tolist()
         if not (math.isfinite(linear) and math.isfinite(angular) and math.isfinite(vertical)):
             raise ValueError(f"command must be finite, got {list(cmd)}")
-        if cfg.cmd_noise > 0:
-            noise = self._cmd_rng.normal(0.0, cfg.cmd_noise, 3)
+        if self.params.cmd_noise > 0:
+            noise = self._cmd_rng.normal(0.0, self.params.cmd_noise, 3)
             linear += noise[0] * cfg.max_linear
             angular += noise[1] * cfg.max_angular
             vertical += noise[2] * cfg.max_vertical
@@ -376,11 +388,15 @@ class DroneSim:
             physicsClientId=self._client,
         )
         range_max, range_min, inf = cfg.range_max, cfg.range_min, math.inf
-        if cfg.lidar_noise > 0:
+        noise, dropout = self.params.lidar_noise, self.params.lidar_dropout
+        if noise > 0 or dropout > 0:
             ranges = np.array([h[2] * range_max if h[0] >= 0 else inf for h in hits])
             finite = np.isfinite(ranges)
-            ranges[finite] += self._lidar_rng.normal(0.0, cfg.lidar_noise, int(finite.sum()))
+            if noise > 0:
+                ranges[finite] += self._lidar_rng.normal(0.0, noise, int(finite.sum()))
             ranges[finite] = np.clip(ranges[finite], range_min, range_max)
+            if dropout > 0:
+                ranges[self._lidar_rng.random(len(ranges)) < dropout] = inf
         else:
             ranges = [max(h[2] * range_max, range_min) if h[0] >= 0 else inf for h in hits]
         self._scan_cache = np.array(ranges, dtype=np.float32)

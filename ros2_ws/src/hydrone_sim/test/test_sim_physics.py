@@ -5,8 +5,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pybullet as pb
 import pytest
-from hydrone_sim.config import SimConfig
+from hydrone_sim.config import SimConfig, make_configs
 from hydrone_sim.physics import DroneSim
 from hydrone_sim.world import load_world, quaternion_from_rpy
 
@@ -314,3 +315,53 @@ def test_two_instances_in_one_process_are_independent():
     assert b.scan().shape == (23,)
     for name in rows:
         np.testing.assert_array_equal(np.array(rows[name]), reference[name])
+
+
+RANDOMIZED = {"lidar_noise": 0.01, "randomize_lidar_noise": 0.04, "lidar_dropout": 0.0,
+              "randomize_lidar_dropout": 0.2, "cmd_noise": 0.0, "randomize_cmd_noise": 0.1,
+              "response_lag": 0.1, "randomize_response_lag": 0.5, "randomize_drone_size": 0.2}
+
+
+def test_domain_randomisation_draws_each_range_per_seed():
+    cfg, _ = make_configs(RANDOMIZED)
+    sim = DroneSim(load_world("env1"), cfg, seed=0)
+    try:
+        draws = []
+        for seed in range(300):
+            sim.reseed(seed)
+            draws.append(sim.params)
+            radius = pb.getCollisionShapeData(sim._drone, -1, physicsClientId=sim._client)[0][3][1]
+            assert radius == pytest.approx(0.25 * sim.params.drone_scale)
+        p = np.array(draws)  # columns: lidar_noise, lidar_dropout, cmd_noise, response_lag, scale
+        low, high = [0.01, 0.0, 0.0, 0.1, 0.8], [0.05, 0.2, 0.1, 0.6, 1.2]
+        assert np.all(p >= low) and np.all(p <= high)
+        assert np.all(p.min(axis=0) < np.add(low, 0.02)) and np.all(p.max(axis=0) > np.subtract(high, 0.02))
+        sim.reseed(17)
+        again = sim.params
+        sim.reseed(17)
+        assert sim.params == again == draws[17]  # the same seed, the same drone
+    finally:
+        sim.close()
+    fixed, _ = make_configs({"lidar_noise": 0.02, "cmd_noise": 0.05})
+    plain = DroneSim(load_world("env1"), fixed, seed=3)
+    assert tuple(plain.params) == (0.02, 0.0, 0.05, 0.0, 1.0)  # no randomize_*: the fixed values
+    plain.close()
+    with pytest.raises(ValueError, match="lidar_dropout \\+ randomize_lidar_dropout"):
+        make_configs({"lidar_dropout": 0.6, "randomize_lidar_dropout": 0.5})
+    with pytest.raises(ValueError, match="randomize_drone_size must be in"):
+        make_configs({"randomize_drone_size": 0.7})
+
+
+def test_lidar_dropout_reads_inf_at_the_configured_rate():
+    cfg, _ = make_configs({"lidar_dropout": 0.25})
+    sim = DroneSim(load_world("env1"), cfg, seed=1)  # every beam hits a wall of env1
+    try:
+        scans = []
+        for _ in range(200):
+            sim.step((0.0, 0.1, 0.0))
+            scans.append(sim.scan())
+        dropped = np.isinf(np.array(scans)).mean()
+        assert 0.21 < dropped < 0.29
+        assert np.isfinite(np.array(scans)).any(axis=0).all()  # dropouts, not dead beams
+    finally:
+        sim.close()

@@ -26,6 +26,8 @@ def test_env_seed_keeps_env0_and_separates_the_others():
     ("env2", {}, 0.0),
     ("env2", {}, 2.5),
     ("env3", {"cmd_noise": 0.05, "lidar_noise": 0.02, "vertical_rangefinders": True}, 0.0),
+    ("env3", {"randomize_lidar_noise": 0.05, "lidar_dropout": 0.05, "randomize_cmd_noise": 0.1,
+              "randomize_response_lag": 0.5, "randomize_drone_size": 0.2}, 0.0),
 ])
 def test_vector_equals_separate_envs_bit_for_bit(world, sim_overrides, start_radius):
     n, seed, steps = 3, 11, 120
