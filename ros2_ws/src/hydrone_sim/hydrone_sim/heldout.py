@@ -21,6 +21,7 @@ HELDOUT_SEED is used nowhere else: training rooms are drawn from each env's own 
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -64,9 +65,15 @@ def _median_ms(fn, n: int) -> float:
     return round(1e3 * float(np.median(times)), 2)
 
 
+def _rss_kb() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 1024
+
+
 def bench_reset(n: int = 50) -> dict:
-    """Median ms of: drawing a room; DroneSim.set_world (same client); a new DroneSim (a new
-    client, the alternative); HydroneNavEnv.reset in env3 and with world=random."""
+    """Median ms of: drawing a room; DroneSim.set_world (same client) and the memory each one
+    keeps (kB of resident set); a new DroneSim (a new client, the alternative);
+    HydroneNavEnv.reset in env3 and with world=random."""
     from hydrone_sim.env import HydroneNavEnv
     from hydrone_sim.physics import DroneSim
 
@@ -74,11 +81,11 @@ def bench_reset(n: int = 50) -> dict:
     rooms = [generate(spec, rng) for _ in range(n)]
     sim = DroneSim(rooms[0])
     cycle = iter(rooms * 2)
-    out = {
-        "generate_ms": _median_ms(lambda: generate(spec, rng), n),
-        "set_world_ms": _median_ms(lambda: sim.set_world(next(cycle)), n),
-        "new_drone_sim_ms": _median_ms(lambda: DroneSim(next(cycle)).close(), n),
-    }
+    out = {"generate_ms": _median_ms(lambda: generate(spec, rng), n)}
+    before = _rss_kb()
+    out["set_world_ms"] = _median_ms(lambda: sim.set_world(next(cycle)), n)
+    out["set_world_kb_kept"] = round((_rss_kb() - before) / n, 1)  # pybullet's unfreed meshes
+    out["new_drone_sim_ms"] = _median_ms(lambda: DroneSim(next(cycle)).close(), n)
     sim.close()
     for world in ("env3", "random"):
         env = HydroneNavEnv(world=world)
