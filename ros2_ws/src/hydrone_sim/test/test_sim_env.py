@@ -37,8 +37,10 @@ def test_registered_on_import_and_made_by_id():
     "kwargs",
     [{"world": "env1"}, {"world": "env3", "eval_mode": True},
      {"world": "env2", "task_config": {"include_prev_action": True},
-      "sim_config": {"vertical_rangefinders": True, "lidar_noise": 0.02, "cmd_noise": 0.1}}],
-    ids=["env1", "env3-eval", "env2-sensors"],
+      "sim_config": {"vertical_rangefinders": True, "lidar_noise": 0.02, "cmd_noise": 0.1}},
+     {"world": "random", "sim_config": {"randomize_lidar_noise": 0.05, "lidar_dropout": 0.1,
+                                        "randomize_drone_size": 0.2}}],
+    ids=["env1", "env3-eval", "env2-sensors", "random-randomised"],
 )  # fmt: skip
 def test_passes_the_gymnasium_env_checker_without_warnings(kwargs):
     env = HydroneNavEnv(**kwargs)
