@@ -136,6 +136,12 @@ def test_heldout_files_equal_a_regeneration_and_load_by_name(tmp_path):
     assert [p.name for p in fresh] == [p.name for p in committed]
     for new, old in zip(fresh, committed, strict=True):
         assert new.read_text() == old.read_text(), old.name
+    for path in committed[::5]:  # env 3's targets' check on a quarter of the scoring rooms
+        world = load_world(path)
+        axes, reached = reachable(world, clearance=0.7, z_range=(0.5, 3.5))
+        for point in [world.start_position, *world.eval_targets]:
+            index = tuple(int(round((point[i] - axes[i][0]) / 0.1)) for i in range(3))
+            assert reached[index], f"{path.name}: {point} cannot be reached"
     room = load_world("heldout/room07")
     assert room.name == "room07" and room.path == HELDOUT_DIR / "room07.yaml"
     assert_worlds_equal(room, load_world(HELDOUT_DIR / "room07.yaml"))
