@@ -5,8 +5,10 @@ API:
     env_seed(seed, i) -> int: the seed of env i's stream for a node seed; env_seed(seed, 0) ==
         seed, so env 0 is seeded exactly as the single-env sim (and HydroneNavEnv.reset(seed)).
     VectorSim(world, sim_config, task_config, n_envs, seed=0)
-      world: a World or a hydrone_sim.generator.WorldSource (a generated room per env and
-          per sim_config.world_every resets, drawn from the env's stream as HydroneNavEnv does).
+      world: a World, a world setting (name, file, "random", spec file: world_source(world,
+          sim_config.world_every)) or a hydrone_sim.generator.WorldSource (its own
+          world_every). Generated rooms: one per env and per world_every resets, drawn from
+          the env's stream as HydroneNavEnv does.
       sims (list of DroneSim), tasks (one NavTask per env, its world the env's room), task
           (tasks[0]), worlds (the envs' current rooms), rngs (one np.random.Generator per env),
       goals float64[N, 3], steps int64[N], episodes int64[N] (-1 before the first reset).
@@ -34,7 +36,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
-from hydrone_sim.generator import WorldSource
+from hydrone_sim.generator import WorldSource, world_source
 from hydrone_sim.quiet_import import import_drone_sim
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import World
@@ -63,7 +65,7 @@ class BatchState(NamedTuple):
 class VectorSim:
     def __init__(
         self,
-        world: World | WorldSource,
+        world: World | WorldSource | str,
         sim_config: SimConfig,
         task_config: TaskConfig,
         n_envs: int,
@@ -72,7 +74,10 @@ class VectorSim:
         if not isinstance(n_envs, int) or n_envs < 1:
             raise ValueError(f"n_envs must be an integer >= 1, got {n_envs!r}")
         drone_sim = import_drone_sim()
-        self.source = world if isinstance(world, WorldSource) else WorldSource(world, None)
+        if isinstance(world, WorldSource):
+            self.source = world
+        else:
+            self.source = world_source(world, sim_config.world_every)
         self.n_envs, self.world = n_envs, self.source.initial
         world = self.world
         self.worlds = [world] * n_envs

@@ -225,6 +225,14 @@ def test_vector_sim_equals_gym_envs_bit_for_bit_in_random_rooms():
             state = vec.step(vec.task.action_to_cmd(actions), reset)
         assert (vec.episodes >= 4).all()
         assert world_to_dict(vec.worlds[0]) != world_to_dict(vec.worlds[1])
+        every_cfg, _ = make_configs({"world_every": 2})
+        paired = VectorSim("random", every_cfg, task_cfg, 1, seed)
+        rooms = []
+        for k in range(4):
+            paired.reset_env(0, seed=seed if k == 0 else None)
+            rooms.append(world_to_dict(paired.worlds[0]))
+        paired.close()
+        assert rooms[0] == rooms[1] != rooms[2] == rooms[3]
     finally:
         vec.close()
         for env in envs:
