@@ -47,6 +47,7 @@ import rclpy
 import torch
 from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
 from hydrone_sim.config import load_sim_params
+from hydrone_sim.generator import resolve_world
 from hydrone_sim.lockstep_client import (
     SIM_NAMESPACE,
     BatchLockstepClient,
@@ -90,13 +91,24 @@ class WorldMismatch(ValueError):
     """The sim or the learner runs another world than this actor (one line)."""
 
 
-def same_world(a: str, b: str) -> bool:
-    """True when two world arguments (names or paths) name the same world file; arguments
-    that are no world file (e.g. a generator) must be equal strings."""
+def _world_file(arg: str):
     try:
-        return load_world(a).path.resolve() == load_world(b).path.resolve()
-    except WorldError:
+        return load_world(arg).path.resolve()
+    except WorldError:  # a generator (random rooms) or no world at all
+        return None
+
+
+def same_world(a: str, b: str, generated_ok: bool = False) -> bool:
+    """True when two world arguments (names or paths) name the same world file; arguments
+    that are no world file (a room generator such as `random`) must be equal strings, except
+    that with generated_ok a generator `a` accepts any `b` (a learner training on generated
+    rooms feeds an evaluator that scores one of them)."""
+    file_a, file_b = _world_file(a), _world_file(b)
+    if file_a is None and generated_ok:
+        return True
+    if file_a is None or file_b is None:
         return a == b
+    return file_a == file_b
 
 
 def ask_world(node, service: str, ready, stop: threading.Event, timeout: float) -> str | None:
@@ -189,7 +201,7 @@ def actor_task(world: str, sim_config: str, role: str) -> NavTask:
     sim_cfg, task_cfg = load_sim_params(sim_config or None)
     if role == "evaluate":
         task_cfg = dataclasses.replace(task_cfg, shaping=0.0)
-    return NavTask(load_world(world), task_cfg, sim_cfg)
+    return NavTask(resolve_world(world), task_cfg, sim_cfg)  # random: the spec's preview room
 
 
 class Actor:
@@ -520,7 +532,7 @@ class Actor:
         (the learner may come later: its parameter service is awaited, not required)."""
         world = ask_world(self.learner_node, "/learner/get_parameters", self._wait_learner_side,
                           self.stop, 10.0)
-        if world is not None and not same_world(world, self.p["world"]):
+        if world is not None and not same_world(world, self.p["world"], generated_ok=True):
             self.world_error = WorldMismatch(f"the learner runs world {world!r}, this actor "
                                              f"{self.p['world']!r}: give both the same world")
             self.stop.set()
