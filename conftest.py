@@ -21,7 +21,11 @@ import pytest
 # HYDRONE_TEST_DOMAIN_BASE moves the range, so two checkouts can run their suites side by side.
 _DOMAIN_FIRST = int(os.environ.get("HYDRONE_TEST_DOMAIN_BASE", "120"))
 DOMAIN_BLOCK = 6
-_BLOCKS_PER_WORKER = 4
+# 96 ids (16 blocks) from the first: up to 215 by default, below evaluate's free-domain
+# candidates (216..232). Blocks are shared out among the xdist workers, and a worker reuses a
+# block only after all of its others, so a node a test left behind in DDS (a participant that
+# is still going) is not seen by the next tests.
+_BLOCKS = 16
 _counter = {"n": 0}
 
 
@@ -32,7 +36,9 @@ def _worker_index() -> int:
 
 def allocate_domain_block() -> int:
     """First id of a block of DOMAIN_BLOCK domain ids not used by any other live test."""
-    block = _worker_index() * _BLOCKS_PER_WORKER + _counter["n"] % _BLOCKS_PER_WORKER
+    workers = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    per_worker = max(1, _BLOCKS // workers)
+    block = _worker_index() * per_worker + _counter["n"] % per_worker
     _counter["n"] += 1
     return _DOMAIN_FIRST + block * DOMAIN_BLOCK
 

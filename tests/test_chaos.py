@@ -32,8 +32,10 @@ def test_short_chaos_schedule(ros_domain, tmp_path):
     kills = [f for f in faults if f["action"] == "kill" and f["pid"]]
     assert sum(f["target"] == "learner" for f in kills) == 2
     assert len(kills) >= 4 and any(f["action"] == "stop" for f in faults)
+    last = max(kills, key=lambda f: f["t"])  # the run may end before its restart
     for name in {f["target"] for f in kills}:  # train.sh restarted every killed process
-        assert report["restarts"][name] >= sum(f["target"] == name for f in kills), name
+        expected = sum(f["target"] == name for f in kills) - (name == last["target"])
+        assert report["restarts"][name] >= expected, name
     assert report["learner_runs"] == 3  # three learner processes, three run nonces
     # Each fault recovered, except one cut short by the end of the run.
     late = max(f["t"] for f in kills)

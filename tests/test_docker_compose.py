@@ -152,6 +152,10 @@ def interpolate(text: str) -> str:
     return INTERPOLATION.sub(lambda m: m.group(2) or "", text).replace("$$", "$")
 
 
+# Executables whose own command line takes plain arguments (argparse), not only --ros-args.
+PLAIN_ARGUMENTS = {("pdsac_actor", "send_goal")}
+
+
 def parse_ros2_run(
     argv: list[str], packages: dict[str, Package]
 ) -> tuple[RosRun | None, list[str]]:
@@ -176,7 +180,7 @@ def parse_ros2_run(
             in_ros_args = True
         elif word == "--" and in_ros_args:
             in_ros_args = False
-        elif not in_ros_args:
+        elif not in_ros_args and (package, executable) not in PLAIN_ARGUMENTS:
             problems.append(f"argument {word!r} is not a ROS argument (use --ros-args -p k:=v)")
         elif word in ("-p", "--param"):
             i += 1

@@ -95,7 +95,8 @@ def test_interface_show_hydrone_messages_and_service():
         "\t\tuint32 nanosec", "\tstring frame_id", "uint32 actor_id", "uint64 policy_version",
         "uint64 sequence", "uint32 batch_size", "uint32 obs_dim", "uint32 act_dim",
         "float32[] obs", "float32[] actions", "float32[] rewards", "float32[] next_obs",
-        "uint8[] n_steps", "uint8[] terminated", "float32[] priorities"]
+        "uint8[] n_steps", "uint8[] terminated", "float32[] priorities", "uint64 auth_nonce",
+        "uint64 actor_session", "uint8[] signature"]
     with_comments = ros2("interface", "show", "hydrone_msgs/msg/TransitionBatch").stdout
     assert "float32[] obs                 # N*D, observation at time t" in with_comments
 

@@ -6,7 +6,8 @@ schedule of faults, then one JSON report on stdout (and in OUT/chaos.json).
     make chaos ARGS="..."
 
 Faults, from one seeded stream: SIGKILL of a random sim or actor every 20-40 s of wall time
-(--short: 8-14 s) while the learner is below 85 % of --updates; at fixed fractions of --updates:
+(--short: 8-14 s) while the learner is below 85 % of --updates, and of one at 15 % and one at
+75 % of --updates; at fixed fractions of --updates:
 floods of malformed, unsigned and forged TransitionBatch messages from a rogue node
 (pdsac_learner.rogue; forged = signed with a wrong key for the run's nonce, sniffed from
 /pdsac/policy) at 20 % and 50 %, SIGKILL of the learner at 30 % and 60 % (train.sh restarts it
@@ -43,10 +44,11 @@ from pdsac_learner.auth import Signer, write_key
 from pdsac_learner.rogue import KINDS, batch, flood
 
 REPO = Path(os.environ.get("HYDRONE_ROOT") or Path(__file__).resolve().parents[4])
-# --short: tiny networks; data-bound at the tuned profile's replay_ratio 0.25 (1 explorer), so the
-# run lasts about as long on a busy machine as on an idle one.
+# --short: tiny networks, data-bound at replay_ratio 0.1 (1 explorer): on an idle machine the
+# learner waits for data, so the faults still fall a few seconds apart (at the tuned 0.25 an idle
+# run outpaced train.sh's restarts); on a busy one it is slower, not different.
 SHORT_PARAMS = ("actor_hidden:=[32,32]", "critic_hidden:=[32,32]", "min_replay:=300",
-                "weights_every:=25", "checkpoint_every:=50", "batch_size:=64")
+                "replay_ratio:=0.1", "weights_every:=25", "checkpoint_every:=50", "batch_size:=64")
 
 
 def schedule(seed: int, actors: int, short: bool) -> tuple[list[tuple], random.Random, str]:
@@ -55,8 +57,14 @@ def schedule(seed: int, actors: int, short: bool) -> tuple[list[tuple], random.R
     U(gap) s of wall time while progress < 0.85 (drawn from the same seeded stream)."""
     rng = random.Random(seed)
     paused = f"sim{rng.randrange(actors)}"
-    events = [(0.2, "flood", "rogue"), (0.3, "kill", "learner"), (0.45, "stop", paused),
-              (0.5, "flood", "rogue"), (0.6, "kill", "learner")]
+    # Two kills of a sim or actor at fixed fractions too, so a run fast enough to outpace the
+    # wall-clock kills still has them (never the paused sim).
+    victims = [f"{kind}{i}" for i in range(actors) for kind in ("sim", "actor")
+               if f"{kind}{i}" != paused]
+    early, late = rng.sample(victims, 2)
+    events = [(0.15, "kill", early), (0.2, "flood", "rogue"), (0.3, "kill", "learner"),
+              (0.45, "stop", paused), (0.5, "flood", "rogue"), (0.6, "kill", "learner"),
+              (0.75, "kill", late)]
     return events, rng, paused
 
 

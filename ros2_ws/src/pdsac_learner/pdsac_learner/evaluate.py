@@ -721,35 +721,11 @@ def load_defaults(path: str | Path | None = None) -> dict:
 def params_from_ros_args(argv: list[str]) -> dict:
     """Parameters given as `--ros-args -p name:=value` / `--params-file`, read by a ROS node
     that declares each with a descriptor (defaults from config/evaluate.yaml)."""
-    import rclpy
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.exceptions import ParameterException
+    from pdsac_learner.cli import ros_params
 
-    defaults = load_defaults()
-    for i, arg in enumerate(argv[:-1]):  # rclpy ignores overrides of undeclared parameters
-        if arg in ("-p", "--param"):
-            name = argv[i + 1].partition(":=")[0]
-            if name not in PARAMS:
-                raise EvaluationError(f"unknown parameter {name!r} (parameters: "
-                                      f"{', '.join(PARAMS)})")
-    context = rclpy.context.Context()
-    try:
-        rclpy.init(args=argv, context=context)
-    except Exception as err:  # rclpy's RCLInvalidROSArgsError is in a private module
-        raise EvaluationError(f"bad ROS arguments: {_one_line(err).split(', at /')[0]}") from None
-    try:
-        node = rclpy.create_node("evaluate", context=context)
-        params = {}
-        for name, (_, doc) in PARAMS.items():
-            try:
-                params[name] = node.declare_parameter(
-                    name, defaults[name], ParameterDescriptor(description=doc, read_only=True)
-                ).value
-            except ParameterException as err:
-                raise EvaluationError(f"parameter {name}: {_one_line(err)}") from None
-        node.destroy_node()
-    finally:
-        context.try_shutdown()
+    docs = {name: doc for name, (_, doc) in PARAMS.items()}
+    params = ros_params(argv, "evaluate", load_defaults(), docs, EvaluationError)
+    params["label"] = ""
     return params
 
 
@@ -867,26 +843,10 @@ def run(params: dict) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    try:
-        if "--ros-args" in argv:
-            from rclpy.utilities import remove_ros_args
+    from pdsac_learner.cli import run_main
 
-            extra = remove_ros_args(argv)[1:]
-            if extra:
-                raise EvaluationError(f"unexpected arguments {extra}; use --ros-args "
-                                      "-p name:=value (or the plain --name value CLI)")
-            params = params_from_ros_args(argv)
-            params["label"] = ""
-        else:
-            params = params_from_cli(argv[1:])
-        return run(params)
-    except EvaluationError as err:
-        print(f"evaluate: {err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("evaluate: interrupted", file=sys.stderr)
-        return 130
+    return run_main(sys.argv if argv is None else argv, "evaluate", run, params_from_ros_args,
+                    params_from_cli, EvaluationError)
 
 
 if __name__ == "__main__":

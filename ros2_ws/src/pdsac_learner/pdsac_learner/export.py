@@ -237,32 +237,9 @@ PARAMS = {  # name -> description (all strings, default "")
 
 def params_from_ros_args(argv: list[str]) -> dict:
     """-p name:=value / --params-file, read by a node that declares each with a descriptor."""
-    import rclpy
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.exceptions import ParameterException
+    from pdsac_learner.cli import ros_params
 
-    for i, arg in enumerate(argv[:-1]):  # rclpy ignores overrides of undeclared parameters
-        if arg in ("-p", "--param") and argv[i + 1].partition(":=")[0] not in PARAMS:
-            raise ExportError(f"unknown parameter {argv[i + 1].partition(':=')[0]!r} "
-                              f"(parameters: {', '.join(PARAMS)})")
-    context = rclpy.context.Context()
-    try:
-        rclpy.init(args=argv, context=context)
-    except Exception as err:  # rclpy's RCLInvalidROSArgsError is in a private module
-        raise ExportError(f"bad ROS arguments: {_one_line(err).split(', at /')[0]}") from None
-    try:
-        node = rclpy.create_node("export", context=context)
-        params = {}
-        for name, doc in PARAMS.items():
-            try:
-                params[name] = node.declare_parameter(
-                    name, "", ParameterDescriptor(description=doc, read_only=True)).value
-            except ParameterException as err:
-                raise ExportError(f"parameter {name}: {_one_line(err)}") from None
-        node.destroy_node()
-    finally:
-        context.try_shutdown()
-    return params
+    return ros_params(argv, "export", dict.fromkeys(PARAMS, ""), PARAMS, ExportError)
 
 
 def params_from_cli(argv: list[str]) -> dict:
@@ -290,25 +267,10 @@ def run(params: dict) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    try:
-        if "--ros-args" in argv:
-            from rclpy.utilities import remove_ros_args
+    from pdsac_learner.cli import run_main
 
-            extra = remove_ros_args(argv)[1:]
-            if extra:
-                raise ExportError(f"unexpected arguments {extra}; use --ros-args "
-                                  "-p name:=value (or the plain --name value CLI)")
-            params = params_from_ros_args(argv)
-        else:
-            params = params_from_cli(argv[1:])
-        return run(params)
-    except ExportError as err:
-        print(f"export: {err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("export: interrupted", file=sys.stderr)
-        return 130
+    return run_main(sys.argv if argv is None else argv, "export", run, params_from_ros_args,
+                    params_from_cli, ExportError)
 
 
 if __name__ == "__main__":
