@@ -218,10 +218,10 @@ def test_videos_one_per_target_read_back(climbs, tmp_path):
     """write_videos: one MP4 per target (its first trial), a frame per control step, the room
     and the moving drone in them (frames differ, none blank)."""
     import imageio.v2 as imageio
-    from pdsac_learner.evaluate import _configs
+    from pdsac_learner.evaluate import world_configs
     from pdsac_learner.video import write_videos
 
-    world, sim_cfg, task_cfg = _configs("env2")
+    world, sim_cfg, task_cfg = world_configs("env2")
     trajectories = climbs.trajectories[:2]
     paths = write_videos(trajectories, world, sim_cfg, task_cfg, tmp_path, "env2", 160, 120)
     assert [p.name for p in paths] == ["video_env2_target0.mp4", "video_env2_target1.mp4"]
