@@ -25,10 +25,10 @@ bench-sim: setup
 	@$(IN_ENV) python -m hydrone_sim.bench $(ARGS)
 
 bench-learner: setup
-	@$(IN_ENV) python -m pdsac_learner.bench $(ARGS)
+	@$(IN_ENV) python -m pdsac_learner.benchmarks.learner $(ARGS)
 
 bench-graph: setup
-	@$(IN_ENV) python -m pdsac_learner.bench_graph $(ARGS)
+	@$(IN_ENV) python -m pdsac_learner.benchmarks.graph $(ARGS)
 
 # Signing + verification cost per message and the learner's share of it (pdsac_learner.auth).
 bench-auth: setup

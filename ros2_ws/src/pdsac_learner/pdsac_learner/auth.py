@@ -234,7 +234,7 @@ def bench(repeats: int = 200, seconds: float = 2.0) -> dict:
 
     from hydrone_msgs.msg import PolicyWeights, TransitionBatch
 
-    from pdsac_learner.bench import ACT_DIM, OBS_DIM, random_batch, updates_per_second
+    from pdsac_learner.benchmarks.learner import ACT_DIM, OBS_DIM, random_batch, updates_per_second
     from pdsac_learner.config import DEFAULT_PROFILE, load_config
     from pdsac_learner.policy import GaussianPolicy, flatten_policy
 

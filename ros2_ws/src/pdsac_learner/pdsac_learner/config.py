@@ -10,7 +10,7 @@ API:
         records the profile. Unknown keys, methods or profiles, wrong types and out-of-range
         values raise ValueError with one line.
     DEFAULT_PROFILE ("tuned"): the profile of every entry point (train_local, the learner and
-        actor nodes, train.sh, bench_graph) unless told otherwise; the library's default is the
+        actor nodes, train.sh, benchmarks.graph) unless told otherwise; the library's default is the
         paper's, so that load_config() is the paper's algorithm.
     METHODS, PROFILES; default_config_path() -> Path of the installed pdsac.yaml.
     parse_value(text) -> value: a `-p key:=value` string parsed the way ROS does (YAML).

@@ -4,7 +4,7 @@ import json
 
 import pytest
 import torch
-from pdsac_learner import bench
+from pdsac_learner.benchmarks import learner as bench
 
 
 @pytest.fixture(autouse=True)

@@ -81,8 +81,8 @@ def test_parse_value_reads_ros_style_values():
 
 def test_profiles_paper_and_tuned_and_one_default_for_every_entry_point():
     """pdsac.yaml holds the paper's values and the tuned profile's changes; train_local and
-    the graph (learner node, actors, bench_graph) all default to DEFAULT_PROFILE."""
-    from pdsac_learner.bench_graph import node_settings
+    the graph (learner node, actors, benchmarks.graph) all default to DEFAULT_PROFILE."""
+    from pdsac_learner.benchmarks.graph import node_settings
     from pdsac_learner.config import DEFAULT_PROFILE, PROFILES
     from pdsac_learner.train_local import parse_args
 

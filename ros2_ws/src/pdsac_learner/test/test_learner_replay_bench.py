@@ -3,7 +3,7 @@
 import json
 
 import numpy as np
-from pdsac_learner.bench_replay import compare, main, make_filled, replay_throughput
+from pdsac_learner.benchmarks.replay import compare, main, make_filled, replay_throughput
 
 
 def test_replay_throughput_reports_measured_rounds():

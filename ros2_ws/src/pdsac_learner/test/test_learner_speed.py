@@ -5,7 +5,7 @@ import pytest
 import torch
 from pdsac_learner import accel, train_local
 from pdsac_learner import distributional as dist
-from pdsac_learner.bench_ref import LegacyAgent
+from pdsac_learner.benchmarks.reference import LegacyAgent
 from pdsac_learner.config import load_config
 from pdsac_learner.sac import Agent
 

@@ -1,6 +1,6 @@
 """`make bench-graph`: throughput of the distributed graph next to in-process baselines (JSON).
 
-    python -m pdsac_learner.bench_graph [--explorers 1 2 4] [--envs-per-actor 16] [--seconds 15]
+    python -m pdsac_learner.benchmarks.graph [--explorers 1 2 4] [--envs-per-actor 16] [--seconds 15]
                                         [--domain 60] [--world env1]
 
 For each number K of exploring actors it starts the learner node and K sim + actor pairs (the

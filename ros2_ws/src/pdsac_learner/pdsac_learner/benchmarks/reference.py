@@ -1,4 +1,4 @@
-"""Reference learner updates for `make bench-learner` (pdsac_learner.bench), not used in training.
+"""Reference learner updates for `make bench-learner` (pdsac_learner.benchmarks.learner), not used in training.
 
 API:
     random_batch(batch, seed=0) -> dict        a replay-like batch of random 26-dim transitions

@@ -1,13 +1,13 @@
 """`make bench-learner`: every learner update variant in one run, against this CPU's GEMM peak.
 
-    python -m pdsac_learner.bench [--seconds 1.0] [--rounds 3] [--threads 1] [--batch 256]
+    python -m pdsac_learner.benchmarks.learner [--seconds 1.0] [--rounds 3] [--threads 1] [--batch 256]
         [--critics categorical quantile] [--variants legacy fp32-eager fp32-compile ...]
 
 Prints JSON. For the categorical and quantile critics (default config: 3 x 256 networks,
 26-dim observations, 3-dim actions, batch 256) it measures updates/s of Agent.update in the
 variants fp32-eager (the default config), fp32-compile, bf16-eager, bf16-compile (config keys
 precision / compile), and `legacy`: the update as it was before issue 23 (foreach Adam, the
-pairwise quantile loss; bench_ref.LegacyAgent), so `speedup_vs_legacy` is the speed-up over
+pairwise quantile loss; benchmarks.reference.LegacyAgent), so `speedup_vs_legacy` is the speed-up over
 "today" and `speedup_vs_fp32_eager` that of each option, both measured in this run. Rounds
 alternate the variants, so they see the same machine load, and the best round counts. Rates
 are per CPU-second of this (one-thread) process, `updates_per_s`, which time-sharing with other
@@ -21,9 +21,9 @@ GFLOP/s of a 256 x 256 weight times a batch-256 activation, looped, in fp32 and 
 `first_update_s` includes torch.compile's compilation for the compile variants. On a CPU
 without AMX / AVX-512-bf16 (`native_bf16` false) bf16 is emulated and very slow, so its
 variants are timed over a few updates only (at least --min-updates after one warm-up).
-Then `bare`: the same categorical update written as a bare PyTorch loop (bench_ref.BareSAC);
+Then `bare`: the same categorical update written as a bare PyTorch loop (benchmarks.reference.BareSAC);
 `project_slowdown` = bare rate / fp32-eager rate (goal <= 1.15), and the replay sample +
-priority-update rate (pdsac_learner.bench_replay) for uniform and PER at 128k stored, the PER
+priority-update rate (pdsac_learner.benchmarks.replay) for uniform and PER at 128k stored, the PER
 round as a fraction of one categorical fp32-eager update (goal < 10 %). One torch thread by
 default: the machine is shared, and the learner runs with torch_threads 1.
 """
@@ -40,8 +40,8 @@ import torch.nn.functional as F
 from torch.utils.flop_counter import FlopCounterMode
 
 from pdsac_learner import accel
-from pdsac_learner.bench_ref import ACT_DIM, OBS_DIM, BareSAC, LegacyAgent, random_batch
-from pdsac_learner.bench_replay import replay_throughput
+from pdsac_learner.benchmarks.reference import ACT_DIM, OBS_DIM, BareSAC, LegacyAgent, random_batch
+from pdsac_learner.benchmarks.replay import replay_throughput
 from pdsac_learner.config import load_config
 from pdsac_learner.sac import Agent
 
@@ -126,7 +126,7 @@ def bench_critic(critic: str, variants, batch: dict, seconds: float, rounds: int
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pdsac_learner.bench",
+    parser = argparse.ArgumentParser(prog="python -m pdsac_learner.benchmarks.learner",
                                      description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="per measurement")
     parser.add_argument("--rounds", type=int, default=3, help="alternating rounds, best counts")

@@ -1,11 +1,11 @@
 """Replay throughput benchmark: sample(batch) + update_priorities(batch) rounds per second.
 
-    python -m pdsac_learner.bench_replay [--stored 131072 1000000] [--seconds 2] [--batch 256]
+    python -m pdsac_learner.benchmarks.replay [--stored 131072 1000000] [--seconds 2] [--batch 256]
 
 prints JSON: uniform and PER (this package's numpy sum tree) at each stored size, and the same
 PER round on cpprb 11's PrioritizedReplayBuffer wrapped with the same serial check, which is
 the comparison behind the backend choice written in replay.py. `replay_throughput` is also
-what `make bench-learner` (pdsac_learner.bench) reports.
+what `make bench-learner` (pdsac_learner.benchmarks.learner) reports.
 """
 
 from __future__ import annotations
@@ -139,7 +139,7 @@ def compare(kinds: list[str], stored: int, batch: int, seconds: float, slices: i
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pdsac_learner.bench_replay",
+    parser = argparse.ArgumentParser(prog="python -m pdsac_learner.benchmarks.replay",
                                      description=__doc__.splitlines()[0])
     parser.add_argument("--stored", type=int, nargs="+", default=[131_072, 1_000_000])
     parser.add_argument("--seconds", type=float, default=2.0, help="per kind and size")
