@@ -40,6 +40,9 @@ under the bundled folder too: load_world("heldout/room03") is worlds/heldout/roo
 a cylinder with rpy_deg [0, 90, 0] lies along x. Hand-written signed-distance functions (boxes,
 finite cylinders) serve goal sampling because the actor must check goals without a pybullet
 client.
+
+Size: about 475 lines, one role (the world as data): the schema and its checks, the signed
+distances, reachability and the round-trip writer all read or serve the same World.
 """
 
 from __future__ import annotations

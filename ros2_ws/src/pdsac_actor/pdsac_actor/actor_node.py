@@ -30,6 +30,10 @@
   for the learner's run nonce when sent (batches wait in the outbox until a nonce is known).
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
   at exit), exit code 0.
+
+Size: over the project's ~400 lines because the Actor class is one role, the actor's life cycle
+on two domains (sim client, episode loops, weights, experience and their signing); the
+ROS-free parts are pdsac_actor.experience, batch, pacing and hydrone_sim.task.
 """
 
 from __future__ import annotations
