@@ -32,9 +32,10 @@ def test_short_chaos_schedule(ros_domain, tmp_path):
     kills = [f for f in faults if f["action"] == "kill" and f["pid"]]
     assert sum(f["target"] == "learner" for f in kills) == 2
     assert len(kills) >= 4 and any(f["action"] == "stop" for f in faults)
-    last = max(kills, key=lambda f: f["t"])  # the run may end before its restart
-    for name in {f["target"] for f in kills}:  # train.sh restarted every killed process
-        expected = sum(f["target"] == name for f in kills) - (name == last["target"])
+    # train.sh restarted every process killed more than 20 s before the run ended (a later
+    # kill may still be in its restart backoff when the learner stops the run).
+    for name in {f["target"] for f in kills}:
+        expected = sum(f["target"] == name and f["t"] < report["wall_s"] - 20 for f in kills)
         assert report["restarts"][name] >= expected, name
     assert report["learner_runs"] == 3  # three learner processes, three run nonces
     # Each fault recovered, except one cut short by the end of the run.

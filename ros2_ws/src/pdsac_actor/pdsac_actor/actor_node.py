@@ -79,6 +79,10 @@ from pdsac_actor.params import declare_all, package_config, read_ros_params, yam
 EXPERIENCE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                             reliability=ReliabilityPolicy.RELIABLE)
 EPISODES_QOS = EXPERIENCE_QOS
+# Batches published per flush: a backlog (a learner that was away) goes out a quarter of the
+# learner's reader depth at a time, so a burst never overflows its keep-last history; the rest
+# follows with the next flushes (one per batch, and every wait loop's turn).
+FLUSH_BURST = 25
 WEIGHTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -348,7 +352,7 @@ class Actor:
         nonce = self.weights_guard.nonce
         if (len(self.outbox) and self.experience_pub.get_subscription_count() > 0
                 and (nonce or not self.weights_guard.enabled)):
-            for msg in self.outbox.pop_all():
+            for msg in self.outbox.pop(FLUSH_BURST):
                 self.signer.sign(msg, nonce)
                 self.experience_pub.publish(msg)
 

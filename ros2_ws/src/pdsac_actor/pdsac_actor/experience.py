@@ -97,7 +97,6 @@ class Outbox:
             self.dropped += 1
         self._items.append(item)
 
-    def pop_all(self) -> list:
-        items = list(self._items)
-        self._items.clear()
-        return items
+    def pop(self, n: int) -> list:
+        """Up to n of the oldest items, removed, oldest first."""
+        return [self._items.popleft() for _ in range(min(n, len(self._items)))]

@@ -45,8 +45,9 @@ def test_outbox_drops_oldest_beyond_capacity():
     for i in range(5):
         box.push(i)
     assert len(box) == 3 and box.dropped == 2
-    assert box.pop_all() == [2, 3, 4]
-    assert len(box) == 0 and box.pop_all() == []
+    assert box.pop(2) == [2, 3] and len(box) == 1  # oldest first, at most n
+    assert box.pop(5) == [4]
+    assert len(box) == 0 and box.pop(5) == []
 
 
 def test_bad_sizes_are_refused():
