@@ -294,11 +294,8 @@ def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, ta
     rng = np.random.default_rng(8)
 
     def observe(sim, goal, prev):
-        ranges = sim.scan()
-        if sim_cfg.vertical_rangefinders:
-            ranges = np.concatenate([ranges, sim.vertical_scan()])
         position, quaternion = sim.pose
-        return task.observe(ranges, position, quaternion, goal, prev)
+        return task.observe(sim.ranges(), position, quaternion, goal, prev)
 
     checked = 0
     for _ in range(6):
