@@ -163,7 +163,8 @@ if [ "$had" != "$wanted" ] && { [ -f "$ARGS_FILE" ] || [ -d "$OUT/runs" ]; }; th
 fi
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"
-if [ ! -f "$ARGS_FILE" ]; then  # still relative to the same directory: cd "$ROOT" comes below
+ARGS_FILE="$OUT/train_args.txt"  # absolute too: the commits run with git -C "$OUT"
+if [ ! -f "$ARGS_FILE" ]; then
   { [ -z "$wanted" ] || echo "$wanted"; } >"$ARGS_FILE.tmp" && mv "$ARGS_FILE.tmp" "$ARGS_FILE"
 fi
 cd "$ROOT"

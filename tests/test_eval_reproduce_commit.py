@@ -44,7 +44,7 @@ def _reproduce(out: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run(
         ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac,pdsac-p",
          "--trials-per-target", "1", "--protocols", "paper,navigation", "--report-reps", "200",
-         "--out", str(out),
+         "--out", os.path.relpath(out, ROOT),  # relative, as a user types it
          *extra], capture_output=True, text=True, timeout=400, cwd=ROOT,
         env={**os.environ, **GIT_ENV})
 
