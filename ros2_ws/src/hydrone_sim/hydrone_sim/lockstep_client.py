@@ -3,10 +3,12 @@ end, the benchmarks and the tests.
 
     conn = SimConnection(domain, "my_client")        # or your own node + executor
     sim = LockstepClient(conn.node, conn.executor, vertical=False)
-    goal, frame = sim.reset(goal=None, seed=None)    # /hydrone/reset, then the step-0 frame
-    frame = sim.step(cmd)                            # one cmd_vel, then that step's frame
+    goal, frame = sim.reset(goal=None, seed=None)    # /hydrone/reset, then the step-0 Frame
+    frame = sim.step(cmd)                            # one cmd_vel, then that step's Frame
     batch = BatchLockstepClient(conn.node, conn.executor, n_envs)
-    state = batch.step(cmds, reset, goals=None, seed=None)   # one CommandBatch -> StateBatch
+    state = batch.step(cmds, reset, goals=None, seed=None)   # CommandBatch -> StateBatch
+
+Frame and BatchState (hydrone_sim.frames) are the types the in-process sims return too.
 
 Single env (env 0 of the sim): /hydrone/reset makes the sim publish the step-0 scan, odom,
 status (and, with vertical_rangefinders, range/up and range/down) with one stamp, given in the
@@ -31,7 +33,6 @@ SimConnection does): every entity costs time in each wait.
 from __future__ import annotations
 
 import array
-from dataclasses import dataclass
 
 import numpy as np
 import rclpy
@@ -45,6 +46,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan, Range
 
+from hydrone_sim.frames import BatchState, Frame
 from hydrone_sim.ros_util import FastSpinner, spin_until
 
 SIM_NAMESPACE = "/hydrone"  # the sim node's default namespace (its topics: /hydrone/scan, ...)
@@ -72,21 +74,6 @@ class BatchRefused(ValueError):
 
 def stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
-@dataclass
-class Frame:
-    """What env 0 reports after a reset or a step (bit-identical to the in-process values)."""
-
-    ranges: np.ndarray  # float32[n_ranges]: beams, then (up, down) with vertical rangefinders
-    position: np.ndarray  # float64[3]
-    quaternion: np.ndarray  # float64[4] xyzw
-    linear_velocity: np.ndarray  # float64[3], body frame
-    angular_velocity: np.ndarray  # float64[3], body frame
-    in_contact: bool
-    step: int
-    episode: int
-    stamp_ns: int
 
 
 def frame_from_messages(messages: tuple) -> Frame:
@@ -252,20 +239,6 @@ class LockstepClient:
         return frame_from_messages(self.step_messages(cmd))
 
 
-@dataclass
-class BatchFrame:
-    """All envs after one CommandBatch (the fields of hydrone_sim.vector.BatchState)."""
-
-    ranges: np.ndarray  # float32[N, R]
-    positions: np.ndarray  # float64[N, 3]
-    quaternions: np.ndarray  # float64[N, 4] xyzw
-    in_contact: np.ndarray  # bool[N]
-    steps: np.ndarray  # int64[N]
-    episodes: np.ndarray  # int64[N]
-    goals: np.ndarray  # float64[N, 3]
-    stamp_ns: int
-
-
 class BatchLockstepClient:
     """Drives all n_envs envs of one sim node through batch/cmd and batch/state."""
 
@@ -316,7 +289,7 @@ class BatchLockstepClient:
         return msg
 
     def step(self, cmds: np.ndarray, reset: np.ndarray, goals: np.ndarray | None = None,
-             seed: int | None = None) -> BatchFrame:
+             seed: int | None = None) -> BatchState:
         """One control step of every env: envs flagged in reset (bool[N]) start an episode
         (goal float64[N, 3] rows or None: sampled; seed: see CommandBatch), the others take
         their row of cmds (float64[N, 3]). Raises SimUnavailable, BatchRefused."""
@@ -332,11 +305,11 @@ class BatchLockstepClient:
             raise BatchRefused(f"sim refused the command batch: {reply.error}")
         if reply.n_envs != n or len(reply.ranges) != n * reply.n_ranges:
             raise BatchRefused(f"sim answered for {reply.n_envs} envs, n_envs is {n}")
-        frame = BatchFrame(
+        frame = BatchState(
             np.frombuffer(reply.ranges, np.float32).reshape(n, reply.n_ranges),
             np.frombuffer(reply.positions, np.float64).reshape(n, 3),
             np.frombuffer(reply.quaternions, np.float64).reshape(n, 4),
-            np.frombuffer(bytes(reply.in_contact), np.uint8) != 0,
+            np.frombuffer(bytes(reply.in_contact), np.uint8).copy(),
             np.frombuffer(reply.step, np.uint32).astype(np.int64),
             np.frombuffer(reply.episode, np.uint64).astype(np.int64),
             np.frombuffer(reply.goals, np.float64).reshape(n, 3),

@@ -18,7 +18,7 @@ API:
           neither start nor goal is given, the start (None: the world's), the goal (None:
           sampled away from the start). RuntimeError when no valid goal exists.
       step(cmds float64[N, 3], reset=None bool[N], goals=None float64[N, 3] (NaN rows:
-          sample), seed=None) -> BatchState: envs flagged in `reset` are reset (their command
+          sample), seed=None) -> hydrone_sim.frames.BatchState: envs flagged in `reset` are reset (their command
           ignored), the others step one control period; then every env's state is read.
       state() -> BatchState of the current state (arrays owned by the VectorSim, overwritten
           by the next call: copy what you keep).
@@ -31,11 +31,10 @@ rooms included. Envs share nothing but a fixed world; each DroneSim is its own p
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.frames import BatchState
 from hydrone_sim.generator import WorldSource, world_source
 from hydrone_sim.quiet_import import import_drone_sim
 from hydrone_sim.task import NavTask
@@ -50,16 +49,6 @@ def env_seed(seed: int, i: int) -> int:
         return int(seed)
     state = np.random.SeedSequence([int(seed), int(i)]).generate_state(2, np.uint32)
     return int(state[0]) | (int(state[1]) & 0x7FFF_FFFF) << 32  # < 2**63, fits an int64
-
-
-class BatchState(NamedTuple):
-    ranges: np.ndarray  # float32[N, n_ranges], m, +inf = no return
-    positions: np.ndarray  # float64[N, 3]
-    quaternions: np.ndarray  # float64[N, 4] xyzw
-    in_contact: np.ndarray  # uint8[N]
-    steps: np.ndarray  # int64[N]
-    episodes: np.ndarray  # int64[N]
-    goals: np.ndarray  # float64[N, 3]
 
 
 class VectorSim:

@@ -365,7 +365,7 @@ class Actor:
 
     def reset_with_backoff(self, reset_batch: np.ndarray | None = None):
         """The single env's reset (goal, step-0 Frame), or with reset_batch (bool[N]) the
-        batched one (BatchFrame); None when stopped meanwhile."""
+        batched one (hydrone_sim.frames.BatchState); None when stopped meanwhile."""
         backoff, first = 0.5, True
         while not self.stop.is_set():
             seed = self.p["seed"] + self.actor_id if first and self.episodes == 0 else None

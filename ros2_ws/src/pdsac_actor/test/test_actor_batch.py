@@ -1,7 +1,6 @@
 """BatchEpisodes (ROS-free): N episodes fed by batched states give, env by env, the very
 transitions and episode results of N single-env loops (HydroneNavEnv + NStepBuilder)."""
 
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -16,7 +15,7 @@ PERIOD_NS = 200_000_000
 
 
 def with_stamp(state, k: int):
-    return SimpleNamespace(**state._asdict(), stamp_ns=k * PERIOD_NS)
+    return state._replace(stamp_ns=k * PERIOD_NS)  # what the sim node's reply carries
 
 
 def test_batch_episodes_equal_single_env_loops():

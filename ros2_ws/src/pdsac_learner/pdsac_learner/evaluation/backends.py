@@ -11,25 +11,12 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from hydrone_sim.frames import Frame
 
 from pdsac_learner.evaluation.trials import EvaluationError, Trial
-
-
-@dataclass
-class Frame:
-    """What the drone senses after a reset or a step (what scan + odom + status carry)."""
-
-    ranges: np.ndarray  # float32[n_beams]
-    position: np.ndarray  # float64[3]
-    quaternion: np.ndarray  # float64[4] xyzw
-    linear_velocity: np.ndarray  # float64[3], body frame
-    angular_velocity: np.ndarray  # float64[3], body frame
-    in_contact: bool
-    stamp_ns: int  # simulated time
 
 
 class InProcessSim:
@@ -41,6 +28,7 @@ class InProcessSim:
         self.sim = import_drone_sim()(world, sim_config)
         self.period_ns = round(sim_config.control_period * 1e9)
         self.stamp_ns = self.period_ns  # the sim node's clock after its start-up reset
+        self.episode, self.steps = 0, 0  # the sim node's counters (its start-up reset is 0)
         self.scan_geometry = {
             "angle_min": float(self.sim.angle_min), "angle_max": float(self.sim.angle_max),
             "angle_increment": float(self.sim.angle_increment),
@@ -53,17 +41,19 @@ class InProcessSim:
         position, quaternion = self.sim.pose
         linear, angular = self.sim.velocity
         return Frame(self.sim.ranges(), position, quaternion, linear, angular,
-                     bool(self.sim.in_contact()), self.stamp_ns)
+                     bool(self.sim.in_contact()), self.steps, self.episode, self.stamp_ns)
 
     def reset(self, trial: Trial) -> Frame:
         # The sim node's (and HydroneNavEnv's) reset(seed): a generator seeded with the seed
         # draws the seed of the sim's noise generator.
         self.sim.reseed_from(np.random.default_rng(trial.seed))
         self.sim.reset(trial.start_pose())
+        self.episode, self.steps = self.episode + 1, 0
         return self._frame()
 
     def step(self, cmd: np.ndarray) -> Frame:
         self.sim.step(cmd)
+        self.steps += 1
         return self._frame()
 
     def close(self) -> None:
@@ -147,9 +137,7 @@ class RosSim:
                 "angle_min": scan.angle_min, "angle_max": scan.angle_max,
                 "angle_increment": scan.angle_increment, "range_min": scan.range_min,
                 "range_max": scan.range_max, "scan_time": scan.scan_time}
-        f = frame_from_messages(messages)
-        return Frame(f.ranges, f.position, f.quaternion, f.linear_velocity, f.angular_velocity,
-                     f.in_contact, f.stamp_ns)
+        return frame_from_messages(messages)
 
     def _call(self, what: str, call):
         from hydrone_sim.lockstep_client import SimUnavailable
