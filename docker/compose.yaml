@@ -50,8 +50,6 @@ services:
       - -p
       - world:=${HYDRONE_WORLD:-env1}
       - -p
-      - learner_domain:=10
-      - -p
       - n_actors:=2
       - -p
       - run_dir:=/runs/${HYDRONE_RUN:-compose}

@@ -263,19 +263,7 @@ def compose_problems(compose_path: Path, src: Path) -> list[str]:
         return problems + [f"expected one learner service, found {len(learners)}"]
     learner = learners[0]
     learner_run = runs[learner]
-    learner_domain = as_int(
-        parameter(learner_run, packages, "learner_domain") or "-1",
-        f"{learner}: learner_domain",
-        problems,
-    )
-    if learner_domain is not None and learner_domain < 0:
-        learner_domain = domain_of(learner)
-    elif learner_domain is not None and services[learner].get("environment"):
-        env_domain = service_environment(services[learner]).get("ROS_DOMAIN_ID")
-        if env_domain is not None and env_domain != str(learner_domain):
-            problems.append(
-                f"{learner}: ROS_DOMAIN_ID {env_domain} != learner_domain {learner_domain}"
-            )
+    learner_domain = domain_of(learner)  # the learner joins its ROS_DOMAIN_ID
     run_dir = parameter(learner_run, packages, "run_dir")
     mounts = [str(v).split(":")[1] for v in services[learner].get("volumes") or [] if ":" in str(v)]
     if not any(run_dir == m or run_dir.startswith(m.rstrip("/") + "/") for m in mounts):
@@ -470,14 +458,18 @@ def test_checks_catch_a_drifted_compose_file(tmp_path):
         tmp_path,
         [
             (
-                "      - learner_domain:=10\n      - -p\n      - n_actors",
-                "      - learner_domain:=11\n      - -p\n      - n_actors",
+                'ROS_DOMAIN_ID: "10"\n    volumes:\n      - runs:/runs',
+                'ROS_DOMAIN_ID: "11"\n    volumes:\n      - runs:/runs',
             )
         ],
     )
-    assert "learner: ROS_DOMAIN_ID 10 != learner_domain 11" in same_domain
     assert "actor_0: learner_domain 10 is not the learner's 11" in same_domain
     assert "sim_0: on the learner's domain 11" in same_domain
+    # The learner's domain is its ROS_DOMAIN_ID; the old parameter is caught as unknown.
+    old_param = _broken_compose(
+        tmp_path, [("      - -p\n      - n_actors:=2\n",
+                    "      - -p\n      - learner_domain:=10\n      - -p\n      - n_actors:=2\n")])
+    assert "learner: pdsac_learner/learner has no parameter learner_domain" in old_param
 
 
 def test_checks_catch_a_parameter_renamed_in_a_package(tmp_path):

@@ -1,11 +1,11 @@
 # Node-only parameters of the PDSAC learner node (ros2 run pdsac_learner learner). The learning
 # settings (method, profile, networks, replay, max_updates, replay_ratio, min_replay, ...) are
 # those of config/pdsac.yaml with its `tuned` profile (pdsac_learner.config), declared as
-# parameters too; -p overrides either (-p profile:=paper for the paper's settings).
+# parameters too; -p overrides either (-p profile:=paper for the paper's settings). The node
+# joins one ROS domain: that of its ROS_DOMAIN_ID environment variable.
 /**:
   ros__parameters:
     run_dir: runs/learner       # checkpoints/, metrics.csv, episodes.csv, tb/ go here
-    learner_domain: -1          # ROS_DOMAIN_ID of the learner graph; -1 = the environment's
     resume: false               # continue from the latest checkpoint in run_dir
     weights_every: 100          # updates between PolicyWeights publications (the paper: 100)
     keep_checkpoints: 3         # newest checkpoint files kept in run_dir/checkpoints

@@ -110,15 +110,27 @@ def read_parameters(node) -> tuple[dict, dict]:
             continue
         overrides[key] = declare(key, value, pdsac_docs.get(key, key))
     cfg = load_config(method, overrides=overrides, profile=profile)
-    for key in ("learner_domain", "weights_every", "keep_checkpoints", "n_actors",
+    for key in ("weights_every", "keep_checkpoints", "n_actors",
                 "max_batch_rows", "final_eval_episodes"):
         if not isinstance(node_params[key], int) or isinstance(node_params[key], bool):
             raise ValueError(f"parameter '{key}' must be an integer, got {node_params[key]!r}")
     if node_params["weights_every"] < 1 or node_params["max_batch_rows"] < 1:
         raise ValueError("weights_every and max_batch_rows must be >= 1")
-    if not -1 <= node_params["learner_domain"] <= 232:
-        raise ValueError(f"learner_domain must be -1 or 0..232, got {node_params['learner_domain']}")
     return cfg, node_params
+
+
+def check_overrides(node) -> None:
+    """ValueError (one line) for a -p / --params-file key the node did not declare: rclpy would
+    ignore it silently, so a typo would run with the default. pdsac.yaml itself may be the
+    params file: its profiles.* / presets.* tables and train_local's keys are not parameters."""
+    # rclpy has no public accessor for a node's parameter overrides.
+    unknown = sorted(k for k in set(node._parameter_overrides) - set(node._parameters)
+                     if not k.startswith(("profiles.", "presets.")) and k not in TRAIN_LOCAL_ONLY)
+    if "learner_domain" in unknown:
+        raise ValueError("parameter 'learner_domain' is gone: the learner joins the domain of "
+                         "its ROS_DOMAIN_ID environment variable")
+    if unknown:
+        raise ValueError(f"unknown parameter {unknown[0]!r}")
 
 
 def policy_message(agent, version: int, stamp):
@@ -501,26 +513,13 @@ def main(args: list[str] | None = None) -> int:
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
 
-    # Parameters first (the domain is one of them), on a short-lived context.
-    boot = Context()
-    rclpy.init(args=args, context=boot, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        boot_node = Node("learner", context=boot, start_parameter_services=False)
-        cfg, params = read_parameters(boot_node)
-        boot_node.destroy_node()
-    except ValueError as err:
-        print(f"learner: {err}", file=sys.stderr)
-        return 2
-    finally:
-        boot.try_shutdown()
-
+    # One context on the environment's ROS_DOMAIN_ID (the learner joins one domain).
     context = Context()
-    domain = params["learner_domain"] if params["learner_domain"] >= 0 else None
-    rclpy.init(args=args, context=context, domain_id=domain,
-               signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
     node = Node("learner", context=context)
     try:
-        read_parameters(node)  # the same declarations, visible to `ros2 param` on this node
+        cfg, params = read_parameters(node)
+        check_overrides(node)
         learner = Learner(node, cfg, params, stop)
     except ValueError as err:
         print(f"learner: {err}", file=sys.stderr)
