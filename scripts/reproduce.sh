@@ -3,9 +3,9 @@
 # same number of learner updates (scripts/train.sh), evaluates each final policy on the paper's
 # protocol (pdsac_learner.evaluate: 4 fixed targets x 25 trials), on the navigation protocol (100
 # committed episodes per world) and its lidar-noise variant, and every kept checkpoint of the run
-# on the same protocols (pdsac_learner.eval_run), then writes results.md / results.csv next to the
+# on the same protocols (pdsac_learner.evaluation.sweep), then writes results.md / results.csv next to the
 # paper's numbers, the ordering of the methods at each update count, and the figures
-# (pdsac_learner.paper_results), and report.md / statistics.json: means and IQMs over seeds with
+# (pdsac_learner.evaluation.paper), and report.md / statistics.json: means and IQMs over seeds with
 # 95 % bootstrap CIs and a verdict on each relation of the paper's ordering
 # (pdsac_learner.evaluation.report). Re-running the same command continues: finished runs and
 # evaluations are kept; with --commit-results each finished run's small files are committed, so
@@ -292,7 +292,7 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: $what: checkpoints evaluated already"
       else
         echo "reproduce.sh: $what: evaluating every checkpoint (${PROTOCOL_LIST[*]})"
-        timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.eval_run \
+        timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluation.sweep \
           "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot \
           --protocols "$PROTOCOLS"
       fi
@@ -304,7 +304,7 @@ for world in "${WORLD_LIST[@]}"; do
   done
 done
 
-python -m pdsac_learner.paper_results "$OUT" --command "$COMMAND"
+python -m pdsac_learner.evaluation.paper "$OUT" --command "$COMMAND"
 python -m pdsac_learner.evaluation.report "$OUT" --command "$COMMAND" --reps "$REPORT_REPS"
 if $COMMIT; then
   commit_files "reports of $(basename "$OUT")" "$OUT/results.md" "$OUT/results.csv" \

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 
 import pytest
-from pdsac_learner.episode_stats import main
+from pdsac_learner.evaluation.episode_stats import main
 
 FIELDS = ("wall_time,learner_updates,actor_id,role,policy_version,episode,episode_return,steps,"
           "outcome,success,final_distance,duration,goal_x,goal_y,goal_z").split(",")

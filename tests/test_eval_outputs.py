@@ -11,11 +11,11 @@ import sys
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
-from pdsac_learner.bag import TOPICS, message_counts, write_bag
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import evaluate, load_trajectories, main, make_task, write_results
-from pdsac_learner.plots import (
+from pdsac_learner.evaluation.bag import TOPICS, message_counts, write_bag
+from pdsac_learner.evaluation.figures import (
     mean_curve,
     moving_average,
     plot_training_curves,

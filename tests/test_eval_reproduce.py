@@ -15,7 +15,7 @@ import torch
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import TrialResult, make_task, summarize
-from pdsac_learner.paper_results import (
+from pdsac_learner.evaluation.paper import (
     PAPER_RESULTS,
     aggregate,
     collect_by_updates,

@@ -11,8 +11,8 @@ import sys
 import pytest
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
-from pdsac_learner.eval_run import main, train_minutes
 from pdsac_learner.evaluate import CheckpointPolicy, evaluate, make_task
+from pdsac_learner.evaluation.sweep import main, train_minutes
 from pdsac_learner.sac import Agent
 
 
@@ -74,7 +74,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     (tmp_path / "empty").mkdir()
     args = [str(run) if a == "RUN" else str(tmp_path / "empty") if a == "EMPTY" else
             str(tmp_path / a) if a == "missing-run" else a for a in args]
-    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.eval_run", *args],
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.sweep", *args],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and message in proc.stderr, proc.stderr

@@ -111,7 +111,7 @@ def test_hydrone_msgs_fields_and_numpy_fast_path():
     assert "architecture" in PolicyWeights.get_fields_and_field_types()
     assert EpisodeStats.OUTCOME_ARRIVED == 1 and EpisodeStats.OUTCOME_COLLISION == 2
     # episode_stats reads episodes.csv without ROS, so it keeps a copy of the codes: keep it equal
-    from pdsac_learner.episode_stats import OUTCOMES
+    from pdsac_learner.evaluation.episode_stats import OUTCOMES
     assert OUTCOMES == {getattr(EpisodeStats, f"OUTCOME_{name.upper()}"): name
                         for name in ("arrived", "collision", "timeout", "aborted")}
     assert "in_contact" in SimStatus.get_fields_and_field_types()

@@ -8,7 +8,7 @@ import torch
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import evaluate, make_task, write_results
-from pdsac_learner.q_grid import main
+from pdsac_learner.evaluation.q_grid import main
 from pdsac_learner.sac import Agent
 
 

@@ -219,7 +219,7 @@ def run(params: dict) -> int:
                                     "steps": steps, "protocol": spec.variant,
                                     "episodes": spec.episodes_file}, stem=spec.stem)
     if params["plot"]:
-        from pdsac_learner.plots import plot_trajectories
+        from pdsac_learner.evaluation.figures import plot_trajectories
 
         png, pdf = plot_trajectories({label: ev.trajectories}, params["world"],
                                      out / f"trajectories_{stem}")
@@ -227,7 +227,7 @@ def run(params: dict) -> int:
     if params["bag"]:
         from hydrone_sim.world import load_world
 
-        from pdsac_learner.bag import write_bag
+        from pdsac_learner.evaluation.bag import write_bag
 
         paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories,
                                  world=load_world(ev.world_path or ev.world))

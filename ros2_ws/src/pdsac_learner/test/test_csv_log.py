@@ -1,8 +1,8 @@
 """The learner's CSV logs: written row by row, read back while a run appends or after a kill."""
 
 from pdsac_learner.csv_log import CsvLog, read_rows
-from pdsac_learner.eval_run import _metrics_times
-from pdsac_learner.paper_results import steps_per_update
+from pdsac_learner.evaluation.paper import steps_per_update
+from pdsac_learner.evaluation.sweep import _metrics_times
 
 FIELDS = ("wall_time", "updates", "env_steps")
 

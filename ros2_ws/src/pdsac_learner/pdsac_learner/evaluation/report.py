@@ -7,7 +7,7 @@ Reads, under the results folder (scripts/reproduce.sh's layout):
     eval/<world>/<method>/seed<N>/<stem>.json    each run's final policy on a protocol
         (stems: eval_<world> the paper's, navigation_<world>, navigation-noise_<world>)
     runs/<world>/<method>/seed<N>/eval/checkpoints[_<variant>]_<world>.csv   every kept
-        checkpoint (pdsac_learner.eval_run)
+        checkpoint (pdsac_learner.evaluation.sweep)
 and writes the report (default RESULTS/report.md), RESULTS/statistics.json (every number of
 the report) and the figures in RESULTS/figures (performance profiles, success over updates
 with CI bands). Tables: the paper's protocol next to the paper's numbers, the navigation
@@ -28,8 +28,8 @@ import numpy as np
 
 from pdsac_learner.atomic import write_text_atomic
 from pdsac_learner.evaluation import stats
+from pdsac_learner.evaluation.paper import METHODS, PAPER_NAMES, WORLDS, paper_row, seed_of
 from pdsac_learner.evaluation.protocols import SWEEP_VARIANTS, result_stem
-from pdsac_learner.paper_results import METHODS, PAPER_NAMES, WORLDS, paper_row, seed_of
 
 TABLE_VARIANTS = SWEEP_VARIANTS  # paper, navigation, navigation-noise
 
@@ -167,7 +167,7 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
 def write_figures(doc: dict, out_dir: Path, reps: int = stats.REPS) -> list[Path]:
     """Per world: the performance profile of each protocol's final scores and success (IQM)
     over updates with its CI band."""
-    from pdsac_learner.plots import _save, plt
+    from pdsac_learner.evaluation.figures import plt, save_figure
 
     paths: list[Path] = []
     taus = np.linspace(0.0, 1.0, 101)
@@ -191,7 +191,7 @@ def write_figures(doc: dict, out_dir: Path, reps: int = stats.REPS) -> list[Path
                 ax.grid(alpha=0.3)
             axes[0][-1].legend(loc="upper right")
             fig.tight_layout()
-            paths += [p for p in _save(fig, out_dir / f"profiles_{world}") if p.suffix == ".png"]
+            paths += [p for p in save_figure(fig, out_dir / f"profiles_{world}") if p.suffix == ".png"]
         curves = {v: e["curve"] for v, e in entries.items() if e.get("curve")}
         if curves:
             fig, axes = plt.subplots(1, len(curves), figsize=(4.5 * len(curves), 3.5),
@@ -207,7 +207,7 @@ def write_figures(doc: dict, out_dir: Path, reps: int = stats.REPS) -> list[Path
                 ax.grid(alpha=0.3)
             axes[0][-1].legend(loc="lower right")
             fig.tight_layout()
-            paths += [p for p in _save(fig, out_dir / f"curves_ci_{world}") if p.suffix == ".png"]
+            paths += [p for p in save_figure(fig, out_dir / f"curves_ci_{world}") if p.suffix == ".png"]
     return paths
 
 

@@ -24,7 +24,7 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
 if TYPE_CHECKING:
-    from pdsac_learner.evaluate import Trajectory
+    from pdsac_learner.evaluation.loop import Trajectory
 
 TOPICS = {
     "/hydrone/scan": "sensor_msgs/msg/LaserScan",

@@ -2,7 +2,7 @@
 the navigation protocol and its lidar-noise variant): success against updates and training time
 (how long a run took to reach a success rate).
 
-    python -m pdsac_learner.eval_run runs/NAME --world env2 [--checkpoints DIR]
+    python -m pdsac_learner.evaluation.sweep runs/NAME --world env2 [--checkpoints DIR]
                                      [--trials-per-target 25] [--seed 0] [--no-plot]
                                      [--protocols paper,navigation,navigation-noise]
 
@@ -28,20 +28,16 @@ import sys
 from pathlib import Path
 
 from pdsac_learner.csv_log import read_rows
-from pdsac_learner.evaluate import (
-    CheckpointPolicy,
-    Evaluation,
-    EvaluationError,
-    evaluate,
-    make_task,
-)
+from pdsac_learner.evaluation.loop import Evaluation, evaluate, make_task
+from pdsac_learner.evaluation.paper import paper_name
+from pdsac_learner.evaluation.policies import CheckpointPolicy
 from pdsac_learner.evaluation.protocols import (
     SWEEP_VARIANTS,
     ProtocolError,
     protocol_spec,
     split_variant,
 )
-from pdsac_learner.paper_results import paper_name
+from pdsac_learner.evaluation.trials import EvaluationError
 
 COLUMNS = ("checkpoint", "updates", "train_minutes", "success_rate", "reward_mean",
            "reward_std", "collision_rate", "timeout_rate", "mean_time_to_goal")
@@ -141,7 +137,7 @@ def write_rows(rows: list[dict], path: Path) -> Path:
 
 def plot_rows(rows: list[dict], label: str, world: str, out_base: Path,
               variant: str = "paper") -> list[Path]:
-    from pdsac_learner.plots import _save, plt
+    from pdsac_learner.evaluation.figures import plt, save_figure
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot([r["updates"] / 1000 for r in rows], [r["success_rate"] for r in rows], "o-",
@@ -152,7 +148,7 @@ def plot_rows(rows: list[dict], label: str, world: str, out_base: Path,
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     fig.tight_layout()
-    return _save(fig, out_base)
+    return save_figure(fig, out_base)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,8 +1,8 @@
 """The paper's figures with matplotlib (Agg): training curves (Fig. 3) and trajectories (Fig. 4).
 
-    python -m pdsac_learner.plots curves --out results/env1/curves [--title T] \
+    python -m pdsac_learner.evaluation.figures curves --out results/env1/curves [--title T] \
         SAC=runs/sac-env1 PDSAC-P=runs/pdsac-p-env1 ...
-    python -m pdsac_learner.plots trajectories --world env2 --out results/env2/trajectories \
+    python -m pdsac_learner.evaluation.figures trajectories --world env2 --out results/env2/trajectories \
         PDSAC-P=results/env2/pdsac-p/eval/trajectories_env2.npz ...
 
 - Training curves: moving average (window 100, trailing; shorter at the start) of the evaluation
@@ -76,7 +76,7 @@ def read_eval_curve(run_dir: str | Path) -> tuple[np.ndarray, np.ndarray]:
     return updates[order], returns[order]
 
 
-def _save(fig, out_base: str | Path) -> list[Path]:
+def save_figure(fig, out_base: str | Path) -> list[Path]:
     """Writes out_base.png and out_base.pdf atomically; returns both paths."""
     out_base = Path(out_base)
     out_base.parent.mkdir(parents=True, exist_ok=True)
@@ -132,7 +132,7 @@ def plot_training_curves(curves: Mapping[str, tuple | Sequence[tuple]], out_base
     ax.grid(True, alpha=0.3)
     if ax.lines:
         ax.legend(loc="upper left")  # the curves rise to the right; bands fill the lower right
-    return _save(fig, out_base)
+    return save_figure(fig, out_base)
 
 
 # --- trajectories ---------------------------------------------------------------------------
@@ -207,7 +207,7 @@ def plot_trajectories(panels: Mapping[str, Sequence], world, out_base: str | Pat
         ax.set_zlim(0, 5)
     if title:
         fig.suptitle(title)
-    return _save(fig, out_base)
+    return save_figure(fig, out_base)
 
 
 # --- command line ---------------------------------------------------------------------------
@@ -224,7 +224,7 @@ def _pairs(items: Sequence[str]) -> list[tuple[str, str]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="plots", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="figures", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="figure", required=True)
     curves = sub.add_parser("curves", help="training curves (Fig. 3) from run directories")
     curves.add_argument("runs", nargs="+", help="LABEL=RUN_DIR (or LABEL=episodes.csv)")
@@ -244,7 +244,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             from hydrone_sim.world import WorldError
 
-            from pdsac_learner.evaluate import load_trajectories
+            from pdsac_learner.evaluation.results import load_trajectories
 
             panels = {}
             for label, path in _pairs(args.evals):
@@ -257,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
             except WorldError as err:
                 raise PlotError(str(err)) from None
     except PlotError as err:
-        print(f"plots: {err}", file=sys.stderr)
+        print(f"figures: {err}", file=sys.stderr)
         return 2
     for path in paths:
         print(path)

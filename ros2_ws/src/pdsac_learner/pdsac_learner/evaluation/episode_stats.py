@@ -1,6 +1,6 @@
 """Outcome rates of a training run's episodes (RUN/episodes.csv, one row per EpisodeStats).
 
-    python -m pdsac_learner.episode_stats runs/NAME [--last 400] [--corner 2.6]
+    python -m pdsac_learner.evaluation.episode_stats runs/NAME [--last 400] [--corner 2.6]
 
 Prints, for the explorers and for the evaluator (actor 0), the share of arrivals, collisions,
 timeouts and aborted episodes over their last --last episodes (the evaluator: a tenth of it).

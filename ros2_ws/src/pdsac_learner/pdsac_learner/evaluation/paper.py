@@ -1,10 +1,10 @@
 """The paper's evaluation numbers (its Tables I-III), as data, and ours side by side.
 
-    python -m pdsac_learner.paper_results results/NAME     (scripts/reproduce.sh runs it)
+    python -m pdsac_learner.evaluation.paper results/NAME     (scripts/reproduce.sh runs it)
 writes results/NAME/results.md, results.csv (one row per world, method and update count, over
 its seeds), results_by_seed.csv and the figures in results/NAME/figures. results.md also checks
 the paper's ordering, PDSAC-P >= PDSAC > SAC-P >= SAC on success (the means over seeds), at
-every update count where the runs were scored (their checkpoints, pdsac_learner.eval_run).
+every update count where the runs were scored (their checkpoints, pdsac_learner.evaluation.sweep).
 
 Each entry is (success rate %, mean episode reward, std of episode reward) over the paper's
 100 trials (25 per fixed target) with the deterministic policy and the 200 / -20 / 0 reward.
@@ -24,7 +24,7 @@ from statistics import fmean
 
 from pdsac_learner.atomic import write_text_atomic
 from pdsac_learner.csv_log import read_rows
-from pdsac_learner.evaluate import TrialResult, summarize
+from pdsac_learner.evaluation.loop import TrialResult, summarize
 
 # User-facing method names (the ones scripts and configs take) and the paper's spelling.
 METHODS = ("sac", "sac-p", "pdsac", "pdsac-p")
@@ -236,7 +236,7 @@ def ordering_verdict(success: dict[str, float]) -> str:
 def collect_by_updates(results_dir: str | Path, rows: list[dict]) -> dict[tuple, dict]:
     """{(world, updates): {method: {seed: success %}}} from every run's per-checkpoint
     evaluation (runs/<world>/<method>/seed<N>/eval/checkpoints_<world>.csv,
-    pdsac_learner.eval_run) and from the final per-seed rows of collect (which win where both
+    pdsac_learner.evaluation.sweep) and from the final per-seed rows of collect (which win where both
     exist, as they may use the ROS back end)."""
     table: dict[tuple, dict] = {}
     root = Path(results_dir)
@@ -298,13 +298,13 @@ def write_report(results_dir: str | Path, rows: list[dict], table: list[dict],
            "(each seed's success in brackets), the reward is over all their trials. "
            "Env steps / update: the transitions the learner had per update in training "
            "(runs/.../metrics.csv; the mean over seeds). "
-           "Paper: its Tables I-III (pdsac_learner/paper_results.py).", "",
+           "Paper: its Tables I-III (pdsac_learner/evaluation/paper.py).", "",
            markdown_table(table)]
     if by_updates:
         md += ["## The paper's ordering at equal updates", "",
                "Success % on the same protocol at every update count with a checkpoint "
                "(runs/<world>/<method>/seed<N>/eval/checkpoints_<world>.csv, "
-               "pdsac_learner.eval_run) or a row above; the verdict compares the means over "
+               "pdsac_learner.evaluation.sweep) or a row above; the verdict compares the means over "
                "seeds.", "", ordering_table(by_updates)]
     paths = [out / "results.md", out / "results.csv", out / "results_by_seed.csv"]
     write_text_atomic(paths[0], "\n".join(md))
@@ -323,8 +323,12 @@ def write_figures(results_dir: str | Path) -> list[Path]:
     """Per world: training curves (Fig. 3) of every method (the mean over its seeds, with a
     band), trajectories (Fig. 4) of every method's evaluation (its first seed), in
     results_dir/figures."""
-    from pdsac_learner.evaluate import load_trajectories
-    from pdsac_learner.plots import plot_training_curves, plot_trajectories, read_eval_curve
+    from pdsac_learner.evaluation.figures import (
+        plot_training_curves,
+        plot_trajectories,
+        read_eval_curve,
+    )
+    from pdsac_learner.evaluation.results import load_trajectories
 
     root = Path(results_dir)
     worlds = sorted({p.name for p in root.glob("runs/*")} | {p.name for p in root.glob("eval/*")},
@@ -353,7 +357,7 @@ def write_figures(results_dir: str | Path) -> list[Path]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="paper_results", description="results.md / results.csv (ours next to the "
+        prog="paper", description="results.md / results.csv (ours next to the "
         "paper's) and the figures of a scripts/reproduce.sh results folder")
     parser.add_argument("results", help="results folder (runs/<world>/<method>/seed<N>, "
                         "eval/...)")
@@ -362,7 +366,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     root = Path(args.results)
     if not root.is_dir():
-        print(f"paper_results: results folder {root} does not exist", file=sys.stderr)
+        print(f"paper: results folder {root} does not exist", file=sys.stderr)
         return 2
     try:
         rows = collect(root)
@@ -372,7 +376,7 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_figures:
             paths += write_figures(root)
     except (OSError, ValueError, KeyError) as err:
-        print(f"paper_results: {' '.join(str(err).split())}", file=sys.stderr)
+        print(f"paper: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
     print(markdown_table(table), end="")
     if by_updates:

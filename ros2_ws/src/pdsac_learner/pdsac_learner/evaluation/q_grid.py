@@ -1,6 +1,6 @@
 """The critic's Q over a grid of (linear, yaw) actions at one state of an evaluation episode.
 
-    python -m pdsac_learner.q_grid --checkpoint CKPT --trajectories runs/NAME/eval/trajectories_env2.npz
+    python -m pdsac_learner.evaluation.q_grid --checkpoint CKPT --trajectories runs/NAME/eval/trajectories_env2.npz
         --world env2 [--trial 1] [--step 300] [--size 9]
 
 The state is rebuilt from the trajectory (the scan, pose and goal of that step) with the same
@@ -20,7 +20,9 @@ import numpy as np
 import torch
 
 from pdsac_learner.checkpoint import CheckpointError, agent_from_payload, load_checkpoint
-from pdsac_learner.evaluate import EvaluationError, load_trajectories, make_task
+from pdsac_learner.evaluation.loop import make_task
+from pdsac_learner.evaluation.results import load_trajectories
+from pdsac_learner.evaluation.trials import EvaluationError
 
 
 class GridError(Exception):
