@@ -219,7 +219,7 @@ def test_videos_one_per_target_read_back(climbs, tmp_path):
     and the moving drone in them (frames differ, none blank)."""
     import imageio.v2 as imageio
     from pdsac_learner.evaluate import world_configs
-    from pdsac_learner.video import write_videos
+    from pdsac_learner.evaluation.video import write_videos
 
     world, sim_cfg, task_cfg = world_configs("env2")
     trajectories = climbs.trajectories[:2]
