@@ -11,11 +11,11 @@ import sys
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
-from pdsac_learner.bag import TOPICS, message_counts, write_bag
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import load_config
 from pdsac_learner.evaluate import evaluate, load_trajectories, main, make_task, write_results
-from pdsac_learner.plots import (
+from pdsac_learner.evaluation.bag import TOPICS, message_counts, write_bag
+from pdsac_learner.evaluation.figures import (
     mean_curve,
     moving_average,
     plot_training_curves,
@@ -219,7 +219,7 @@ def test_videos_one_per_target_read_back(climbs, tmp_path):
     and the moving drone in them (frames differ, none blank)."""
     import imageio.v2 as imageio
     from pdsac_learner.evaluate import world_configs
-    from pdsac_learner.video import write_videos
+    from pdsac_learner.evaluation.video import write_videos
 
     world, sim_cfg, task_cfg = world_configs("env2")
     trajectories = climbs.trajectories[:2]
