@@ -43,6 +43,9 @@ Walls are env1.yaml's (10 x 10 m inside, 5 m high). Reachability is checked on t
 every goal-region cell with clearance >= goal_clearance is connected to the start's cell through
 cells with clearance >= path_clearance (hydrone_sim.world.flood_fill); the targets are such cells.
 Values are rounded (positions and sizes to 1 cm, angles to 0.1 deg) so world files read well.
+
+It is a few lines longer than the project's ~400 lines because the spec schema, its checks and
+the sampler that reads every field of it are one role; splitting them would split the schema.
 """
 
 from __future__ import annotations

@@ -55,6 +55,10 @@ against a BVH mesh; the polygons stay within MESH_TOLERANCE = 2 mm of the true c
 Collision filter groups keep the rays off the exact bodies and off the drone. Both include the
 ground (top face at z = 0, always present; world files describe only what stands on it), so the
 down rangefinder reads the altitude and the body cannot sink below the floor.
+
+It is longer than the project's ~400 lines because DroneSim is one role, the owner of one
+pybullet client: its bodies, motion, contacts, sensors and per-episode randomisation share
+that client's state; a quarter of the file is the API and model description above.
 """
 
 from __future__ import annotations

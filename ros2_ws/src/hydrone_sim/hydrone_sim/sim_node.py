@@ -37,7 +37,7 @@ Commands with NaN or inf are ignored (no step, a throttled warning); commands be
 limits are clipped to them. Ranges travel as float32 and poses as float64 exactly as the core
 computes them, so a client running hydrone_sim.task sees the in-process observation bit for bit.
 
-Size: over the project's ~400 lines because SimNode is one role, the ROS shell of VectorSim
+It is longer than the project's ~400 lines because SimNode is one role, the ROS shell of VectorSim
 (one descriptor per config field, both stepping modes, the single-env and batch interfaces,
 markers and /tf); the physics, task, scene and generator are ROS-free modules.
 """

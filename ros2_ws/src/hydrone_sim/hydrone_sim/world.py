@@ -41,7 +41,7 @@ a cylinder with rpy_deg [0, 90, 0] lies along x. Hand-written signed-distance fu
 finite cylinders) serve goal sampling because the actor must check goals without a pybullet
 client.
 
-Size: about 475 lines, one role (the world as data): the schema and its checks, the signed
+It is longer than the project's ~400 lines because it is one role, the world as data: the schema and its checks, the signed
 distances, reachability and the round-trip writer all read or serve the same World.
 """
 

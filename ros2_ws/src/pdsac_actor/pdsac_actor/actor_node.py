@@ -31,7 +31,7 @@
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
   at exit), exit code 0.
 
-Size: over the project's ~400 lines because the Actor class is one role, the actor's life cycle
+It is longer than the project's ~400 lines because the Actor class is one role, the actor's life cycle
 on two domains (sim client, episode loops, weights, experience and their signing); the
 ROS-free parts are pdsac_actor.experience, batch, pacing and hydrone_sim.task.
 """

@@ -1,5 +1,5 @@
-"""The package's layout rules: no import cycles inside pdsac_learner, no module over ~400 lines
-without the reason in its docstring.
+"""The packages' layout rules: no import cycle inside hydrone_sim, pdsac_learner or pdsac_actor,
+no module over ~400 lines without the reason in its docstring.
 
 The import graph is static (the `ast` of every module, nothing imported): an edge A -> B for every
 `import` / `from ... import` in A, at module level, inside a function or under TYPE_CHECKING,
@@ -13,7 +13,11 @@ import ast
 import graphlib
 from pathlib import Path
 
-PACKAGE_DIR = Path(__file__).resolve().parents[1] / "pdsac_learner"
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
+PACKAGES = ("hydrone_sim", "pdsac_learner", "pdsac_actor")  # the Python packages
+PACKAGE_DIR = SRC / "pdsac_learner" / "pdsac_learner"
 MAX_LINES = 400
 REASON = "longer than"  # the sentence a longer module's docstring gives its reason in
 
@@ -106,13 +110,18 @@ def test_the_graph_sees_module_function_level_and_type_checking_imports(tmp_path
     assert find_cycle(import_graph(pkg)) is None
 
 
-def test_pdsac_learner_has_no_import_cycle():
-    graph = import_graph(PACKAGE_DIR)
-    # the graph is the real one: the CLI's function-level imports of the evaluation tools show
+def test_the_graph_is_the_real_one():
+    # the CLI's function-level imports of the evaluation tools show
     assert {"pdsac_learner.evaluation.loop", "pdsac_learner.evaluation.figures",
-            "pdsac_learner.evaluation.bag"} <= graph["pdsac_learner.evaluate"]
+            "pdsac_learner.evaluation.bag"} <= import_graph(PACKAGE_DIR)["pdsac_learner.evaluate"]
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_no_import_cycle(package):
+    graph = import_graph(SRC / package / package)
+    assert len(graph) > 5  # the package was found
     cycle = find_cycle(graph)
-    assert cycle is None, "import cycle in pdsac_learner: " + " -> ".join(cycle)
+    assert cycle is None, f"import cycle in {package}: " + " -> ".join(cycle)
 
 
 def test_the_length_rule_wants_the_reason_in_the_docstring(tmp_path):
@@ -127,8 +136,10 @@ def test_the_length_rule_wants_the_reason_in_the_docstring(tmp_path):
                                                      f"pkg.long ({MAX_LINES + 1} lines)"]
 
 
-def test_no_module_of_pdsac_learner_is_over_400_lines_without_a_reason():
-    assert len(module_files(PACKAGE_DIR)) > 20  # the package was found
-    unexplained = unexplained_long_modules(PACKAGE_DIR)
+@pytest.mark.parametrize("package", PACKAGES)
+def test_no_module_is_over_400_lines_without_a_reason(package):
+    package_dir = SRC / package / package
+    assert len(module_files(package_dir)) > 5  # the package was found
+    unexplained = unexplained_long_modules(package_dir)
     assert not unexplained, (f"over {MAX_LINES} lines without a reason in the docstring (a "
                              f"sentence with {REASON!r}): " + ", ".join(unexplained))
