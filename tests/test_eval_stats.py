@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import subprocess
 import sys
 
@@ -47,6 +48,18 @@ def test_probability_of_improvement_counts_pairs_and_half_ties():
 ])  # fmt: skip
 def test_verdict_rule(interval, strict, expected):
     assert verdict(interval, strict) == expected
+    # Below three seeds of either method no interval is trusted, however certain it looks.
+    assert verdict(interval, strict, (1, 5)) == verdict(interval, strict, (2, 2)) == \
+        "too few seeds"
+
+
+def test_one_or_two_seeds_get_no_verdict():
+    scores = {"pdsac-p": np.ones(1), "pdsac": np.zeros(1), "sac-p": np.ones(2), "sac": np.zeros(2)}
+    out = {r["relation"]: (r["verdict"], r["seeds"]) for r in stats.relations(scores, REPS)}
+    assert out == {"PDSAC-P >= PDSAC": ("too few seeds", [1, 1]),
+                   "PDSAC > SAC-P": ("too few seeds", [1, 2]),
+                   "SAC-P >= SAC": ("too few seeds", [2, 2]),
+                   "PDSAC-P > SAC": ("too few seeds", [1, 2])}
 
 
 def test_relations_follow_the_papers_ordering():
@@ -100,7 +113,7 @@ def test_report_from_a_results_folder(tmp_path):
     assert "| env2 | PDSAC-P | 0, 1, 2 | 96.0 [95.0, 97.0] | 96.0 [95.0, 97.0] | " \
         "93.0 [92.0, 94.0] | 93.0 [92.0, 94.0] |" in md
     for variant in ("paper", "navigation", "navigation-noise"):
-        assert f"| env2 | {variant} | PDSAC-P > SAC | 1.00 [1.00, 1.00] | holds |" in md
+        assert f"| env2 | {variant} | PDSAC-P > SAC | 3 vs 3 | 1.00 [1.00, 1.00] | holds |" in md
     assert "scripts/reproduce.sh --seeds 0,1,2" in md
     doc = json.loads((tmp_path / "statistics.json").read_text())
     curve = doc["variants"]["navigation"]["env2"]["curve"]["pdsac-p"]
@@ -109,6 +122,55 @@ def test_report_from_a_results_folder(tmp_path):
     for name in ("profiles_env2", "curves_ci_env2"):
         png = tmp_path / "figures" / f"{name}.png"
         assert png.stat().st_size > 1000 and f"](../figures/{name}.png)" in md
+
+
+def _headline_block(readme_text: str) -> str:
+    begin = readme_text.index(report.HEADLINE_BEGIN) + len(report.HEADLINE_BEGIN) + 1
+    return readme_text[begin:readme_text.index(report.HEADLINE_END)]
+
+
+def test_report_writes_the_readme_headline(tmp_path):
+    _fake_results(tmp_path)
+    # One more PDSAC-P seed without a SAC partner changes nothing below; a lone method's single
+    # seed shows no interval.
+    lone = tmp_path / "eval" / "env2" / "pdsac" / "seed0"
+    lone.mkdir(parents=True)
+    (lone / "eval_env2.json").write_text(json.dumps(
+        {"summary": {"success_rate": 75.0}, "extra": {"updates": 30000}}))
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# X\n\nabove\n{report.HEADLINE_BEGIN}\nold table\n{report.HEADLINE_END}\n"
+                      "below\n")
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
+                           str(tmp_path), "--out", str(tmp_path / "r.md"), "--reps", "300",
+                           "--no-figures", "--readme", str(readme), "--command", "make x"],
+                          capture_output=True, text=True, timeout=170)
+    assert proc.returncode == 0, proc.stderr
+    text = readme.read_text()
+    assert text.startswith("# X\n\nabove\n") and text.endswith(f"{report.HEADLINE_END}\nbelow\n")
+    block = _headline_block(text)
+    assert "old table" not in block
+    row = next(line for line in block.splitlines() if line.startswith("| env2 | PDSAC-P |"))
+    assert re.fullmatch(r"\| env2 \| PDSAC-P \| - \| 100\.00 \| 91\.0 \[9[0-9.]+, 9[0-9.]+\] \| "
+                        r"96\.0 \[9[0-9.]+, 9[0-9.]+\] \| 3 \(0, 1, 2\) \|", row), row
+    assert "| env2 | PDSAC | 30k | 81.81 | 75.0 (1 seed) | - | 1 (0) |" in block
+    assert "Verdicts in env2 (navigation protocol): PDSAC-P > SAC: holds." in block
+    assert f"Source: `{tmp_path.as_posix()}/`, made by `make x`" in block
+    # the block is what headline() makes of the statistics.json written beside it
+    doc = json.loads((tmp_path / "statistics.json").read_text())
+    assert report.headline(doc) == block
+
+
+def test_report_without_readme_markers_writes_nothing(tmp_path):
+    _fake_results(tmp_path)
+    readme = tmp_path / "README.md"
+    readme.write_text("# no markers\n")
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
+                           str(tmp_path), "--reps", "200", "--no-figures", "--readme",
+                           str(readme)], capture_output=True, text=True, timeout=170)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "has no headline markers" in proc.stderr
+    assert not (tmp_path / "statistics.json").exists() and not (tmp_path / "report.md").exists()
+    assert readme.read_text() == "# no markers\n"
 
 
 def test_report_bad_input_is_one_line(tmp_path):

@@ -13,8 +13,9 @@ API:
     aggregates(scores {method: float[seeds]}) -> {method: {"mean": Interval, "iqm": Interval}}
     improvement(x float[seeds], y float[seeds]) -> Interval: P(X > Y) (+ half the ties), the
         probability that a run of x beats a run of y (rliable's probability_of_improvement).
-    verdict(interval, strict) -> "holds" | "refuted" | "inconclusive" (the rule below).
-    relations(scores) -> [dict(better, worse, strict, relation, poi: Interval, verdict)]
+    verdict(interval, strict, seeds=(MIN_SEEDS, MIN_SEEDS)) -> "holds" | "refuted" |
+        "inconclusive" | "too few seeds" (the rule below).
+    relations(scores) -> [dict(better, worse, strict, relation, poi: Interval, verdict, seeds)]
     profile(scores, taus) -> ({method: float[taus]}, {method: float[2, taus]}): performance
         profile (fraction of runs with success > tau) and its CI band.
     curve(by_updates {updates: {method: float[seeds]}}) -> {method: (updates int[n],
@@ -25,6 +26,9 @@ Verdict rule (from the probability-of-improvement interval [low, high] of better
                   resample is what >= allows)
     refuted       high < 0.5, or for a strict relation (>) high <= 0.5 (never better)
     inconclusive  otherwise: the interval straddles 0.5
+    too few seeds either method has fewer than MIN_SEEDS (3) seeds: a bootstrap over one or two
+                  runs has (nearly) no spread, so its interval would look certain; one seed is
+                  an anecdote whatever the numbers say
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ import numpy as np
 REPS = 2000  # bootstrap resamples (rliable's default for profiles); each costs ~0.5 ms a call
 RANDOM_STATE = 0
 CONFIDENCE = 0.95
+MIN_SEEDS = 3  # seeds per method before a relation gets a verdict
 RELATIONS = (
     ("pdsac-p", "pdsac", False),
     ("pdsac", "sac-p", True),
@@ -103,8 +108,10 @@ def improvement(x, y, reps: int = REPS) -> Interval:
                     float(np.ravel(cis["x,y"])[1]))
 
 
-def verdict(poi: Interval, strict: bool) -> str:
-    """The rule of the module docstring."""
+def verdict(poi: Interval, strict: bool, seeds: tuple[int, int] = (MIN_SEEDS, MIN_SEEDS)) -> str:
+    """The rule of the module docstring; seeds = (of the better-claimed method, of the other)."""
+    if min(seeds) < MIN_SEEDS:
+        return "too few seeds"
     if poi.low > 0.5 or (not strict and poi.low >= 0.5):
         return "holds"
     if poi.high < 0.5 or (strict and poi.high <= 0.5):
@@ -122,9 +129,10 @@ def relations(scores: dict[str, np.ndarray], reps: int = REPS) -> list[dict]:
     for better, worse, strict in RELATIONS:
         if better in scores and worse in scores:
             poi = improvement(scores[better], scores[worse], reps)
+            seeds = (len(scores[better]), len(scores[worse]))
             out.append({"better": better, "worse": worse, "strict": strict,
                         "relation": relation_text(better, worse, strict), "poi": poi,
-                        "verdict": verdict(poi, strict)})
+                        "verdict": verdict(poi, strict, seeds), "seeds": list(seeds)})
     return out
 
 
