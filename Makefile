@@ -7,7 +7,7 @@ ARGS ?=
 test-fast: setup
 	@scripts/test.sh --fast $(ARGS)
 
-.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-navigator bench-auth chaos reproduce lock clean
+.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-navigator bench-auth chaos reproduce results lock clean
 
 setup:
 	@scripts/bootstrap.sh
@@ -43,6 +43,15 @@ bench-navigator: setup
 
 reproduce: setup
 	@scripts/reproduce.sh $(ARGS)
+
+# docs/results.md, results/medium-paced2/{statistics.json,figures/} and the README's headline
+# table from the committed results of the seed campaign (docs/experiments.md, E9); ~1-3 min.
+CAMPAIGN = scripts/reproduce.sh --budget medium --worlds env2 --seeds 0,1,2,3,4 \
+	--explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50 \
+	--commit-results --out results/medium-paced2
+results: setup
+	@$(IN_ENV) python -m pdsac_learner.evaluation.report results/medium-paced2 \
+		--out docs/results.md --readme README.md --command "$(CAMPAIGN)" $(ARGS)
 
 # Regenerate requirements.lock from requirements.in in a scratch venv.
 lock:

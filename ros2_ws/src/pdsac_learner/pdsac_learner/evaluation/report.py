@@ -146,7 +146,8 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
     md = ["# Results: the paper's question, with confidence intervals", ""]
     if command:
         md += [f"Made by `{command}`; regenerate this file from the committed results with "
-               "`python -m pdsac_learner.evaluation.report RESULTS --out docs/results.md`.", ""]
+               "`python -m pdsac_learner.evaluation.report RESULTS --out docs/results.md "
+               "--readme README.md` (`make results` for the seed campaign).", ""]
     md += ["Success % over training seeds: the mean and the IQM (interquartile mean) with 95 % "
            "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", "",
            "## The paper's protocol, next to the paper", "",
