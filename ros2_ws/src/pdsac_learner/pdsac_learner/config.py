@@ -1,19 +1,37 @@
-"""Learner configuration: defaults from config/pdsac.yaml, method presets, validated overrides.
+"""Learner configuration: the typed LearnerConfig, built from config/pdsac.yaml.
 
 API:
-    load_config(method=None, path=None, overrides=None, profile="paper") -> dict
-        Flat dict of every key in the YAML's `ros__parameters` (except `profiles` and
-        `presets`): the paper's values, then the profile's changes, then the method's preset
-        (critic, prioritized, n_explorers), then `overrides` (these win, so `method=pdsac,
+    LearnerConfig: frozen dataclass, one typed field per learner setting, plus `method` and
+        `profile`. The fields have no defaults in Python: config/pdsac.yaml is the one source
+        of the values and of what each means (its comments; field_docs() reads them). Building
+        one checks every field against its annotation (bool, int, float (an int is taken and
+        made a float; finite), str, tuple[int, ...] (a list is taken)), the ranges and the
+        cross-field rules (v_min < v_max, log_std_min < log_std_max,
+        top_quantiles_to_drop < 2 * n_quantiles): ValueError with one line.
+        cfg.replace(**changes) -> LearnerConfig: dataclasses.replace with the same checks
+            (unknown fields: ValueError); cfg.to_dict() -> {field: value} of plain data (lists,
+            not tuples: JSON, YAML, ROS parameters, torch.save(weights_only) all take it);
+            LearnerConfig.from_dict(d): its inverse (exactly the fields).
+    load_config(method=None, path=None, overrides=None, profile="paper") -> LearnerConfig
+        The YAML's paper values, then the profile's changes, then the method's preset (critic,
+        prioritized, n_explorers), then `overrides` (these win, so `method=pdsac,
         critic=quantile` is a quantile DSAC). The method and the profile are overrides["method"]
-        / overrides["profile"] if given, else the arguments, else the YAML's method; cfg["profile"]
+        / overrides["profile"] if given, else the arguments, else the YAML's method; cfg.profile
         records the profile. Unknown keys, methods or profiles, wrong types and out-of-range
-        values raise ValueError with one line.
+        values raise ValueError with one line; so does a YAML whose keys are not exactly the
+        fields (less `profile`, which is not a YAML key but the choice among `profiles`).
+    stored_config(values) -> LearnerConfig: a config as a checkpoint stored it (a dict; older
+        files hold fewer keys): the paper values of its method under the stored keys, so a
+        setting added since (mirror_augment, precision, ...) reads as the paper's (off); keys
+        this code does not know any more are dropped. ValueError (one line) for bad values.
     DEFAULT_PROFILE ("tuned"): the profile of every entry point (train_local, the learner and
         actor nodes, train.sh, benchmarks.graph) unless told otherwise; the library's default is the
         paper's, so that load_config() is the paper's algorithm.
-    METHODS, PROFILES; default_config_path() -> Path of the installed pdsac.yaml.
+    METHODS, PROFILES, CRITICS, PRECISIONS; FIELDS (field name -> type); default_config_path()
+        -> Path of the installed pdsac.yaml; field_docs(path=None) -> {field: the YAML comment};
     parse_value(text) -> value: a `-p key:=value` string parsed the way ROS does (YAML).
+    coerce(key, value, default, what): a value in the type of a default (the actor's own
+        parameters use it).
 
 The YAML is in ROS parameter-file format (`/**: ros__parameters: {...}`) so that the learner
 node can pass the same file as --params-file.
@@ -21,8 +39,11 @@ node can pass the same file as --params-file.
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, get_type_hints
 
 import yaml
 
@@ -32,8 +53,89 @@ PROFILES = ("paper", "tuned")
 DEFAULT_PROFILE = "tuned"
 CRITICS = ("mlp", "categorical", "quantile")
 
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """Every learner setting; values and meanings in config/pdsac.yaml (no defaults here)."""
+
+    method: str
+    profile: str
+    critic: str
+    prioritized: bool
+    n_explorers: int
+    actor_hidden: tuple[int, ...]
+    critic_hidden: tuple[int, ...]
+    log_std_min: float
+    log_std_max: float
+    actor_lr: float
+    critic_lr: float
+    alpha_lr: float
+    batch_size: int
+    gamma: float
+    tau: float
+    init_alpha: float
+    target_entropy_per_dim: float
+    n_step: int
+    mirror_augment: float
+    n_atoms: int
+    v_min: float
+    v_max: float
+    n_quantiles: int
+    top_quantiles_to_drop: int
+    huber_kappa: float
+    replay_capacity: int
+    per_alpha: float
+    per_beta0: float
+    per_eps: float
+    max_updates: int
+    replay_ratio: float
+    explorer_steps_per_update: float
+    min_replay: int
+    torch_threads: int
+    precision: str
+    compile: bool
+    seed: int
+    env: str
+    world: str
+    max_episode_steps: int
+    checkpoint_every: int
+
+    def __post_init__(self) -> None:
+        for name, kind in FIELDS.items():
+            object.__setattr__(self, name, _typed(name, getattr(self, name), kind))
+        _check(self)
+
+    def replace(self, **changes: Any) -> LearnerConfig:
+        """A copy with `changes` applied and checked like a new config."""
+        unknown = sorted(set(changes) - set(FIELDS))
+        if unknown:
+            raise ValueError(f"unknown config key '{unknown[0]}'")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """{field: value} in field order, tuples as lists."""
+        return {name: list(v) if isinstance(v, tuple) else v
+                for name in FIELDS for v in (getattr(self, name),)}
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:
+        """The config of a to_dict(): exactly the fields, else ValueError (one line)."""
+        unknown = sorted(set(values) - set(FIELDS))
+        if unknown:
+            raise ValueError(f"unknown config key '{unknown[0]}'")
+        missing = [name for name in FIELDS if name not in values]
+        if missing:
+            raise ValueError(f"config has no '{missing[0]}'")
+        return cls(**values)
+
+
+FIELDS: dict[str, Any] = get_type_hints(LearnerConfig)
+_NOT_IN_YAML = ("profile",)  # the choice among the YAML's `profiles`, not a setting of its own
+
 # Checks beyond the type; each returns True when the value is acceptable.
 _RANGES: dict[str, tuple[str, Any]] = {
+    "method": ("one of " + ", ".join(METHODS), lambda v: v in METHODS),
+    "profile": ("one of " + ", ".join(PROFILES), lambda v: v in PROFILES),
     "critic": ("one of " + ", ".join(CRITICS), lambda v: v in CRITICS),
     "n_explorers": ("an integer >= 1", lambda v: v >= 1),
     "actor_hidden": ("a non-empty list of positive integers", lambda v: _positive_ints(v)),
@@ -66,8 +168,50 @@ _RANGES: dict[str, tuple[str, Any]] = {
 }
 
 
-def _positive_ints(value: list) -> bool:
-    return len(value) > 0 and all(isinstance(x, int) and x > 0 for x in value)
+def _positive_ints(value: tuple) -> bool:
+    return len(value) > 0 and all(x > 0 for x in value)
+
+
+def _typed(name: str, value: Any, kind: Any) -> Any:
+    """`value` as the annotation `kind` asks (ints are fine for floats, lists for tuples)."""
+    wrong = ValueError(f"config key '{name}' must be {_type_name(kind)}, got {value!r}")
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise wrong
+    elif kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise wrong
+    elif kind is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise wrong
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"config key '{name}' must be finite, got {value!r}")
+    elif kind is str:
+        if not isinstance(value, str):
+            raise wrong
+    else:  # tuple[int, ...]
+        if not isinstance(value, list | tuple) or any(
+                isinstance(x, bool) or not isinstance(x, int) for x in value):
+            raise wrong
+        value = tuple(value)
+    return value
+
+
+def _type_name(kind: Any) -> str:
+    return getattr(kind, "__name__", None) if kind in (bool, int, float, str) else "a list of int"
+
+
+def _check(cfg: LearnerConfig) -> None:
+    for key, (expected, check) in _RANGES.items():
+        if not check(getattr(cfg, key)):
+            raise ValueError(f"config key '{key}' must be {expected}, got {getattr(cfg, key)!r}")
+    if cfg.v_min >= cfg.v_max:
+        raise ValueError(f"config needs v_min < v_max, got {cfg.v_min} >= {cfg.v_max}")
+    if cfg.top_quantiles_to_drop >= 2 * cfg.n_quantiles:
+        raise ValueError("config key 'top_quantiles_to_drop' must be < 2 * n_quantiles")
+    if cfg.log_std_min >= cfg.log_std_max:
+        raise ValueError("config needs log_std_min < log_std_max")
 
 
 def default_config_path() -> Path:
@@ -104,7 +248,26 @@ def _read_yaml(path: Path) -> tuple[dict, dict, dict]:
         raise ValueError(f"config {path} has no '/**: ros__parameters:' section") from None
     presets = params.pop("presets", {}) or {}
     profiles = params.pop("profiles", {}) or {}
+    unknown = [key for key in params if key not in FIELDS or key in _NOT_IN_YAML]
+    if unknown:
+        raise ValueError(f"config {path} has key '{unknown[0]}', which is no LearnerConfig field")
+    missing = [key for key in FIELDS if key not in params and key not in _NOT_IN_YAML]
+    if missing:
+        raise ValueError(f"config {path} has no '{missing[0]}' (a LearnerConfig field)")
     return params, presets, profiles
+
+
+def field_docs(path: str | Path | None = None) -> dict[str, str]:
+    """{field: the trailing comment of its line in the YAML} (parameter descriptions)."""
+    path = Path(path) if path is not None else default_config_path()
+    docs: dict[str, str] = {}
+    for line in path.read_text().splitlines():
+        body, _, comment = line.partition("#")
+        key = body.split(":", 1)[0].strip()
+        if ":" in body and comment and key in FIELDS and key not in docs:
+            docs[key] = comment.strip()
+    docs.setdefault("profile", "pdsac.yaml profile: " + " | ".join(PROFILES))
+    return docs
 
 
 def coerce(key: str, value: Any, default: Any, what: str = "config key") -> Any:
@@ -132,7 +295,7 @@ def coerce(key: str, value: Any, default: Any, what: str = "config key") -> Any:
 def load_config(
     method: str | None = None, path: str | Path | None = None, overrides: dict | None = None,
     profile: str = "paper",
-) -> dict:
+) -> LearnerConfig:
     """Defaults + profile + preset of `method` + overrides, validated (see the docstring)."""
     path = Path(path) if path is not None else default_config_path()
     defaults, presets, profiles = _read_yaml(path)
@@ -148,19 +311,19 @@ def load_config(
     if changes is None:
         raise ValueError(f"unknown profile '{profile}' (choose from {', '.join(PROFILES)})")
 
-    cfg = dict(defaults)
-    cfg["method"], cfg["profile"] = method, profile
+    values = dict(defaults, method=method, profile=profile)
     for key, value in list(changes.items()) + list(preset.items()) + list(overrides.items()):
-        if key not in defaults:
+        if key not in FIELDS or key in ("method", "profile"):
             raise ValueError(f"unknown config key '{key}'")
-        cfg[key] = coerce(key, value, defaults[key])
-    for key, (expected, check) in _RANGES.items():
-        if not check(cfg[key]):
-            raise ValueError(f"config key '{key}' must be {expected}, got {cfg[key]!r}")
-    if cfg["v_min"] >= cfg["v_max"]:
-        raise ValueError(f"config needs v_min < v_max, got {cfg['v_min']} >= {cfg['v_max']}")
-    if cfg["top_quantiles_to_drop"] >= 2 * cfg["n_quantiles"]:
-        raise ValueError("config key 'top_quantiles_to_drop' must be < 2 * n_quantiles")
-    if cfg["log_std_min"] >= cfg["log_std_max"]:
-        raise ValueError("config needs log_std_min < log_std_max")
-    return cfg
+        values[key] = value
+    return LearnerConfig(**values)
+
+
+def stored_config(values: dict[str, Any]) -> LearnerConfig:
+    """The LearnerConfig of a stored config dict (see the docstring)."""
+    if not isinstance(values, dict):
+        raise ValueError(f"stored config is a {type(values).__name__}, not a mapping")
+    method = values.get("method")
+    base = load_config(method if method in METHODS else None).to_dict()
+    base.update({k: v for k, v in values.items() if k in FIELDS})
+    return LearnerConfig.from_dict(base)
