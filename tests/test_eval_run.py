@@ -21,11 +21,10 @@ def _run_dir(tmp_path, updates=(1000, 2000)):
     obs_dim = make_task("env1").obs_dim
     cfg = load_config("pdsac-p", overrides={"actor_hidden": [32, 32], "critic_hidden": [32]})
     for seed, n in enumerate(updates):
-        cfg["seed"] = seed
-        agent = Agent(cfg, obs_dim, 3)
+        agent = Agent(cfg.replace(seed=seed), obs_dim, 3)
         agent.updates = n
         save_checkpoint(run / "checkpoints" / f"ckpt_{n:09d}.pt", agent)
-    (run / "config.json").write_text(json.dumps({"learner": cfg}))
+    (run / "config.json").write_text(json.dumps({"learner": cfg.to_dict()}))
     os.utime(run / "config.json", (1000.0, 1000.0))  # the learner started at t = 1000 s
     with (run / "metrics.csv").open("w", newline="") as f:
         writer = csv.writer(f)

@@ -62,7 +62,7 @@ from hydrone_sim.lockstep_client import (
 from hydrone_sim.task import NavTask, OutOfBounds
 from hydrone_sim.world import WorldError, load_world
 from pdsac_learner.auth import ActorSigner, WeightsGuard, key_file, load_key
-from pdsac_learner.config import DEFAULT_PROFILE, load_config
+from pdsac_learner.config import DEFAULT_PROFILE, field_docs, load_config
 from pdsac_learner.nstep import NStepBuilder
 from pdsac_learner.policy import ArchitectureMismatch, GaussianPolicy, load_flat
 from rclpy.context import Context
@@ -192,11 +192,15 @@ def read_parameters(args: list[str]) -> dict:
         node = Node("actor_parameters", context=context, start_parameter_services=False)
         params = declare_all(node, defaults, descriptions)
         # The learner's settings through pdsac_learner.config (never its YAML files directly):
-        # the same profile gives the same network, n-step and gamma as the learner's.
-        learner_cfg = load_config(path=params["pdsac_config"] or None,
-                                  profile=params["profile"] or DEFAULT_PROFILE)
-        params.update(declare_all(node, {k: learner_cfg[k] for k in LEARNER_KEYS},
-                                  {k: f"from pdsac.yaml: {k}" for k in LEARNER_KEYS}))
+        # the same profile gives the same network, n-step and gamma as the learner's; their
+        # -p overrides are checked as LearnerConfig fields (types, ranges: one line).
+        pdsac_config = params["pdsac_config"] or None
+        learner_cfg = load_config(path=pdsac_config, profile=params["profile"] or DEFAULT_PROFILE)
+        defaults, docs = learner_cfg.to_dict(), field_docs(pdsac_config)
+        learner_cfg = learner_cfg.replace(**declare_all(
+            node, {k: defaults[k] for k in LEARNER_KEYS},
+            {k: f"from pdsac.yaml: {docs.get(k, k)}" for k in LEARNER_KEYS}))
+        params.update({k: getattr(learner_cfg, k) for k in LEARNER_KEYS})
         node.destroy_node()
     finally:
         context.try_shutdown()

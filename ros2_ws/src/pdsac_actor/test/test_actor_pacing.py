@@ -3,6 +3,7 @@ learner's rate limiter (pdsac_learner.sac.ReplayRatio at updates_per_transition)
 
 import pytest
 from pdsac_actor.pacing import ExperiencePacer
+from pdsac_learner.config import load_config
 from pdsac_learner.sac import ReplayRatio, updates_per_transition
 
 
@@ -65,13 +66,13 @@ def test_zero_rate_never_waits_and_bad_arguments_raise():
 
 
 def test_learner_ratio_follows_the_pacing():
-    cfg = {"replay_ratio": 0.25, "explorer_steps_per_update": 0.0}
+    cfg = load_config("pdsac", overrides={"replay_ratio": 0.25, "explorer_steps_per_update": 0})
     assert updates_per_transition(cfg, 4) == 0.25
-    assert updates_per_transition({"replay_ratio": 0.5}, 1) == 0.5  # key absent: off
-    cfg["explorer_steps_per_update"] = 1.0
+    assert updates_per_transition(cfg.replace(replay_ratio=0.5), 1) == 0.5  # pacing off
+    cfg = cfg.replace(explorer_steps_per_update=1.0)
     assert updates_per_transition(cfg, 1) == 1.0
     assert updates_per_transition(cfg, 4) == 0.25
-    cfg["explorer_steps_per_update"] = 2.0
+    cfg = cfg.replace(explorer_steps_per_update=2.0)
     assert updates_per_transition(cfg, 4) == 0.125
     with pytest.raises(ValueError, match="needs >= 1 explorer"):
         updates_per_transition(cfg, 0)
@@ -84,9 +85,8 @@ def run_graph(speeds, d, learner_speed, updates, start_updates=0, min_replay=200
     its ReplayRatio allows and publishes learner_updates every weights_every updates (and at once
     when it starts from start_updates > 0, like a resumed learner). Returns (updates done,
     transitions inserted, ticks); fails on a stall."""
-    ratio = ReplayRatio(updates_per_transition({"replay_ratio": 1.0,
-                                                "explorer_steps_per_update": d}, len(speeds)),
-                        min_replay)
+    cfg = load_config("pdsac", overrides={"replay_ratio": 1.0, "explorer_steps_per_update": d})
+    ratio = ReplayRatio(updates_per_transition(cfg, len(speeds)), min_replay)
     pacers = [ExperiencePacer(d, batch + n_step) for _ in speeds]
     pending = [0] * len(speeds)
     done, inserted, ticks, last_progress = start_updates, 0, 0, 0

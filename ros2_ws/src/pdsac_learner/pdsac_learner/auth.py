@@ -247,8 +247,8 @@ def bench(repeats: int = 200, seconds: float = 2.0) -> dict:
     batch.n_steps, batch.terminated = [1] * 50, [0] * 50
     # The graph's settings; no mirror images here (they need the task, and cost no signing).
     cfg = load_config("pdsac-p", profile=DEFAULT_PROFILE, overrides={"mirror_augment": 0.0})
-    architecture, data = flatten_policy(GaussianPolicy(OBS_DIM, ACT_DIM, cfg["actor_hidden"],
-                                                       cfg["log_std_min"], cfg["log_std_max"]))
+    architecture, data = flatten_policy(GaussianPolicy(OBS_DIM, ACT_DIM, cfg.actor_hidden,
+                                                       cfg.log_std_min, cfg.log_std_max))
     weights = PolicyWeights(version=1, architecture=architecture)
     weights.data = data.astype(np.float32).tolist()
     signer = Signer(secrets.token_bytes(32))
@@ -272,8 +272,8 @@ def bench(repeats: int = 200, seconds: float = 2.0) -> dict:
 
     torch.set_num_threads(1)
     agent = Agent(cfg, OBS_DIM, ACT_DIM)
-    _, rate = updates_per_second(agent.update, random_batch(cfg["batch_size"]), seconds)
-    batches_per_update = 1.0 / cfg["replay_ratio"] / 50  # actor.yaml: 50-row batches
+    _, rate = updates_per_second(agent.update, random_batch(cfg.batch_size), seconds)
+    batches_per_update = 1.0 / cfg.replay_ratio / 50  # actor.yaml: 50-row batches
     per_update_us = (results["batch_verify_us"] * batches_per_update
                      + results["weights_sign_us"] / 100)  # weights_every 100
     results["learner_updates_per_s"] = rate

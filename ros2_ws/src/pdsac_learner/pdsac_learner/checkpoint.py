@@ -2,14 +2,16 @@
 
 API:
     save_checkpoint(path, agent, extra=None) -> Path
-        Writes {format, version, architecture, config, agent (networks, target networks,
-        optimizers, log-temperature, update counter), rng (torch, numpy global, python),
-        extra} to path via a temporary file in the same folder and os.replace, so a crash
-        never leaves a half-written checkpoint under the final name.
+        Writes {format, version, architecture, config (agent.cfg.to_dict()), agent (networks,
+        target networks, optimizers, log-temperature, update counter), rng (torch, numpy
+        global, python), extra} to path via a temporary file in the same folder and
+        os.replace, so a crash never leaves a half-written checkpoint under the final name.
     load_checkpoint(path, agent=None, restore_rng=True) -> dict
         Reads and checks the file; with `agent`, checks the architecture and loads the state
         into it (and the RNG states unless restore_rng=False). Returns the checkpoint dict
-        (its "config" rebuilds a matching Agent, its "extra" holds the caller's counters).
+        (its "config", a dict, rebuilds a matching Agent through config.stored_config, which
+        also reads the configs of files written before LearnerConfig, with fewer keys; its
+        "extra" holds the caller's counters).
     agent_from_checkpoint(path, mirror=None) -> (Agent, dict): a checkpoint trained with
         mirror_augment > 0 needs the task's mirror (NavTask.mirror()) to rebuild its Agent.
     agent_from_payload(payload, path, mirror=None) -> Agent: the same for a payload already read
@@ -30,6 +32,7 @@ import numpy as np
 import torch
 
 from pdsac_learner.atomic import write_atomic
+from pdsac_learner.config import stored_config
 
 FORMAT = "pdsac-checkpoint"
 VERSION = 1
@@ -65,7 +68,7 @@ def save_checkpoint(path: str | Path, agent, extra: dict | None = None) -> Path:
         "format": FORMAT,
         "version": VERSION,
         "architecture": agent.architecture(),
-        "config": dict(agent.cfg),
+        "config": agent.cfg.to_dict(),
         "agent": agent.state_dict(),
         "rng": _rng_state(),
         "extra": dict(extra or {}),
@@ -133,10 +136,14 @@ def agent_from_payload(payload: dict, path: str | Path, mirror=None):
     """agent_from_checkpoint for a payload already read by load_checkpoint (path: for errors)."""
     from pdsac_learner.sac import Agent
 
-    arch, cfg = payload["architecture"], payload["config"]
-    if float(cfg.get("mirror_augment", 0.0)) > 0.0 and mirror is None:
+    arch = payload["architecture"]
+    try:
+        cfg = stored_config(payload.get("config"))
+    except ValueError as err:
+        raise CheckpointError(f"checkpoint {path} has an unusable config ({err})") from None
+    if cfg.mirror_augment > 0.0 and mirror is None:
         raise CheckpointError(f"checkpoint {path} was trained with mirror_augment "
-                              f"{cfg['mirror_augment']}: pass the task's mirror "
+                              f"{cfg.mirror_augment}: pass the task's mirror "
                               f"(NavTask.mirror()) to rebuild its agent")
     agent = Agent(cfg, arch["obs_dim"], arch["act_dim"], mirror=mirror)
     _load_into(agent, payload, Path(path), restore_rng=True)

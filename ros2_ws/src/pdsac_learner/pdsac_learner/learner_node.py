@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from pdsac_learner.config import LearnerConfig
 from pdsac_learner.csv_log import CsvLog
 from pdsac_learner.learner_core import (  # noqa: F401  (tests and tools import them from here too)
     BatchValidator,
@@ -82,34 +83,33 @@ def _learner_yaml() -> Path:
     return Path(__file__).resolve().parent.parent / "config" / "learner.yaml"
 
 
-TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # pdsac.yaml keys the node does not use
+TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # LearnerConfig fields the node does not use
 
 
-def read_parameters(node) -> tuple[dict, dict]:
-    """(learning cfg from load_config, node-only params), declared as ROS parameters with
-    descriptors; defaults from pdsac.yaml (its `tuned` profile unless -p profile:= says
-    otherwise, and the method's preset) and learner.yaml."""
+def read_parameters(node) -> tuple[LearnerConfig, dict]:
+    """(LearnerConfig, node-only params), declared as ROS parameters with descriptors: one
+    per LearnerConfig field (but TRAIN_LOCAL_ONLY), its default the value of pdsac.yaml with
+    its `tuned` profile (unless -p profile:= says otherwise) and the method's preset, its
+    description the YAML's comment; then learner.yaml's node parameters."""
     from rcl_interfaces.msg import ParameterDescriptor
 
-    from pdsac_learner.config import DEFAULT_PROFILE, default_config_path, load_config
+    from pdsac_learner.config import DEFAULT_PROFILE, FIELDS, field_docs, load_config
 
     def declare(name, default, description):
         descriptor = ParameterDescriptor(description=description, read_only=True,
                                          dynamic_typing=True)
         return node.declare_parameter(name, default, descriptor).value
 
-    pdsac_defaults, pdsac_docs = _yaml_params(default_config_path())
+    docs = field_docs()
     learner_yaml, learner_docs = _yaml_params(_learner_yaml())
     node_params = {k: declare(k, v, learner_docs.get(k, k)) for k, v in learner_yaml.items()}
-    method = declare("method", pdsac_defaults["method"], pdsac_docs.get("method", "method"))
-    profile = declare("profile", DEFAULT_PROFILE, "pdsac.yaml profile: tuned | paper")
+    method = declare("method", load_config().method, docs["method"])
+    profile = declare("profile", DEFAULT_PROFILE, docs["profile"])
     preset = load_config(method, profile=profile)  # ValueError (one line): unknown method ...
-    overrides = {}
-    for key, value in preset.items():
-        if key in ("method", "profile", *TRAIN_LOCAL_ONLY):
-            continue
-        overrides[key] = declare(key, value, pdsac_docs.get(key, key))
-    cfg = load_config(method, overrides=overrides, profile=profile)
+    defaults = preset.to_dict()
+    cfg = preset.replace(**{name: declare(name, defaults[name], docs.get(name, name))
+                            for name in FIELDS
+                            if name not in ("method", "profile", *TRAIN_LOCAL_ONLY)})
     for key in ("learner_domain", "weights_every", "keep_checkpoints", "n_actors",
                 "max_batch_rows", "final_eval_episodes"):
         if not isinstance(node_params[key], int) or isinstance(node_params[key], bool):
@@ -139,7 +139,7 @@ def policy_message(agent, version: int, stamp):
 class Learner:
     """The node's state and its two loops (ingestion callbacks, training in the main thread)."""
 
-    def __init__(self, node, cfg: dict, params: dict, stop: threading.Event) -> None:
+    def __init__(self, node, cfg: LearnerConfig, params: dict, stop: threading.Event) -> None:
         import torch
         from hydrone_msgs.msg import EpisodeStats, PolicyWeights, TransitionBatch
         from hydrone_sim.config import load_sim_params
@@ -152,15 +152,15 @@ class Learner:
 
         self.node, self.cfg, self.p, self.stop = node, cfg, params, stop
         self.log = node.get_logger()
-        torch.set_num_threads(cfg["torch_threads"])
-        torch.manual_seed(cfg["seed"])
+        torch.set_num_threads(cfg.torch_threads)
+        torch.manual_seed(cfg.seed)
         sim_cfg, task_cfg = load_sim_params(params["sim_config"] or None)
-        task = NavTask(resolve_world(cfg["world"]), task_cfg, sim_cfg)  # random: a preview room
+        task = NavTask(resolve_world(cfg.world), task_cfg, sim_cfg)  # random: a preview room
         self.obs_dim, self.act_dim = task.obs_dim, task.act_dim
-        n_actors = params["n_actors"] or cfg["n_explorers"] + 1
+        n_actors = params["n_actors"] or cfg.n_explorers + 1
         self.validate = BatchValidator(
-            self.obs_dim, self.act_dim, cfg["n_step"],
-            reward_bounds(task_cfg, sim_cfg, cfg["n_step"], cfg["gamma"]),
+            self.obs_dim, self.act_dim, cfg.n_step,
+            reward_bounds(task_cfg, sim_cfg, cfg.n_step, cfg.gamma),
             explorer_ids=range(1, n_actors), max_rows=params["max_batch_rows"],
             obs_bounds=task.observation_bounds())
         self.known_actors = frozenset(range(n_actors))
@@ -172,7 +172,7 @@ class Learner:
                            log=self.log.warning)  # compile fallback: one warning line
         self.replay = make_replay(cfg, self.obs_dim, self.act_dim)
         # Paced (explorer_steps_per_update > 0): K * D transitions per update, K the explorers.
-        self.ratio = ReplayRatio(updates_per_transition(cfg, n_actors - 1), cfg["min_replay"])
+        self.ratio = ReplayRatio(updates_per_transition(cfg, n_actors - 1), cfg.min_replay)
 
         self.run_dir = Path(params["run_dir"]).expanduser()
         self.run_dir.mkdir(parents=True, exist_ok=True)
@@ -243,7 +243,7 @@ class Learner:
             raise ValueError(f"cannot resume from {self.checkpoints.dir}: {failure}")
         self.version = int(extra.get("policy_version", 0))
         self.env_steps_before = int(extra.get("env_steps", 0))
-        self.replay.set_progress(self.agent.updates / self.cfg["max_updates"])
+        self.replay.set_progress(self.agent.updates / self.cfg.max_updates)
         self.log.info(f"resumed from {latest.name}: {self.agent.updates} updates, "
                       f"policy version {self.version}")
 
@@ -253,8 +253,8 @@ class Learner:
         path = self.checkpoints.path_for(self.agent.updates)
         save_checkpoint(path, self.agent, {"policy_version": self.version,
                                            "env_steps": self.env_steps(),
-                                           "method": self.cfg["method"],
-                                           "world": self.cfg["world"]})
+                                           "method": self.cfg.method,
+                                           "world": self.cfg.world})
         self.checkpoints.prune()
 
     # --- logs ------------------------------------------------------------------------------
@@ -272,7 +272,7 @@ class Learner:
         self.episodes_csv = CsvLog(self.run_dir / "episodes.csv", EPISODE_FIELDS)
         self.tb = SummaryWriter(log_dir=str(self.run_dir / "tb"))
         write_json_atomic(self.run_dir / "config.json",
-                          {"learner": self.cfg, "node": self.p, "obs_dim": self.obs_dim,
+                          {"learner": self.cfg.to_dict(), "node": self.p, "obs_dim": self.obs_dim,
                            "act_dim": self.act_dim})
         self.accepted_batches = 0
 
@@ -372,19 +372,19 @@ class Learner:
     def owed_updates(self) -> int:
         with self.lock:
             inserted = self.inserted
-        if len(self.replay) < self.cfg["batch_size"]:
+        if len(self.replay) < self.cfg.batch_size:
             return 0
         return self.ratio.owed(self.agent.updates - self.start_updates, inserted)
 
     def train(self) -> None:
         cfg, p = self.cfg, self.p
-        max_updates = cfg["max_updates"]
+        max_updates = cfg.max_updates
         self._last_report = (time.monotonic(), self.agent.updates, self.env_steps())
-        d = cfg["explorer_steps_per_update"]
+        d = cfg.explorer_steps_per_update
         paced = f" (explorers paced to {d:g} steps per update each)" if d > 0 else ""
-        self.log.info(f"training {cfg['method']} on {cfg['world']}: {self.agent.updates}/"
+        self.log.info(f"training {cfg.method} on {cfg.world}: {self.agent.updates}/"
                       f"{max_updates} updates, replay ratio {self.ratio.ratio:.4g}{paced}, "
-                      f"min_replay {cfg['min_replay']}, run_dir {self.run_dir}")
+                      f"min_replay {cfg.min_replay}, run_dir {self.run_dir}")
         while not self.stop.is_set() and self.agent.updates < max_updates:
             owed = min(self.owed_updates(), max_updates - self.agent.updates, 50)
             if owed == 0:
@@ -408,15 +408,15 @@ class Learner:
 
     def update_once(self) -> dict[str, float]:
         cfg, p = self.cfg, self.p
-        batch = self.replay.sample(cfg["batch_size"])
+        batch = self.replay.sample(cfg.batch_size)
         metrics, priorities = self.agent.update(batch)
         if self.replay.prioritized:
             self.replay.update_priorities(batch["indexes"], priorities)
         updates = self.agent.updates
-        self.replay.set_progress(min(1.0, updates / cfg["max_updates"]))
+        self.replay.set_progress(min(1.0, updates / cfg.max_updates))
         if updates % p["weights_every"] == 0:
             self.publish_weights()
-        if cfg["checkpoint_every"] and updates % cfg["checkpoint_every"] == 0:
+        if cfg.checkpoint_every and updates % cfg.checkpoint_every == 0:
             self.save_checkpoint()
         return metrics
 
@@ -447,7 +447,7 @@ class Learner:
                 self.tb.add_scalar(f"loss/{key}", value, step)
             rejected = self.rejected
         self.log.info(
-            f"updates {self.agent.updates}/{self.cfg['max_updates']} ({updates_per_s:.1f}/s) | "
+            f"updates {self.agent.updates}/{self.cfg.max_updates} ({updates_per_s:.1f}/s) | "
             f"env steps {self.env_steps()} ({steps_per_s:.0f}/s) | replay {len(self.replay)} | "
             f"policy v{self.version} lag {lag:.1f} | eval return {eval_mean:.1f} "
             f"success {success:.0f}% ({n_eval} ep) | rejected {rejected}")
@@ -470,7 +470,7 @@ class Learner:
         with self.lock:
             episodes = self.final_eval[:wanted]
         summary = success_summary([r for r, _ in episodes], [s for _, s in episodes])
-        summary.update({"method": self.cfg["method"], "world": self.cfg["world"],
+        summary.update({"method": self.cfg.method, "world": self.cfg.world,
                         "policy_version": self.version, "learner_updates": self.agent.updates,
                         "env_steps": self.env_steps(), "requested_episodes": wanted})
         write_json_atomic(self.run_dir / "final_eval.json", summary)
@@ -540,7 +540,7 @@ def main(args: list[str] | None = None) -> int:
     spinner.start()
     try:
         learner.train()
-        if learner.agent.updates >= cfg["max_updates"]:
+        if learner.agent.updates >= cfg.max_updates:
             learner.publish_weights()
             learner.final_evaluation()
     finally:

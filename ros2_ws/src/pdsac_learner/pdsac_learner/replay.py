@@ -35,8 +35,8 @@ thread and sample/update on another.
 
 Checkpoints do not include the replay (as in most RL libraries): a resumed run refills it.
 
-Config keys read by `make_replay`: replay_capacity (default 1_000_000), prioritized (False),
-per_alpha (0.6), per_beta0 (0.4), per_eps (1e-4), seed (None).
+`make_replay` reads the LearnerConfig (pdsac_learner.config) fields replay_capacity,
+prioritized, per_alpha, per_beta0, per_eps and seed (< 0: unseeded).
 
 Memory: 234 bytes per 26-dim transition (obs + next_obs 208, actions 12, reward 4, n_steps 1,
 terminated 1, serial 8) plus 32 bytes per leaf for the PER sum and min trees: about 0.27 GB
@@ -49,9 +49,9 @@ import threading
 
 import numpy as np
 
-# Backend: numpy sum forest, sample+update(256) 2.2k/1.6k/s at 128k/1M vs cpprb 11 2.0k/1.4k/s.
+from pdsac_learner.config import LearnerConfig
 
-DEFAULT_CAPACITY = 1_000_000
+# Backend: numpy sum forest, sample+update(256) 2.2k/1.6k/s at 128k/1M vs cpprb 11 2.0k/1.4k/s.
 
 
 class UniformReplay:
@@ -313,14 +313,10 @@ class PrioritizedReplay(UniformReplay):
             self._min[node] = np.minimum(children[:, 0], children[:, 1])
 
 
-def make_replay(cfg: dict, obs_dim: int, act_dim: int) -> UniformReplay:
-    """The replay memory that cfg asks for (keys listed in the module docstring)."""
-    capacity = int(cfg.get("replay_capacity", DEFAULT_CAPACITY))
-    seed = cfg.get("seed")
-    seed = None if seed is None or int(seed) < 0 else int(seed)
-    if bool(cfg.get("prioritized", False)):
-        return PrioritizedReplay(capacity, obs_dim, act_dim,
-                                 alpha=float(cfg.get("per_alpha", 0.6)),
-                                 beta0=float(cfg.get("per_beta0", 0.4)),
-                                 eps=float(cfg.get("per_eps", 1e-4)), seed=seed)
-    return UniformReplay(capacity, obs_dim, act_dim, seed=seed)
+def make_replay(cfg: LearnerConfig, obs_dim: int, act_dim: int) -> UniformReplay:
+    """The replay memory that the LearnerConfig `cfg` asks for (fields in the docstring)."""
+    seed = None if cfg.seed < 0 else cfg.seed
+    if cfg.prioritized:
+        return PrioritizedReplay(cfg.replay_capacity, obs_dim, act_dim, alpha=cfg.per_alpha,
+                                 beta0=cfg.per_beta0, eps=cfg.per_eps, seed=seed)
+    return UniformReplay(cfg.replay_capacity, obs_dim, act_dim, seed=seed)

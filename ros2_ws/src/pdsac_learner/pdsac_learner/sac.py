@@ -1,7 +1,7 @@
-"""Soft actor-critic with a plain, categorical or quantile twin critic (cfg["critic"]).
+"""Soft actor-critic with a plain, categorical or quantile twin critic (cfg.critic).
 
 API:
-    agent = Agent(cfg, obs_dim, act_dim, mirror=None, log=None)   cfg from config.load_config;
+    agent = Agent(cfg, obs_dim, act_dim, mirror=None, log=None)   cfg: config.LearnerConfig;
                                                   log(line): where a compile failure is told
     metrics, priorities = agent.update(batch)     one critic, actor and temperature step + Polyak
     agent.act(obs, deterministic=False) -> np     actions in [-1, 1]
@@ -16,7 +16,7 @@ n-step discounted sum), next_obs, n_steps (k), terminated, and optionally weight
 weights; all ones when absent). The bootstrap factor is d = gamma^k * (1 - terminated): a
 time-limit truncation is not a termination, so it bootstraps.
 
-Mirror augmentation (cfg["mirror_augment"] = p > 0, with `mirror` = hydrone_sim's
+Mirror augmentation (cfg.mirror_augment = p > 0, with `mirror` = hydrone_sim's
 NavTask.mirror(): obs_index, obs_sign, act_sign): each sample of a batch is replaced by its
 left-right mirror image with probability p before the update (obs and next_obs permuted and
 signed, actions signed; rewards and discounts unchanged). A mapless policy cannot tell a world
@@ -29,7 +29,7 @@ alpha, entropy (-mean log pi), q_mean (the policy's min-twin Q), priority_mean.
 |TD error| (mlp), KL(target || prediction) (categorical: the cross-entropy minus the target's
 entropy, so a perfect fit gives 0), quantile Huber loss (quantile); averaged over the twins.
 
-Speed (cfg["precision"], cfg["compile"]; pdsac_learner.accel): precision bf16 runs the policy's
+Speed (cfg.precision, cfg.compile; pdsac_learner.accel): precision bf16 runs the policy's
 and the critics' layer stacks under CPU bf16 autocast (fp32 weights, gradients, optimizer
 state; targets, projection, softmax, losses and priorities in fp32), "auto" only where the CPU
 has AMX / AVX-512-bf16. compile wraps the two loss functions (_critic_loss: target + critic
@@ -58,6 +58,7 @@ import torch
 
 from pdsac_learner import accel
 from pdsac_learner import distributional as dist
+from pdsac_learner.config import LearnerConfig
 from pdsac_learner.networks import TwinCritic
 from pdsac_learner.policy import GaussianPolicy, policy_architecture
 
@@ -68,10 +69,11 @@ METRIC_NAMES = (
 
 
 class Agent:
-    def __init__(self, cfg: dict, obs_dim: int, act_dim: int, mirror=None, log=None) -> None:
-        self.cfg = dict(cfg)
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int, mirror=None,
+                 log=None) -> None:
+        self.cfg = cfg
         self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
-        self.mirror_p = float(cfg.get("mirror_augment", 0.0))
+        self.mirror_p = cfg.mirror_augment
         self.mirror = None
         if self.mirror_p > 0.0:
             if mirror is None:
@@ -83,38 +85,38 @@ class Agent:
             self.mirror = (torch.as_tensor(index, dtype=torch.int64),
                            torch.as_tensor(obs_sign, dtype=torch.float32),
                            torch.as_tensor(act_sign, dtype=torch.float32))
-        self.kind = cfg["critic"]
-        self.gamma = float(cfg["gamma"])
-        self.tau = float(cfg["tau"])
-        self.target_entropy = float(cfg["target_entropy_per_dim"]) * self.act_dim
-        critic_out = {"mlp": 1, "categorical": cfg["n_atoms"], "quantile": cfg["n_quantiles"]}
+        self.kind = cfg.critic
+        self.gamma = float(cfg.gamma)
+        self.tau = float(cfg.tau)
+        self.target_entropy = float(cfg.target_entropy_per_dim) * self.act_dim
+        critic_out = {"mlp": 1, "categorical": cfg.n_atoms, "quantile": cfg.n_quantiles}
         if self.kind not in critic_out:
             raise ValueError(f"unknown critic '{self.kind}' (mlp, categorical or quantile)")
 
         self.policy = GaussianPolicy(
-            obs_dim, act_dim, cfg["actor_hidden"], cfg["log_std_min"], cfg["log_std_max"]
+            obs_dim, act_dim, cfg.actor_hidden, cfg.log_std_min, cfg.log_std_max
         )
-        self.critic = TwinCritic(obs_dim, act_dim, cfg["critic_hidden"], critic_out[self.kind])
+        self.critic = TwinCritic(obs_dim, act_dim, cfg.critic_hidden, critic_out[self.kind])
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
-        self.log_alpha = torch.tensor(math.log(cfg["init_alpha"]), requires_grad=True)
-        self.support = dist.categorical_support(cfg["v_min"], cfg["v_max"], cfg["n_atoms"])
-        self.taus = dist.quantile_midpoints(cfg["n_quantiles"])
-        self.drop = int(cfg["top_quantiles_to_drop"])
+        self.log_alpha = torch.tensor(math.log(cfg.init_alpha), requires_grad=True)
+        self.support = dist.categorical_support(cfg.v_min, cfg.v_max, cfg.n_atoms)
+        self.taus = dist.quantile_midpoints(cfg.n_quantiles)
+        self.drop = int(cfg.top_quantiles_to_drop)
 
         # Fused Adam: one pass over each parameter instead of foreach's ~10 element-wise ops;
         # the same algorithm, it differs from foreach Adam by float rounding only.
-        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"], **ADAM)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"], **ADAM)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"], **ADAM)
+        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg.actor_lr, **ADAM)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr, **ADAM)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, **ADAM)
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.critic_target.parameters())
         self.updates = 0
 
-        self.precision = accel.resolve_precision(cfg.get("precision", "fp32"))
+        self.precision = accel.resolve_precision(cfg.precision)
         if self.precision == "bf16":
             for net in (self.policy.net, self.critic.net, self.critic_target.net):
                 accel.autocast_outputs(net, torch.bfloat16)
-        self.compiler = accel.Compiler(cfg.get("compile", False), log=log)
+        self.compiler = accel.Compiler(cfg.compile, log=log)
         self._critic_step = self.compiler.wrap(self._critic_loss)
         self._actor_step = self.compiler.wrap(self._actor_loss)
 
@@ -159,7 +161,7 @@ class Agent:
                 probs = torch.softmax(chosen, dim=-1)
                 return dist.categorical_target(
                     probs, self.support, rewards, discounts, soft_shift,
-                    self.cfg["v_min"], self.cfg["v_max"],
+                    self.cfg.v_min, self.cfg.v_max,
                 )
             quantiles = chosen
         return rewards[:, None] + discounts[:, None] * (quantiles - soft_shift[:, None])
@@ -173,7 +175,7 @@ class Agent:
             ce = dist.cross_entropy(out, target)
             target_entropy = torch.special.xlogy(target, target).sum(-1)
             return ce.sum(0), (ce.detach() + target_entropy).mean(0)
-        loss = dist.quantile_huber_loss(out, target, self.taus, self.cfg["huber_kappa"])
+        loss = dist.quantile_huber_loss(out, target, self.taus, self.cfg.huber_kappa)
         return loss.sum(0), loss.detach().mean(0)
 
     def _tensors(self, batch: dict) -> dict[str, torch.Tensor]:
@@ -269,8 +271,8 @@ class Agent:
             "critic": self.kind,
             "critic_hidden": self.critic.hidden,
             "critic_out": self.critic.out_dim,
-            "v_min": float(self.cfg["v_min"]) if self.kind == "categorical" else None,
-            "v_max": float(self.cfg["v_max"]) if self.kind == "categorical" else None,
+            "v_min": float(self.cfg.v_min) if self.kind == "categorical" else None,
+            "v_max": float(self.cfg.v_max) if self.kind == "categorical" else None,
             "policy": policy_architecture(self.policy),
         }
 
@@ -322,13 +324,13 @@ class ReplayRatio:
         return max(0, self.allowed(inserted) - updates_done)
 
 
-def updates_per_transition(cfg: dict, n_explorers: int) -> float:
-    """The learner's replay ratio: cfg["replay_ratio"], or 1 / (n_explorers * D) when
-    cfg["explorer_steps_per_update"] = D > 0, where every explorer is held to D env steps per
+def updates_per_transition(cfg: LearnerConfig, n_explorers: int) -> float:
+    """The learner's replay ratio: cfg.replay_ratio, or 1 / (n_explorers * D) when
+    cfg.explorer_steps_per_update = D > 0, where every explorer is held to D env steps per
     update (pdsac_actor.pacing): K explorers then give K * D transitions per update."""
-    d = float(cfg.get("explorer_steps_per_update", 0.0))
+    d = cfg.explorer_steps_per_update
     if d <= 0.0:
-        return float(cfg["replay_ratio"])
+        return float(cfg.replay_ratio)
     if n_explorers < 1:
         raise ValueError(f"explorer_steps_per_update needs >= 1 explorer, got {n_explorers}")
     return 1.0 / (n_explorers * d)

@@ -15,7 +15,8 @@ or `-p profile:=paper`: the paper's). Every config key can be set with `--set ke
 metrics.csv (one row per episode: return, length, outcome and the mean update metrics of the
 episode), config.yaml (the resolved config); Ctrl-C stops early, still writes both, exits 130.
 
-API: train(cfg, out_dir, progress=True) -> summary dict; main(argv=None) -> exit status.
+API: train(cfg, out_dir, progress=True) -> summary dict (cfg: a config.LearnerConfig);
+parse_args(argv) -> (LearnerConfig, out_dir, progress); main(argv=None) -> exit status.
 """
 
 from __future__ import annotations
@@ -35,7 +36,13 @@ import yaml
 
 from pdsac_learner.atomic import write_text_atomic
 from pdsac_learner.checkpoint import save_checkpoint
-from pdsac_learner.config import DEFAULT_PROFILE, PROFILES, load_config, parse_value
+from pdsac_learner.config import (
+    DEFAULT_PROFILE,
+    PROFILES,
+    LearnerConfig,
+    load_config,
+    parse_value,
+)
 from pdsac_learner.nstep import NStepBuilder, transitions_to_arrays
 from pdsac_learner.replay import make_replay
 from pdsac_learner.sac import METRIC_NAMES, Agent, ReplayRatio, updates_per_transition
@@ -44,24 +51,24 @@ CSV_FIELDS = ["episode", "env_steps", "updates", "return", "length", "outcome", 
               *METRIC_NAMES]
 
 
-def make_env(cfg: dict):
+def make_env(cfg: LearnerConfig):
     import gymnasium as gym
 
     kwargs = {}
-    if cfg["env"].startswith("HydroneNav"):
+    if cfg.env.startswith("HydroneNav"):
         import hydrone_sim  # noqa: F401  (registers HydroneNav-v0)
 
-        kwargs["world"] = cfg["world"]
-    if cfg["max_episode_steps"] > 0:
-        kwargs["max_episode_steps"] = cfg["max_episode_steps"]
+        kwargs["world"] = cfg.world
+    if cfg.max_episode_steps > 0:
+        kwargs["max_episode_steps"] = cfg.max_episode_steps
     try:
-        env = gym.make(cfg["env"], **kwargs)
+        env = gym.make(cfg.env, **kwargs)
     except gym.error.Error as err:
-        raise ValueError(f"cannot make env '{cfg['env']}': {str(err).splitlines()[0]}") from None
+        raise ValueError(f"cannot make env '{cfg.env}': {str(err).splitlines()[0]}") from None
     if not isinstance(env.action_space, gym.spaces.Box) or len(env.action_space.shape) != 1:
-        raise ValueError(f"env '{cfg['env']}' needs a 1-D Box action space")
+        raise ValueError(f"env '{cfg.env}' needs a 1-D Box action space")
     if len(env.observation_space.shape) != 1:
-        raise ValueError(f"env '{cfg['env']}' needs a 1-D observation space")
+        raise ValueError(f"env '{cfg.env}' needs a 1-D observation space")
     return env
 
 
@@ -105,42 +112,42 @@ def _progress_bar(total: int, enabled: bool):
     return tqdm(total=total, unit="upd", disable=not enabled, dynamic_ncols=True, file=sys.stderr)
 
 
-def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
+def train(cfg: LearnerConfig, out_dir: str | Path, progress: bool = True) -> dict:
     """Uniform random actions until min_replay transitions, then the policy; after each env
     step as many updates as the replay ratio allows, until max_updates. Returns a summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(out / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
-    torch.set_num_threads(cfg["torch_threads"])
-    seed_everything(cfg["seed"])
+    write_text_atomic(out / "config.yaml", yaml.safe_dump(cfg.to_dict(), sort_keys=True))
+    torch.set_num_threads(cfg.torch_threads)
+    seed_everything(cfg.seed)
 
     env = make_env(cfg)
     obs_dim, act_dim = env.observation_space.shape[0], env.action_space.shape[0]
     low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
     task = getattr(env.unwrapped, "task", None)  # HydroneNavEnv's NavTask: its mirror
     mirror = task.mirror() if hasattr(task, "mirror") else None
-    if mirror is None and cfg["mirror_augment"] > 0:
-        raise ValueError(f"mirror_augment {cfg['mirror_augment']} needs a task with a mirror "
-                         f"(HydroneNav); env '{cfg['env']}' has none: --set mirror_augment=0 "
+    if mirror is None and cfg.mirror_augment > 0:
+        raise ValueError(f"mirror_augment {cfg.mirror_augment} needs a task with a mirror "
+                         f"(HydroneNav); env '{cfg.env}' has none: --set mirror_augment=0 "
                          "or --profile paper")
     agent = Agent(cfg, obs_dim, act_dim, mirror=mirror)
     replay = make_replay(cfg, obs_dim, act_dim)
-    nstep = NStepBuilder(cfg["n_step"], cfg["gamma"])
-    ratio = ReplayRatio(updates_per_transition(cfg, 1), cfg["min_replay"])  # one env
-    rng = np.random.default_rng(cfg["seed"])
+    nstep = NStepBuilder(cfg.n_step, cfg.gamma)
+    ratio = ReplayRatio(updates_per_transition(cfg, 1), cfg.min_replay)  # one env
+    rng = np.random.default_rng(cfg.seed)
     log = EpisodeLog(out / "metrics.csv")
     checkpoint_path = out / "checkpoint.pt"
-    max_updates = cfg["max_updates"]
+    max_updates = cfg.max_updates
 
     start = time.perf_counter()
-    obs, _ = env.reset(seed=cfg["seed"])
+    obs, _ = env.reset(seed=cfg.seed)
     inserted = env_steps = episode = length = 0
     episode_return, returns = 0.0, []
     bar = _progress_bar(max_updates, progress)
     interrupted = False
     try:
         while agent.updates < max_updates:
-            if inserted < cfg["min_replay"]:
+            if inserted < cfg.min_replay:
                 action = rng.uniform(-1.0, 1.0, act_dim).astype(np.float32)
             else:
                 action = agent.act(obs)
@@ -156,13 +163,13 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
 
             owed = min(ratio.owed(agent.updates, inserted), max_updates - agent.updates)
             for _ in range(owed):
-                batch = replay.sample(cfg["batch_size"])
+                batch = replay.sample(cfg.batch_size)
                 metrics, priorities = agent.update(batch)
                 if replay.prioritized:
                     replay.update_priorities(batch["indexes"], priorities)
                     replay.set_progress(agent.updates / max_updates)
                 log.add_metrics(metrics)
-                every = cfg["checkpoint_every"]
+                every = cfg.checkpoint_every
                 if every and agent.updates % every == 0:
                     save_checkpoint(checkpoint_path, agent, {"env_steps": env_steps})
             bar.update(owed)
@@ -189,11 +196,11 @@ def train(cfg: dict, out_dir: str | Path, progress: bool = True) -> dict:
     save_checkpoint(checkpoint_path, agent, {"env_steps": env_steps, "episodes": episode})
     return {
         "interrupted": interrupted,
-        "method": cfg["method"], "env": cfg["env"], "episodes": episode, "env_steps": env_steps,
+        "method": cfg.method, "env": cfg.env, "episodes": episode, "env_steps": env_steps,
         "updates": agent.updates, "returns": returns, "wall_s": time.perf_counter() - start,
         "checkpoint": str(checkpoint_path), "metrics_csv": str(log.path),
         "precision": agent.precision,  # what precision "auto" resolved to
-        "compiled": bool(cfg["compile"]) and agent.compiler.failed is None,
+        "compiled": cfg.compile and agent.compiler.failed is None,
     }
 
 
@@ -237,7 +244,7 @@ def _params_file_overrides(path: str) -> dict:
     return params
 
 
-def parse_args(argv: list[str]) -> tuple[dict, Path, bool]:
+def parse_args(argv: list[str]) -> tuple[LearnerConfig, Path, bool]:
     """(config, output folder, progress bar on) from either command-line style."""
     plain, params, files = _split_ros_args(argv)
     parser = argparse.ArgumentParser(
@@ -276,7 +283,7 @@ def parse_args(argv: list[str]) -> tuple[dict, Path, bool]:
     progress = not (args.no_progress or bool(overrides.pop("no_progress", False)))
     cfg = load_config(path=args.config, overrides=overrides,
                       profile=args.profile or DEFAULT_PROFILE)
-    out_dir = Path(str(out)) if out else Path("runs") / "train_local" / cfg["method"]
+    out_dir = Path(str(out)) if out else Path("runs") / "train_local" / cfg.method
     return cfg, out_dir, progress
 
 

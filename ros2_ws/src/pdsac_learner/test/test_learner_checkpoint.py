@@ -100,6 +100,60 @@ def test_agent_from_checkpoint_of_a_mirror_trained_agent(tmp_path):
     rebuilt, _ = agent_from_checkpoint(tmp_path / "m.pt", mirror=mirror)
     assert rebuilt.mirror_p == 0.5 and rebuilt.mirror is not None
 
+# The config dict of a checkpoint written by the first learner (commit 70a9931): no profile,
+# mirror_augment, explorer_steps_per_update, precision or compile; small networks here.
+FIRST_CONFIG = {
+    "method": "pdsac", "critic": "quantile", "prioritized": False, "n_explorers": 4,
+    "actor_hidden": [16], "critic_hidden": [16], "log_std_min": -5.0, "log_std_max": 2.0,
+    "actor_lr": 0.0005, "critic_lr": 0.0005, "alpha_lr": 0.0005, "batch_size": 256,
+    "gamma": 0.99, "tau": 0.001, "init_alpha": 1.0, "target_entropy_per_dim": -1.0, "n_step": 3,
+    "n_atoms": 51, "v_min": -20.0, "v_max": 200.0, "n_quantiles": 25,
+    "top_quantiles_to_drop": 2, "huber_kappa": 1.0, "replay_capacity": 1000000,
+    "per_alpha": 0.6, "per_beta0": 0.4, "per_eps": 0.0001, "max_updates": 500000,
+    "replay_ratio": 1.0, "min_replay": 5000, "torch_threads": 1, "seed": 0,
+    "env": "HydroneNav-v0", "world": "env2", "max_episode_steps": 0, "checkpoint_every": 10000,
+    "retired_key": 1,  # a key this code no longer has: dropped
+}
+
+
+def test_checkpoint_stores_the_config_as_a_plain_dict(tmp_path):
+    agent = make_agent("quantile", hidden=(16,))
+    payload = load_checkpoint(save_checkpoint(tmp_path / "c.pt", agent))
+    assert payload["config"] == agent.cfg.to_dict()
+    assert payload["config"]["actor_hidden"] == [16]  # a list, as torch.load(weights_only) reads
+
+
+def test_a_checkpoint_with_an_old_style_dict_config_still_loads(tmp_path):
+    from pdsac_learner.config import stored_config
+
+    cfg = stored_config(FIRST_CONFIG)
+    assert (cfg.method, cfg.critic, cfg.n_quantiles, cfg.world) == ("pdsac", "quantile", 25, "env2")
+    # keys the file predates: the paper's values (features off)
+    assert (cfg.profile, cfg.mirror_augment, cfg.explorer_steps_per_update) == ("paper", 0.0, 0.0)
+    assert (cfg.precision, cfg.compile) == ("fp32", False)
+    agent = Agent(cfg, OBS, ACT)
+    agent.update(batches(1)[0])
+    path = save_checkpoint(tmp_path / "old.pt", agent)
+    payload = torch.load(path, weights_only=True)
+    payload["config"] = dict(FIRST_CONFIG)  # as the old code stored it
+    torch.save(payload, path)
+    rebuilt, loaded = agent_from_checkpoint(path)
+    assert loaded["config"] == FIRST_CONFIG and rebuilt.updates == 1
+    assert (rebuilt.kind, rebuilt.drop, rebuilt.cfg.n_step) == ("quantile", 2, 3)
+    obs = np.ones((2, OBS), np.float32)
+    np.testing.assert_array_equal(rebuilt.act(obs, True), agent.act(obs, True))
+    resumed = Agent(cfg, OBS, ACT)  # the learner's resume: its own config, the file's state
+    load_checkpoint(path, resumed)
+    np.testing.assert_array_equal(resumed.act(obs, True), agent.act(obs, True))
+    # a stored value that breaks a rule is one clear line, not a traceback
+    payload["config"] = dict(FIRST_CONFIG, gamma=2.0)
+    torch.save(payload, path)
+    with pytest.raises(CheckpointError) as err:
+        agent_from_checkpoint(path)
+    assert "unusable config" in str(err.value) and "gamma" in str(err.value)
+    assert "\n" not in str(err.value)
+
+
 def one_line_error(path, agent=None) -> str:
     with pytest.raises(CheckpointError) as err:
         load_checkpoint(path, agent)

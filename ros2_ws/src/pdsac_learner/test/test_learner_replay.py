@@ -4,6 +4,7 @@ import threading
 
 import numpy as np
 import pytest
+from pdsac_learner.config import load_config
 from pdsac_learner.replay import PrioritizedReplay, UniformReplay, make_replay
 
 OBS_DIM, ACT_DIM = 4, 3
@@ -186,15 +187,16 @@ def test_memory_stays_under_half_a_gigabyte_per_million_26_dim_transitions():
     assert UniformReplay(1_000_000, 26, 3).nbytes < replay.nbytes
 
 
-def test_make_replay_reads_the_config_keys():
-    uniform = make_replay({"replay_capacity": 1000, "prioritized": False}, 26, 3)
+def test_make_replay_reads_the_config_fields():
+    cfg = load_config("sac")
+    uniform = make_replay(cfg.replace(replay_capacity=1000), 26, 3)
     assert isinstance(uniform, UniformReplay) and not uniform.prioritized
     assert uniform.capacity == 1000
-    per = make_replay({"replay_capacity": 500, "prioritized": True, "per_alpha": 0.7,
-                       "per_beta0": 0.5, "per_eps": 1e-3, "seed": 4}, 26, 3)
+    per = make_replay(cfg.replace(replay_capacity=500, prioritized=True, per_alpha=0.7,
+                                  per_beta0=0.5, per_eps=1e-3, seed=4), 26, 3)
     assert isinstance(per, PrioritizedReplay)
     assert (per.capacity, per.alpha, per.beta, per.eps) == (500, 0.7, 0.5, 1e-3)
-    assert make_replay({}, 26, 3).capacity == 1_000_000
+    assert make_replay(cfg, 26, 3).capacity == 1_000_000  # the paper's, from pdsac.yaml
 
 
 def test_same_seed_gives_the_same_samples():

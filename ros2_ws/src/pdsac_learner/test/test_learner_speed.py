@@ -74,7 +74,7 @@ def test_train_local_refuses_a_bad_precision_with_one_line(tmp_path, capsys):
 
 def test_defaults_are_fp32_eager():
     cfg = load_config()
-    assert (cfg["precision"], cfg["compile"]) == ("fp32", False)
+    assert (cfg.precision, cfg.compile) == ("fp32", False)
 
 
 @pytest.mark.parametrize("flags, expected", [
@@ -240,7 +240,7 @@ cfg = load_config("sac", overrides={"actor_hidden": [8], "critic_hidden": [8], "
 lines, metrics = [], {}
 for compile_ in (True, False):
     torch.manual_seed(0)
-    agent = Agent({**cfg, "compile": compile_}, 6, 3, log=lines.append)
+    agent = Agent(cfg.replace(compile=compile_), 6, 3, log=lines.append)
     rng = __import__("numpy").random.default_rng(0)
     batch = {"obs": rng.standard_normal((32, 6)).astype("float32"),
              "actions": rng.uniform(-1, 1, (32, 3)).astype("float32"),

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import torch
 from pdsac_learner.checkpoint import load_checkpoint
-from pdsac_learner.config import default_config_path, load_config
+from pdsac_learner.config import default_config_path, load_config, stored_config
 from pdsac_learner.sac import Agent
 from pdsac_learner.train_local import main, train
 
@@ -74,10 +74,10 @@ def test_cli_plain_style_writes_checkpoint_metrics_and_config(tmp_path):
     assert payload["extra"]["env_steps"] == 364
     rows = list(csv.DictReader((out / "metrics.csv").open()))
     assert [r["length"] for r in rows] == ["200"]
-    assert load_config(path=default_config_path())["method"] == "pdsac-p"
+    assert load_config(path=default_config_path()).method == "pdsac-p"
     assert (out / "config.yaml").read_text().count("critic: mlp") == 1
     # the checkpoint loads into an agent of the same shape and acts
-    agent = Agent(payload["config"], 3, 1)
+    agent = Agent(stored_config(payload["config"]), 3, 1)
     load_checkpoint(out / "checkpoint.pt", agent)
     assert agent.act(np.zeros(3, np.float32), deterministic=True).shape == (1,)
 

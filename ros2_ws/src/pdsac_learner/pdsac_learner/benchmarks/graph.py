@@ -45,14 +45,14 @@ GOALS = {"env_ratio_4_explorers": 0.6, "update_ratio_4_explorers": 0.8}
 DEFAULT_ENVS_PER_ACTOR = 16
 
 
-def node_settings(method: str) -> dict:
+def node_settings(method: str):
     """The learner node's settings (pdsac.yaml with the entry points' default profile)."""
     from pdsac_learner.config import DEFAULT_PROFILE, load_config
 
     return load_config(method, profile=DEFAULT_PROFILE)
 
 
-def bare_update_rate(cfg: dict, seconds: float, obs_dim: int = 26, act_dim: int = 3) -> float:
+def bare_update_rate(cfg, seconds: float, obs_dim: int = 26, act_dim: int = 3) -> float:
     """Updates/s of Agent.update with replay sampling and priority updates, one thread."""
     import torch
 
@@ -62,16 +62,16 @@ def bare_update_rate(cfg: dict, seconds: float, obs_dim: int = 26, act_dim: int 
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
     agent = Agent(cfg, obs_dim, act_dim)
-    replay = make_replay(dict(cfg, replay_capacity=20_000), obs_dim, act_dim)
+    replay = make_replay(cfg.replace(replay_capacity=20_000), obs_dim, act_dim)
     n = 20_000
     replay.add(rng.uniform(0, 1, (n, obs_dim)).astype(np.float32),
                rng.uniform(-1, 1, (n, act_dim)).astype(np.float32),
                rng.choice([0.0, 200.0, -20.0], n, p=[0.98, 0.01, 0.01]).astype(np.float32),
                rng.uniform(0, 1, (n, obs_dim)).astype(np.float32),
-               np.full(n, cfg["n_step"], np.uint8), rng.uniform(size=n) < 0.02)
+               np.full(n, cfg.n_step, np.uint8), rng.uniform(size=n) < 0.02)
 
     def step() -> None:
-        batch = replay.sample(cfg["batch_size"])
+        batch = replay.sample(cfg.batch_size)
         _, priorities = agent.update(batch)
         if replay.prioritized:
             replay.update_priorities(batch["indexes"], priorities)
@@ -251,8 +251,8 @@ def main(argv: list[str] | None = None) -> int:
     cfg = node_settings(args.method)
     result: dict = {
         "machine": {"cpus": os.cpu_count(), "load_avg_1min_before": round(load_before, 2)},
-        "settings": {"method": args.method, "world": args.world, "critic": cfg["critic"],
-                     "hidden": cfg["critic_hidden"], "batch_size": cfg["batch_size"],
+        "settings": {"method": args.method, "world": args.world, "critic": cfg.critic,
+                     "hidden": cfg.critic_hidden, "batch_size": cfg.batch_size,
                      "torch_threads": 1, "seconds": args.seconds,
                      "envs_per_actor": args.envs_per_actor},
         "bare_updates_per_s": round(bare_update_rate(cfg, args.seconds), 2),

@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
             "native_bf16": accel.native_bf16()}
     report: dict = {
         "batch": args.batch, "obs_dim": OBS_DIM, "act_dim": ACT_DIM, "threads": args.threads,
-        "hidden": load_config("pdsac")["critic_hidden"], "torch": torch.__version__,
+        "hidden": load_config("pdsac").critic_hidden, "torch": torch.__version__,
         "cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "native_bf16": peak["native_bf16"], "auto_precision": accel.resolve_precision("auto"),
         "gemm_peak_gflop_per_s": {"fp32": round(peak["fp32"], 2), "bf16": round(peak["bf16"], 2),

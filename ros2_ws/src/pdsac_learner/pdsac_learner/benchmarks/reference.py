@@ -41,26 +41,26 @@ def random_batch(batch: int, seed: int = 0) -> dict[str, np.ndarray]:
 class BareSAC:
     """The reference: SAC / categorical DSAC as one would write it inline, no project code."""
 
-    def __init__(self, cfg: dict) -> None:
+    def __init__(self, cfg) -> None:  # a config.LearnerConfig
         def mlp(in_dim: int, out_dim: int) -> nn.Sequential:
             layers, width = [], in_dim
-            for h in cfg["critic_hidden"]:
+            for h in cfg.critic_hidden:
                 layers += [nn.Linear(width, h), nn.ReLU()]
                 width = h
             return nn.Sequential(*layers, nn.Linear(width, out_dim))
 
-        self.categorical = cfg["critic"] == "categorical"
-        out = cfg["n_atoms"] if self.categorical else 1
+        self.categorical = cfg.critic == "categorical"
+        out = cfg.n_atoms if self.categorical else 1
         self.actor = mlp(OBS_DIM, 2 * ACT_DIM)
         self.q1, self.q2 = mlp(OBS_DIM + ACT_DIM, out), mlp(OBS_DIM + ACT_DIM, out)
         self.q1_target, self.q2_target = copy.deepcopy(self.q1), copy.deepcopy(self.q2)
         self.log_alpha = torch.zeros((), requires_grad=True)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg["actor_lr"])
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr)
         self.q_opt = torch.optim.Adam([*self.q1.parameters(), *self.q2.parameters()],
-                                      lr=cfg["critic_lr"])
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"])
-        self.gamma, self.tau, self.target_entropy = cfg["gamma"], cfg["tau"], -float(ACT_DIM)
-        self.v_min, self.v_max, self.n_atoms = cfg["v_min"], cfg["v_max"], cfg["n_atoms"]
+                                      lr=cfg.critic_lr)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr)
+        self.gamma, self.tau, self.target_entropy = cfg.gamma, cfg.tau, -float(ACT_DIM)
+        self.v_min, self.v_max, self.n_atoms = cfg.v_min, cfg.v_max, cfg.n_atoms
         self.z = torch.linspace(self.v_min, self.v_max, self.n_atoms)
 
     def sample(self, obs):
@@ -128,16 +128,16 @@ class BareSAC:
 class LegacyAgent(Agent):
     """Agent with the pre-issue-23 optimizers (foreach Adam) and pairwise quantile loss."""
 
-    def __init__(self, cfg: dict, obs_dim: int, act_dim: int) -> None:
+    def __init__(self, cfg, obs_dim: int, act_dim: int) -> None:
         super().__init__(cfg, obs_dim, act_dim)
-        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg["actor_lr"],
+        self.actor_opt = torch.optim.Adam(self.policy.parameters(), lr=cfg.actor_lr,
                                           foreach=True)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg["critic_lr"],
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr,
                                            foreach=True)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg["alpha_lr"], foreach=True)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, foreach=True)
 
     def _critic_losses(self, out, target):
         if self.kind != "quantile":
             return super()._critic_losses(out, target)
-        loss = dist.quantile_huber_loss_pairwise(out, target, self.taus, self.cfg["huber_kappa"])
+        loss = dist.quantile_huber_loss_pairwise(out, target, self.taus, self.cfg.huber_kappa)
         return loss.sum(0), loss.detach().mean(0)
