@@ -1,6 +1,8 @@
 # Settings of the PDSAC learning core: the one source of every learner setting, read by
-# pdsac_learner.config.load_config for train_local, the learner node, the actors and the
-# benchmarks alike. The values below are the paper's (REFERENCE.md section 3).
+# pdsac_learner.config.load_config into a LearnerConfig (one typed field per key below, no
+# defaults in Python; a key here that is no field, or a missing one, is an error) for
+# train_local, the learner node, the actors and the benchmarks alike. The comments are the
+# nodes' parameter descriptions. The values below are the paper's (REFERENCE.md section 3).
 # `profiles.<name>` changes some of them: `paper` none, `tuned` (the default of every entry
 # point: train_local, `make train`, the learner and actor nodes) the project's settings for
 # short runs on 2 cores; how each was found is in docs/experiments.md. Then
@@ -13,19 +15,19 @@
     n_explorers: 4                  # exploring actors (the evaluator comes on top)
 
     # networks: 3 x 256 ReLU (paper; the authors' code used 2 x 256)
-    actor_hidden: [256, 256, 256]
-    critic_hidden: [256, 256, 256]
+    actor_hidden: [256, 256, 256]   # policy MLP hidden layer widths (ReLU)
+    critic_hidden: [256, 256, 256]  # each twin critic's hidden layer widths (ReLU)
     log_std_min: -5.0               # clamp of the Gaussian policy's log-std
-    log_std_max: 2.0
+    log_std_max: 2.0                # upper clamp of the log-std
 
     # SAC
-    actor_lr: 0.0005
-    critic_lr: 0.0005
-    alpha_lr: 0.0005
-    batch_size: 256
-    gamma: 0.99
+    actor_lr: 0.0005                # Adam learning rate of the policy
+    critic_lr: 0.0005               # Adam learning rate of the twin critics
+    alpha_lr: 0.0005                # Adam learning rate of the log-temperature
+    batch_size: 256                 # transitions per update
+    gamma: 0.99                     # discount per control step (0.2 s)
     tau: 0.001                      # Polyak factor, applied every update
-    init_alpha: 1.0
+    init_alpha: 1.0                 # initial entropy temperature
     target_entropy_per_dim: -1.0    # target entropy = this * |A| (-3 for the drone)
     n_step: 1                       # 1..20, bootstrap gamma^k * (1 - terminated)
     mirror_augment: 0.0             # probability of a sample's left-right mirror image (not in
@@ -33,20 +35,20 @@
 
     # distributional critics
     n_atoms: 51                     # categorical: atoms evenly spaced on [v_min, v_max]
-    v_min: -20.0
-    v_max: 200.0
+    v_min: -20.0                    # categorical: lowest atom (return units)
+    v_max: 200.0                    # categorical: highest atom (return units)
     n_quantiles: 51                 # quantile: quantiles per twin
     top_quantiles_to_drop: 0        # TQC truncation: drop this many of the 2*n_quantiles pooled
-    huber_kappa: 1.0
+    huber_kappa: 1.0                # quantile: Huber threshold of the quantile loss (return units)
 
     # replay
-    replay_capacity: 1000000
-    per_alpha: 0.6
+    replay_capacity: 1000000        # transitions kept (oldest overwritten)
+    per_alpha: 0.6                  # PER priority exponent (0 = uniform)
     per_beta0: 0.4                  # annealed linearly to 1.0 over max_updates
-    per_eps: 0.0001
+    per_eps: 0.0001                 # PER: added to |TD error| so no priority is 0
 
     # schedule (learner node and train_local)
-    max_updates: 500000
+    max_updates: 500000             # learner updates of the run
     replay_ratio: 1.0               # learner updates per inserted transition
     explorer_steps_per_update: 0.0  # > 0: each explorer waits while it is this many env steps
                                     # per learner update ahead, and the learner's ratio becomes
@@ -61,11 +63,11 @@
                                     # far slower, make bench-learner)
     compile: false                  # torch.compile the update's losses (about a minute of
                                     # compiling at the first update; eager fallback, one log line)
-    seed: 0
+    seed: 0                         # RNG seed of torch, numpy, the replay and the env
 
     # train_local
     env: HydroneNav-v0              # any gymnasium id; HydroneNav-v0 gets world=<world>
-    world: env1
+    world: env1                     # hydrone_sim world name or path
     max_episode_steps: 0            # 0: the env's own time limit
     checkpoint_every: 10000         # updates between checkpoints (0: only at the end)
 

@@ -9,9 +9,11 @@ API:
         cross-field rules (v_min < v_max, log_std_min < log_std_max,
         top_quantiles_to_drop < 2 * n_quantiles): ValueError with one line.
         cfg.replace(**changes) -> LearnerConfig: dataclasses.replace with the same checks
-            (unknown fields: ValueError); cfg.to_dict() -> {field: value} of plain data (lists,
-            not tuples: JSON, YAML, ROS parameters, torch.save(weights_only) all take it);
-            LearnerConfig.from_dict(d): its inverse (exactly the fields).
+            (unknown fields: ValueError; only the named fields change).
+        cfg.to_dict() -> {field: value} of plain data (lists, not tuples: JSON, YAML, ROS
+            parameters and torch.load(weights_only) take it): what checkpoints, the learner's
+            config.json and train_local's config.yaml store.
+        LearnerConfig.from_dict(d): its inverse (exactly the fields).
     load_config(method=None, path=None, overrides=None, profile="paper") -> LearnerConfig
         The YAML's paper values, then the profile's changes, then the method's preset (critic,
         prioritized, n_explorers), then `overrides` (these win, so `method=pdsac,
@@ -25,10 +27,11 @@ API:
         setting added since (mirror_augment, precision, ...) reads as the paper's (off); keys
         this code does not know any more are dropped. ValueError (one line) for bad values.
     DEFAULT_PROFILE ("tuned"): the profile of every entry point (train_local, the learner and
-        actor nodes, train.sh, benchmarks.graph) unless told otherwise; the library's default is the
-        paper's, so that load_config() is the paper's algorithm.
+        actor nodes, train.sh, benchmarks.graph) unless told otherwise; the library's default
+        is the paper's, so that load_config() is the paper's algorithm.
     METHODS, PROFILES, CRITICS, PRECISIONS; FIELDS (field name -> type); default_config_path()
-        -> Path of the installed pdsac.yaml; field_docs(path=None) -> {field: the YAML comment};
+        -> Path of the installed pdsac.yaml; field_docs(path=None) -> {field: the first line of
+        its YAML comment} (the learner and actor nodes' parameter descriptions).
     parse_value(text) -> value: a `-p key:=value` string parsed the way ROS does (YAML).
     coerce(key, value, default, what): a value in the type of a default (the actor's own
         parameters use it).
@@ -106,7 +109,8 @@ class LearnerConfig:
         _check(self)
 
     def replace(self, **changes: Any) -> LearnerConfig:
-        """A copy with `changes` applied and checked like a new config."""
+        """A copy with `changes` applied and checked like a new config (only the named fields
+        change: a new method's preset or a profile's values are load_config's job)."""
         unknown = sorted(set(changes) - set(FIELDS))
         if unknown:
             raise ValueError(f"unknown config key '{unknown[0]}'")
@@ -114,8 +118,8 @@ class LearnerConfig:
 
     def to_dict(self) -> dict[str, Any]:
         """{field: value} in field order, tuples as lists."""
-        return {name: list(v) if isinstance(v, tuple) else v
-                for name in FIELDS for v in (getattr(self, name),)}
+        values = {name: getattr(self, name) for name in FIELDS}
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:

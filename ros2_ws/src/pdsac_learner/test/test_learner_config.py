@@ -215,8 +215,8 @@ def test_field_docs_are_the_yaml_comments():
     docs = field_docs()
     assert docs["tau"].startswith("Polyak factor") and "mlp (SAC)" in docs["critic"]
     assert "tuned" in docs["profile"]
-    documented = {k for k in FIELDS if k in docs}
-    assert {"method", "critic", "tau", "n_step", "mirror_augment", "precision"} <= documented
+    assert set(docs) == set(FIELDS)  # every setting says what it means (the descriptions)
+    assert field_docs(SOURCE_YAML)["gamma"] == "discount per control step (0.2 s)"
 
 
 class FakeNode:
