@@ -253,3 +253,14 @@ def test_train_local_and_the_learner_node_get_the_same_settings():
     assert node_cfg == local_cfg and (node_cfg.critic, node_cfg.gamma) == ("mlp", 1.0)
     with pytest.raises(ValueError, match="config key 'n_step' must be an integer in 1..20"):
         read_parameters(FakeNode({"n_step": 0}))
+
+
+@pytest.mark.slow
+def test_the_graph_benchmark_runs_the_node_settings_mirror_included():
+    """benchmarks.graph's bare update rate uses the node's config (tuned: mirror_augment 0.5),
+    so it needs the task's mirror as the node has it (it failed without one)."""
+    from pdsac_learner.benchmarks.graph import bare_update_rate, node_settings
+
+    cfg = node_settings("pdsac-p").replace(actor_hidden=[16], critic_hidden=[16])
+    assert cfg.mirror_augment == 0.5
+    assert bare_update_rate(cfg, 0.2) > 0

@@ -52,16 +52,23 @@ def node_settings(method: str):
     return load_config(method, profile=DEFAULT_PROFILE)
 
 
-def bare_update_rate(cfg, seconds: float, obs_dim: int = 26, act_dim: int = 3) -> float:
-    """Updates/s of Agent.update with replay sampling and priority updates, one thread."""
+def bare_update_rate(cfg, seconds: float, world: str = "env1") -> float:
+    """Updates/s of Agent.update with replay sampling and priority updates, one thread, for
+    the learner node's agent of `world` (its task's dimensions and mirror, as the node)."""
     import torch
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.generator import resolve_world
+    from hydrone_sim.task import NavTask
 
     from pdsac_learner.replay import make_replay
     from pdsac_learner.sac import Agent
 
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
-    agent = Agent(cfg, obs_dim, act_dim)
+    sim_cfg, task_cfg = load_sim_params()
+    task = NavTask(resolve_world(world), task_cfg, sim_cfg)
+    obs_dim, act_dim = task.obs_dim, task.act_dim
+    agent = Agent(cfg, obs_dim, act_dim, mirror=task.mirror())
     replay = make_replay(cfg.replace(replay_capacity=20_000), obs_dim, act_dim)
     n = 20_000
     replay.add(rng.uniform(0, 1, (n, obs_dim)).astype(np.float32),
@@ -255,7 +262,7 @@ def main(argv: list[str] | None = None) -> int:
                      "hidden": cfg.critic_hidden, "batch_size": cfg.batch_size,
                      "torch_threads": 1, "seconds": args.seconds,
                      "envs_per_actor": args.envs_per_actor},
-        "bare_updates_per_s": round(bare_update_rate(cfg, args.seconds), 2),
+        "bare_updates_per_s": round(bare_update_rate(cfg, args.seconds, args.world), 2),
         "explorers": {},
     }
     scratch = Path(tempfile.mkdtemp(prefix="bench_graph_"))
