@@ -87,10 +87,11 @@ TRAIN_LOCAL_ONLY = ("env", "max_episode_steps")  # LearnerConfig fields the node
 
 
 def read_parameters(node) -> tuple[LearnerConfig, dict]:
-    """(LearnerConfig, node-only params), declared as ROS parameters with descriptors: one
-    per LearnerConfig field (but TRAIN_LOCAL_ONLY), its default the value of pdsac.yaml with
-    its `tuned` profile (unless -p profile:= says otherwise) and the method's preset, its
-    description the YAML's comment; then learner.yaml's node parameters."""
+    """(LearnerConfig, node-only params), declared as read-only ROS parameters with
+    descriptors: learner.yaml's node parameters, then `method` and `profile`, then one per
+    other LearnerConfig field (but TRAIN_LOCAL_ONLY), its default the value of pdsac.yaml with
+    that profile (`tuned` unless -p profile:= says otherwise) and the method's preset, its
+    description the YAML's comment. -p values are checked as LearnerConfig.replace does."""
     from rcl_interfaces.msg import ParameterDescriptor
 
     from pdsac_learner.config import DEFAULT_PROFILE, FIELDS, field_docs, load_config
