@@ -21,11 +21,15 @@ import pytest
 # HYDRONE_TEST_DOMAIN_BASE moves the range, so two checkouts can run their suites side by side.
 _DOMAIN_FIRST = int(os.environ.get("HYDRONE_TEST_DOMAIN_BASE", "120"))
 DOMAIN_BLOCK = 6
-# 96 ids (16 blocks) from the first: up to 215 by default, below evaluate's free-domain
+# 96 ids (16 blocks) from the first, fewer where a high base would pass 232: up to 215 by default, below evaluate's free-domain
 # candidates (216..232). Blocks are shared out among the xdist workers, and a worker reuses a
 # block only after all of its others, so a node a test left behind in DDS (a participant that
 # is still going) is not seen by the next tests.
-_BLOCKS = 16
+_MAX_DOMAIN = 232  # the highest id Linux's DDS ports allow (ROS 2's domain ID docs)
+_BLOCKS = min(16, (_MAX_DOMAIN + 1 - _DOMAIN_FIRST) // DOMAIN_BLOCK)
+if _BLOCKS < 1:
+    raise pytest.UsageError(f"HYDRONE_TEST_DOMAIN_BASE={_DOMAIN_FIRST} leaves no block of "
+                            f"{DOMAIN_BLOCK} domain ids up to {_MAX_DOMAIN}")
 _counter = {"n": 0}
 
 
