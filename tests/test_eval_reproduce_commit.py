@@ -88,7 +88,7 @@ def test_commit_results_commits_each_run_and_a_clone_continues_from_them(tmp_pat
     with (out / "runs/env1/sac/seed0/eval/checkpoints_navigation_env1.csv").open() as f:
         rows = list(csv.DictReader(f))  # eval_run's sweep on the navigation protocol
     assert [(r["updates"], float(r["collision_rate"])) for r in rows] == [("5", 100.0)]
-    assert "| env1 | SAC | 0 | 0.0 [0.0, 0.0] |" in (out / "report.md").read_text()
+    assert "| env1 | SAC | 0 | 0.0 (1 seed) |" in (out / "report.md").read_text()  # no interval from one seed
     assert not _git(repo, "status", "--porcelain", "--untracked-files=no")
 
     # A fresh clone has no checkpoints: the committed runs are done, the reports regenerate.

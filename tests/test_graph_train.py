@@ -222,7 +222,7 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     ("actor", ["role:=watch"], "role must be"),
     ("actor", ["world:=env9"], "env9"),
     ("actor", ["n_envs:=0"], "n_envs must be >= 1"),
-    ("actor", ["explorer_steps_per_update:=-1.0"], "explorer_steps_per_update must be >= 0"),
+    ("actor", ["explorer_steps_per_update:=-1.0"], "'explorer_steps_per_update' must be >= 0"),
     ("learner", ["n_actors:=1", "explorer_steps_per_update:=1.0"],
      "explorer_steps_per_update needs >= 1 explorer, got 0"),
     ("actor", ["role:=evaluate", "n_envs:=3"], "n_envs must be 1 for the evaluate role"),

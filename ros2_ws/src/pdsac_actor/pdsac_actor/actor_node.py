@@ -284,6 +284,7 @@ class Actor:
         self.learner_node.create_subscription(PolicyWeights, "/pdsac/policy",
                                               self.on_weights, WEIGHTS_QOS)
         self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
+        self.world_thread: threading.Thread | None = None  # check_learner_world, from run()
         self.log.info(f"actor {self.actor_id} ({self.role}) on sim domain {sim_domain}, "
                       f"learner domain {params['learner_domain']}, world {params['world']}, "
                       f"obs_dim {self.task.obs_dim}, {self.n_envs} env(s), session "
@@ -551,7 +552,8 @@ class Actor:
 
     def run(self) -> None:
         self.learner_thread.start()
-        threading.Thread(target=self.check_learner_world, daemon=True).start()
+        self.world_thread = threading.Thread(target=self.check_learner_world, daemon=True)
+        self.world_thread.start()
         self.check_sim_world()
         self._last_log, self._last_steps = time.monotonic(), 0
         if self.n_envs > 1:
@@ -572,7 +574,11 @@ class Actor:
             time.sleep(0.05)
 
     def close(self) -> None:
-        # Executors before contexts: otherwise the process may abort at exit.
+        # The world check first (it polls a client of the learner node), then executors before
+        # contexts: otherwise the process may abort at exit.
+        self.stop.set()
+        if self.world_thread is not None:
+            self.world_thread.join(timeout=2.0)
         self.learner_executor.shutdown(timeout_sec=2.0)
         if self.learner_thread.is_alive():
             self.learner_thread.join(timeout=2.0)
