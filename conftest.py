@@ -16,7 +16,7 @@ from collections.abc import Iterator
 
 import pytest
 
-# Domains 120..219: above the usual 0..101 that people use by hand. Each test takes a block of
+# Domains 120..215 by default: above the usual 0..101 that people use by hand. Each test takes a block of
 # DOMAIN_BLOCK consecutive ids (a graph test needs a learner domain plus one per actor).
 # HYDRONE_TEST_DOMAIN_BASE moves the range, so two checkouts can run their suites side by side.
 _DOMAIN_FIRST = int(os.environ.get("HYDRONE_TEST_DOMAIN_BASE", "120"))

@@ -81,6 +81,19 @@ def test_cli_on_a_checkpoint_writes_results_figure_and_bag(tmp_path):
     assert counts["/tf"] == counts["/hydrone/odom"]
     assert counts["/hydrone/cmd_vel"] == sum(len(t.actions) for t in trajectories)
     assert counts["/hydrone/scan"] == counts["/hydrone/odom"] == counts["/hydrone/cmd_vel"] + 8
+    # Another protocol into the same folder names its files after itself: nothing is overwritten.
+    episodes = tmp_path / "two_episodes.yaml"
+    episodes.write_text("world: env1\nepisodes:\n"
+                        "  - {start: [0.3, -3.2, 3.4], yaw_deg: -122.0, goal: [3.0, -0.6, 2.6]}\n"
+                        "  - {start: [2.7, -3.2, 1.2], yaw_deg: 52.0, goal: [-2.8, -2.4, 0.9]}\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "pdsac_learner.evaluate", "--checkpoint", ckpt, "--world", "env1",
+         "--protocol", "navigation", "--episodes", str(episodes), "--bag", "--out", str(out)],
+        capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads((out / "navigation_env1.json").read_text())["summary"]["trials"] == 2
+    assert message_counts(out / "bag_navigation_env1")["/hydrone/goal"] == 2
+    assert message_counts(out / "bag_env1")["/hydrone/goal"] == 8
 
 
 def test_results_files_round_trip(climbs, tmp_path):

@@ -24,7 +24,9 @@ Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask
 Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary + trials),
 eval_<world>.csv (one row per trial), trajectories_<world>.npz, trajectories_<world>.png/.pdf
 and, with --bag, bag_<world>/ (rosbag2, mcap: scan, odom, /tf, cmd_vel, goal, the room's
-markers), with --video, video_<world>_target<i>.mp4 (pdsac_learner.evaluation.video). All written
+markers), with --video, video_<world>_target<i>.mp4 (pdsac_learner.evaluation.video). Another
+protocol puts its name in each: eval_navigation_<world>.json, bag_navigation_<world>/,
+video_navigation_<world>_target<i>.mp4, ..., so protocols share an --out. All written
 atomically.
 
 Library API (import it from here; each part lives in a module of its own, pdsac_learner.evaluation:
@@ -229,14 +231,14 @@ def run(params: dict) -> int:
 
         from pdsac_learner.evaluation.bag import write_bag
 
-        paths["bag"] = write_bag(out / f"bag_{ev.world}", ev.trajectories,
+        paths["bag"] = write_bag(out / f"bag_{stem}", ev.trajectories,
                                  world=load_world(ev.world_path or ev.world))
     if params["video"]:
         from pdsac_learner.evaluation.video import write_videos
 
         world_obj, sim_cfg, task_cfg = world_configs(params["world"], sim_params)
         for i, path in enumerate(write_videos(ev.trajectories, world_obj, sim_cfg, task_cfg,
-                                              out, ev.world)):
+                                              out, stem)):
             paths[f"video{i}"] = path
     print(ROW_HEADER)
     print(format_row(ev.summary, label, ev.world))
