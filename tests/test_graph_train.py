@@ -138,9 +138,13 @@ def test_paced_explorer_gives_its_steps_per_update(procs, ros_env, ros_domain, r
     """explorer_steps_per_update 0.25 (train.sh hands it to the actors too): the explorer, which
     alone would give several steps per update, waits for the learner, so from the cap's start
     the replay grows by a quarter of a transition per update (the learner's own limit, 1 / (K x
-    D) = 4 updates per transition, only ever makes it wait for data)."""
+    D) = 4 updates per transition, only ever makes it wait for data). The learner's networks and
+    batch are the full size so that the explorer stays the faster side when the machine is
+    loaded and it runs at nice 19 (with batch 64 a loaded CI machine made the explorer the
+    bottleneck: it never waited)."""
     args = train_args(run_dir, ros_domain, 2, 2000, "--param", "explorer_steps_per_update:=0.25",
-                      "--param", "actor_hidden:=[256,256]", "--param", "critic_hidden:=[256,256]")
+                      "--param", "actor_hidden:=[256,256]", "--param", "critic_hidden:=[256,256]",
+                      "--param", "batch_size:=256")
     train = procs.start(args, env=ros_env)
     output, _ = train.communicate(timeout=240)
     assert train.returncode == 0, output[-3000:]
