@@ -219,6 +219,7 @@ EVAL_TARGETS = {
     "env2": [(3.75, 3.75, 2.5), (-3.75, 3.75, 2.5), (-3.75, -3.75, 2.5), (3.75, -3.75, 2.5)],
     "env3": [(-3.5, 0, 1.5), (0, 3.5, 1.5), (0, -3.5, 1.5), (3.5, 3.0, 1.5)],
 }
+EVAL_TARGETS["env2_moved"] = EVAL_TARGETS["env2"]  # env2 with its pillars moved: its targets
 
 
 @pytest.mark.parametrize("name", available_worlds())

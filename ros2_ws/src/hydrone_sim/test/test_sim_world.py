@@ -11,8 +11,8 @@ from hydrone_sim.world import WORLDS_DIR, Box, Cylinder, WorldError, available_w
 
 
 def test_bundled_worlds_match_the_paper():
-    assert available_worlds() == ["env1", "env2", "env3"]
-    env1, env2, env3 = (load_world(n) for n in available_worlds())
+    assert available_worlds() == ["env1", "env2", "env2_moved", "env3"]
+    env1, env2, env3 = (load_world(n) for n in ("env1", "env2", "env3"))
     assert len(env1.obstacles) == 4  # walls only
     assert [tuple(c.center[:2]) for c in env2.cylinders] == [(2, 2), (-2, 2), (-2, -2), (2, -2)]
     assert all(c.radius == 0.6 and c.length == 5.0 for c in env2.cylinders)
@@ -57,11 +57,34 @@ def test_user_world_file_by_path(tmp_path):
     assert world.name == "mine" and len(world.cylinders) == 1 and world.path == path
 
 
+def test_env2_moved_is_env2_with_each_pillar_moved():
+    """env2_moved.yaml (issue 22): env2 but for the pillars' centres, each moved 0.75 m, a
+    quarter turn apart (its reachability: test_sim_task's check of the paper's targets)."""
+    env2, moved = load_world("env2"), load_world("env2_moved")
+    assert moved.name == "env2_moved"
+    for field in ("start_position", "goal_low", "goal_high", "eval_targets"):
+        np.testing.assert_array_equal(getattr(moved, field), getattr(env2, field))
+    assert [(w.center.tolist(), w.size.tolist()) for w in moved.walls] == \
+        [(w.center.tolist(), w.size.tolist()) for w in env2.walls]
+    assert len(moved.boxes) == len(env2.boxes) == 0 and len(moved.cylinders) == 4
+    offsets = [m.center - c.center for m, c in zip(moved.cylinders, env2.cylinders, strict=True)]
+    np.testing.assert_allclose(offsets, [[0.75, 0, 0], [0, 0.75, 0], [-0.75, 0, 0],
+                                         [0, -0.75, 0]])
+    for m, c in zip(moved.cylinders, env2.cylinders, strict=True):
+        assert (m.radius, m.length) == (c.radius, c.length)
+        np.testing.assert_array_equal(m.quaternion, c.quaternion)
+    # The move matters: a point by an old pillar is clear now, one by a new pillar is not.
+    old_side, new_side = np.array([2.0, 1.2, 2.5]), np.array([3.55, 2.0, 2.5])
+    assert env2.clearance(old_side) < 0.3 < moved.clearance(old_side)
+    assert moved.clearance(new_side) < 0.3 < env2.clearance(new_side)
+
+
 def test_unknown_world_names_the_available_ones():
     with pytest.raises(WorldError) as err:
         load_world("env9")
     assert str(err.value) == (
-        "unknown world 'env9' (available: env1, env2, env3; or a path to a .yaml world file)"
+        "unknown world 'env9' (available: env1, env2, env2_moved, env3; or a path to a .yaml "
+        "world file)"
     )
 
 
