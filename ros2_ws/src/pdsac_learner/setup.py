@@ -8,7 +8,7 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
-    package_data={package_name: ["evaluation/episodes/*.yaml"]},
+    package_data={package_name: ["evaluation/episodes/*.yaml", "evaluation/episodes/heldout/*.yaml"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -26,6 +26,7 @@ setup(
             "train_local = pdsac_learner.train_local:main",
             "evaluate = pdsac_learner.evaluate:main",
             "eval_run = pdsac_learner.evaluation.sweep:main",
+            "generalization = pdsac_learner.evaluation.generalization:main",
             "episode_stats = pdsac_learner.evaluation.episode_stats:main",
             "q_grid = pdsac_learner.evaluation.q_grid:main",
             "export = pdsac_learner.export:main",

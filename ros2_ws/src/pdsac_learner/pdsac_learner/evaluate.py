@@ -47,6 +47,7 @@ import yaml
 
 # The library API, from the modules that own it (pdsac_learner.evaluation.*): import it from here.
 from pdsac_learner.evaluation.backends import Frame, InProcessSim, RosSim  # noqa: F401
+from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.loop import (  # noqa: F401
     OUTCOMES,
     ROW_HEADER,
@@ -187,7 +188,8 @@ def parse_sim_params(text: str) -> dict:
 
 
 def _protocol(params: dict, world_name: str, sim_params: dict, targets):
-    """The protocol's trials and settings (pdsac_learner.evaluation.protocols)."""
+    """The protocol's trials and settings (pdsac_learner.evaluation.protocols); world_name:
+    the world's key (navigation.world_key)."""
     from pdsac_learner.evaluation.protocols import ProtocolError, protocol_spec
 
     try:
@@ -205,7 +207,7 @@ def run(params: dict) -> int:
     task = make_task(params["world"], sim_params)  # checks the world first: the cheaper mistake
     policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
     targets = load_targets(params["targets"]) if params["targets"] else None
-    spec = _protocol(params, task.world.name, sim_params, targets)
+    spec = _protocol(params, world_key(task.world), sim_params, targets)
     out = Path(params["out"]) if params["out"] else checkpoint.parent / "eval"
     label = params.get("label") or policy.config.get("method", "") or checkpoint.stem
     started = time.monotonic()

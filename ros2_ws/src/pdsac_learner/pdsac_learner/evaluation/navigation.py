@@ -2,7 +2,11 @@
 
     python -m pdsac_learner.evaluation.navigation generate --world env2 [--seed 20261216]
                                                    [--episodes 100] [--out FILE]
-    python -m pdsac_learner.evaluation.navigation check [--world env2 | FILE ...]
+    python -m pdsac_learner.evaluation.navigation check [WORLD | FILE ...]
+
+WORLD is a bundled world's key (env2, env2_moved, heldout/room07) or a world file; a bundled
+world's episodes are packaged as episodes/<key>.yaml (episodes/heldout/room07.yaml), and
+`check` with no argument checks every packaged file.
 
 The paper's protocol starts every trial at the world's start and aims at four fixed targets,
 so a deterministic policy reaches each target in all 25 trials or in none. This protocol
@@ -23,7 +27,10 @@ API:
     reach_labels(world) -> Reach: connected free cells; .same_component(a, b) -> bool.
     generate(world, seed=NAV_SEED, n=N_EPISODES) -> list[Episode] (deterministic in seed).
     validate(world, episodes) -> list[str]: every problem (empty: valid).
-    episodes_path(world_name) -> Path of the packaged file (episodes/<world>.yaml).
+    world_key(world) -> str: the name load_world finds a bundled world by (env2,
+        heldout/room07: its file's path under hydrone_sim/worlds), else world.name.
+    episodes_path(key) -> Path of the packaged file (episodes/<key>.yaml).
+    packaged_keys() -> sorted keys of every packaged episode file.
     load_episodes(path_or_world) -> (header dict, list[Episode]); write_episodes(path, ...).
 """
 
@@ -180,8 +187,25 @@ def validate(world, episodes: list[Episode]) -> list[str]:
     return problems
 
 
-def episodes_path(world_name: str) -> Path:
-    return EPISODES_DIR / f"{world_name}.yaml"
+def world_key(world) -> str:
+    """env2 / heldout/room07 for a bundled world (whatever path it was loaded by), else its name."""
+    from hydrone_sim.world import WORLDS_DIR
+
+    world = _world(world)
+    try:
+        relative = Path(world.path).resolve().relative_to(WORLDS_DIR.resolve())
+    except (TypeError, ValueError):  # no file, or a file outside the bundled folder
+        return world.name
+    return relative.with_suffix("").as_posix()
+
+
+def episodes_path(world_key: str) -> Path:
+    return EPISODES_DIR / f"{world_key}.yaml"
+
+
+def packaged_keys() -> list[str]:
+    return sorted(p.relative_to(EPISODES_DIR).with_suffix("").as_posix()
+                  for p in EPISODES_DIR.rglob("*.yaml"))
 
 
 def _vector(value, where: str, path) -> tuple[float, float, float]:
@@ -193,9 +217,11 @@ def _vector(value, where: str, path) -> tuple[float, float, float]:
 
 
 def load_episodes(path_or_world: str | Path) -> tuple[dict, list[Episode]]:
-    """(header, episodes) of an episode file, or of a world's packaged one by name."""
+    """(header, episodes) of an episode file, or of a world's packaged one by its key."""
     text = str(path_or_world)
-    path = Path(text) if text.endswith((".yaml", ".yml")) or "/" in text else episodes_path(text)
+    packaged = episodes_path(text)
+    is_path = text.endswith((".yaml", ".yml")) or ("/" in text and not packaged.is_file())
+    path = Path(text) if is_path else packaged
     try:
         data = yaml.safe_load(path.read_text())
     except OSError as err:
@@ -262,7 +288,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="navigation", description=__doc__.split("\n\n")[1])
     sub = parser.add_subparsers(dest="command", required=True)
     gen = sub.add_parser("generate", help="draw a world's episodes and write the file")
-    gen.add_argument("--world", required=True, help="env1 | env2 | env3 | world YAML")
+    gen.add_argument("--world", required=True, help="env1 | env2 | env3 | env2_moved | "
+                     "heldout/room07 | world YAML")
     gen.add_argument("--seed", type=int, default=NAV_SEED)
     gen.add_argument("--episodes", type=int, default=N_EPISODES)
     gen.add_argument("--out", type=Path, help="default: the packaged episodes/<world>.yaml")
@@ -275,11 +302,12 @@ def main(argv: list[str] | None = None) -> int:
                 raise NavigationError(f"--episodes must be >= 1, got {args.episodes}")
             world = _world(args.world)
             episodes = generate(world, args.seed, args.episodes)
-            out = args.out or episodes_path(world.name)
-            write_episodes(out, world.name, episodes, args.seed)
-            print(f"{len(episodes)} episodes of {world.name} (seed {args.seed}): {out}")
+            key = world_key(world)
+            out = args.out or episodes_path(key)
+            write_episodes(out, key, episodes, args.seed)
+            print(f"{len(episodes)} episodes of {key} (seed {args.seed}): {out}")
             return 0
-        targets = args.files or sorted(p.stem for p in EPISODES_DIR.glob("*.yaml"))
+        targets = args.files or packaged_keys()
         failed = 0
         for target in targets:
             problems = _check(target)

@@ -16,6 +16,8 @@ API:
         [(position, yaw)] per target), trials_per_target, sim_params, episodes_file, stem.
     protocol_spec(protocol, world_name, robustness=False, sim_params=None, targets=None,
                   trials_per_target=25, episodes=None) -> ProtocolSpec (ProtocolError if bad).
+        world_name: the world's key (navigation.world_key: env2, heldout/room07), which finds
+        its packaged episode file; the stem uses its last part (navigation_room07).
 """
 
 from __future__ import annotations
@@ -98,4 +100,4 @@ def protocol_spec(protocol: str, world_name: str, robustness: bool = False,
     elif episodes:
         raise ProtocolError("an episode file is for the navigation protocol")
     return ProtocolSpec(variant, targets, starts, trials_per_target, sim_params, episodes_file,
-                        result_stem(variant, world_name))
+                        result_stem(variant, world_name.rsplit("/", 1)[-1]))

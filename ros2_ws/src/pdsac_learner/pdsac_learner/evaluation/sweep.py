@@ -29,6 +29,7 @@ from pathlib import Path
 
 from pdsac_learner.csv_log import read_rows
 from pdsac_learner.evaluation.loop import Evaluation, evaluate, make_task
+from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.paper import paper_name
 from pdsac_learner.evaluation.policies import CheckpointPolicy
 from pdsac_learner.evaluation.protocols import (
@@ -63,7 +64,7 @@ def evaluate_variant(policy, world: str, variant: str = "paper", trials_per_targ
     """One policy on one protocol variant (paper, navigation, <protocol>-noise), in-process."""
     protocol, robust = split_variant(variant)
     try:
-        spec = protocol_spec(protocol, make_task(world).world.name, robust,
+        spec = protocol_spec(protocol, world_key(make_task(world).world), robust,
                              trials_per_target=trials_per_target)
     except ProtocolError as err:
         raise EvaluationError(" ".join(str(err).split())) from None
