@@ -47,7 +47,6 @@ import yaml
 
 # The library API, from the modules that own it (pdsac_learner.evaluation.*): import it from here.
 from pdsac_learner.evaluation.backends import Frame, InProcessSim, RosSim  # noqa: F401
-from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.loop import (  # noqa: F401
     OUTCOMES,
     ROW_HEADER,
@@ -61,6 +60,7 @@ from pdsac_learner.evaluation.loop import (  # noqa: F401
     summarize,
     world_configs,
 )
+from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.policies import CheckpointPolicy, Policy, as_policy  # noqa: F401
 from pdsac_learner.evaluation.results import (  # noqa: F401
     load_trajectories,

@@ -1,0 +1,149 @@
+"""Issue 22's scoring: the navigation episodes of env2_moved and the held-out rooms (valid,
+packaged, equal to a regeneration), their world keys, and the generalisation suite's command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pdsac_learner.evaluation import generalization as gen
+from pdsac_learner.evaluation import navigation as nav
+from pdsac_learner.evaluation.protocols import protocol_spec
+
+HELDOUT = [f"heldout/room{i:02d}" for i in range(20)]
+NEW_WORLDS = ["env2_moved", *HELDOUT]
+# Regenerating a room's 100 episodes takes ~1 s on the 2-core machine: the test regenerates
+# env2_moved and three held-out rooms (first, a middle one, last); validity is checked for all.
+REGENERATED = ["env2_moved", "heldout/room00", "heldout/room07", "heldout/room19"]
+
+
+def test_every_new_world_has_its_packaged_episode_file():
+    assert set(NEW_WORLDS) <= set(nav.packaged_keys())
+    for key in NEW_WORLDS:
+        path = nav.episodes_path(key)
+        assert path.is_file() and path.relative_to(nav.EPISODES_DIR).as_posix() == f"{key}.yaml"
+        assert nav.world_key(key) == key  # the key the file is found by is the world's
+    # Loaded by an absolute path, a bundled world still has its key; a user's file its name.
+    from hydrone_sim.world import WORLDS_DIR
+
+    assert nav.world_key(str(WORLDS_DIR / "heldout" / "room03.yaml")) == "heldout/room03"
+    assert nav.world_key("env2") == "env2"
+
+
+@pytest.mark.parametrize("key", NEW_WORLDS)
+def test_new_episode_files_are_valid(key):
+    header, episodes = nav.load_episodes(key)
+    assert header["world"] == key and header["seed"] == nav.NAV_SEED
+    assert len(episodes) == nav.N_EPISODES
+    assert nav.validate(key, episodes) == []
+
+
+@pytest.mark.parametrize("key", REGENERATED)
+def test_new_episode_files_equal_a_regeneration(key):
+    _, episodes = nav.load_episodes(key)
+    assert nav.generate(key, nav.NAV_SEED) == episodes
+    text = nav.episodes_path(key).read_text()
+    assert text == nav.episode_text(key, episodes, nav.NAV_SEED)  # byte for byte
+    assert f"generate --world {key} --seed {nav.NAV_SEED}" in text
+
+
+def test_protocol_spec_finds_a_held_out_rooms_episodes():
+    spec = protocol_spec("navigation", "heldout/room07")
+    assert spec.stem == "navigation_room07" and len(spec.starts) == 100
+    assert spec.episodes_file.endswith("episodes/heldout/room07.yaml")
+    _, episodes = nav.load_episodes("heldout/room07")
+    np.testing.assert_array_equal(spec.targets, [e.goal for e in episodes])
+
+
+def test_navigation_check_validates_a_held_out_file_and_generate_takes_a_key(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.navigation", "check",
+                           "heldout/room01", "env2_moved"], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines() == ["heldout/room01: valid", "env2_moved: valid"]
+    out = tmp_path / "r.yaml"
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.navigation",
+                           "generate", "--world", "heldout/room02", "--episodes", "5",
+                           "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    header, episodes = nav.load_episodes(out)
+    assert header["world"] == "heldout/room02"
+    assert episodes == nav.load_episodes("heldout/room02")[1][:5]  # same seed, same draws
+
+
+def test_suite_lists_the_papers_rooms_the_moved_one_and_the_held_out_ones():
+    assert gen.suite(2) == [("env1", "paper"), ("env1", "navigation"), ("env2", "paper"),
+                            ("env2", "navigation"), ("env3", "paper"), ("env3", "navigation"),
+                            ("env2_moved", "paper"), ("env2_moved", "navigation"),
+                            ("heldout/room00", "navigation"), ("heldout/room01", "navigation")]
+    assert [w for w, _ in gen.suite()[8:]] == HELDOUT
+    summary = gen.heldout_summary([
+        {"world": "env2", "success_rate": 0.0, "collision_rate": 100.0, "timeout_rate": 0.0},
+        {"world": "heldout/room00", "success_rate": 90.0, "collision_rate": 10.0,
+         "timeout_rate": 0.0},
+        {"world": "heldout/room01", "success_rate": 70.0, "collision_rate": 20.0,
+         "timeout_rate": 10.0}])
+    assert summary["rooms"] == 2 and summary["success_rate_mean"] == 80.0
+    assert summary["collision_rate_mean"] == 15.0 and summary["timeout_rate_mean"] == 5.0
+    assert summary["success_rate_min"] == 70.0
+    assert [e["world"] for e in summary["per_room"]] == ["heldout/room00", "heldout/room01"]
+
+
+def _climbing_checkpoint(path) -> str:
+    """A small PDSAC-P policy that climbs into the ceiling: every episode a quick collision."""
+    import torch
+    from pdsac_learner.checkpoint import save_checkpoint
+    from pdsac_learner.config import load_config
+    from pdsac_learner.evaluation.loop import make_task
+    from pdsac_learner.sac import Agent
+
+    cfg = load_config("pdsac-p", overrides={"actor_hidden": [16], "critic_hidden": [16]})
+    agent = Agent(cfg, make_task("env1").obs_dim, 3)
+    with torch.no_grad():
+        agent.policy.net[-1].weight.zero_()
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+    save_checkpoint(path, agent)
+    return str(path)
+
+
+def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys):
+    ckpt = _climbing_checkpoint(tmp_path / "ckpt_000000005.pt")
+    out = tmp_path / "out"
+    assert gen.main(["--checkpoint", ckpt, "--out", str(out), "--rooms", "2",
+                     "--trials-per-target", "2", "--label", "climber"]) == 0
+    doc = json.loads((out / "generalization.json").read_text())
+    assert list(out.iterdir()) == [out / "generalization.json"]  # one file, no temporaries
+    assert doc["checkpoint"] == ckpt and doc["label"] == "climber" and doc["rooms"] == 2
+    assert doc["method"] == "pdsac-p" and doc["trials_per_target"] == 2
+    assert [(e["world"], e["protocol"]) for e in doc["results"]] == gen.suite(2)
+    for e in doc["results"]:
+        assert e["trials"] == (8 if e["protocol"] == "paper" else 100)
+        # Climbing straight up hits the ceiling: a collision in every room, never an arrival.
+        assert e["collision_rate"] == 100.0 and e["success_rate"] == 0.0, e
+        assert e["collisions"] == e["trials"] and e["steps"] > 0
+    held = doc["heldout"]
+    assert held["rooms"] == 2 and held["success_rate_mean"] == 0.0
+    assert held["collision_rate_mean"] == 100.0
+    assert held["per_room"] == doc["results"][-2:]
+    assert doc["steps"] == sum(e["steps"] for e in doc["results"])
+    printed = capsys.readouterr().out
+    assert "heldout/room01   navigation    100       0.0       100.0" in printed
+    assert "held-out rooms (2): success 0.0 %" in printed
+    assert f"json: {out / 'generalization.json'}" in printed
+
+
+@pytest.mark.parametrize("case", ["missing", "rooms", "trials"])
+def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
+    ckpt = _climbing_checkpoint(tmp_path / "c.pt")
+    args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt")],
+            "rooms": ["--checkpoint", ckpt, "--rooms", "21"],
+            "trials": ["--checkpoint", ckpt, "--trials-per-target", "0"]}[case]
+    assert gen.main([*args, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("generalization: ")
+    assert {"missing": "does not exist", "rooms": "--rooms must be between 0 and 20, got 21",
+            "trials": "--trials-per-target must be >= 1, got 0"}[case] in err
+    assert not (tmp_path / "out").exists()
