@@ -38,6 +38,12 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
                        config.json; never checkpoints, trajectories or logs) and at the end the
                        reports; --out must lie inside this git work tree, unignored
                        (results/ is). A committed run is not redone on a fresh clone.
+  --generalization     also score each run's final checkpoint on the generalisation suite
+                       (pdsac_learner.evaluation.generalization: env1-3 and env2_moved on
+                       both protocols, the 20 held-out rooms on the navigation protocol;
+                       eval/<world>/<method>/seed<N>/generalization.json, committed with the
+                       run's files by --commit-results; docs/worlds.md)     (default: off)
+  --generalization-rooms N  with --generalization: only the first N held-out rooms
   --report-reps N      bootstrap resamples of the statistics in report.md     (default 2000)
   --explorer-steps-per-update D
                        pace every explorer to D env steps per learner update, so that K
@@ -76,6 +82,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
 TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=() PACE="" PACE_ARGS=()
 PROTOCOLS=paper,navigation,navigation-noise COMMIT=false REPORT_REPS=2000
+GENERALIZATION=false GEN_ROOMS=""
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 
@@ -97,6 +104,8 @@ while [ $# -gt 0 ]; do
     --protocols) need_value "$@"; PROTOCOLS="$2"; shift 2 ;;
     --commit-results) COMMIT=true; shift ;;
     --report-reps) need_value "$@"; REPORT_REPS="$2"; shift 2 ;;
+    --generalization) GENERALIZATION=true; shift ;;
+    --generalization-rooms) need_value "$@"; GEN_ROOMS="$2"; shift 2 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -111,6 +120,9 @@ UPDATES="${UPDATES:-$BUDGET_UPDATES}"
 is_uint "$UPDATES" && [ "$UPDATES" -ge 1 ] || die "--updates must be an integer >= 1, got '$UPDATES'"
 is_uint "$TRIALS" && [ "$TRIALS" -ge 1 ] || die "--trials-per-target must be an integer >= 1"
 is_uint "$REPORT_REPS" || die "--report-reps must be an integer, got '$REPORT_REPS'"
+[ -z "$GEN_ROOMS" ] || { is_uint "$GEN_ROOMS" && [ "$GEN_ROOMS" -le 20 ]; } \
+  || die "--generalization-rooms must be an integer from 0 to 20, got '$GEN_ROOMS'"
+[ -z "$GEN_ROOMS" ] || $GENERALIZATION || die "--generalization-rooms needs --generalization"
 is_uint "$EVAL_SEED" || die "--eval-seed must be a non-negative integer, got '$EVAL_SEED'"
 case "$BACKEND" in inprocess|ros) ;; *) die "unknown backend '$BACKEND' (inprocess or ros)" ;; esac
 IFS=, read -r -a WORLD_LIST <<<"$WORLDS"
@@ -182,6 +194,7 @@ COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORL
 [ "$PROTOCOLS" = paper ] && COMMAND+=" --protocols paper"  # the old command line otherwise
 [ "$PROTOCOLS" != paper ] && [ "$PROTOCOLS" != paper,navigation,navigation-noise ] && COMMAND+=" --protocols $PROTOCOLS"
 for a in "${TRAIN_ARGS[@]}"; do COMMAND+=" --train-arg $a"; done
+$GENERALIZATION && COMMAND+=" --generalization${GEN_ROOMS:+ --generalization-rooms $GEN_ROOMS}"
 
 newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
   local f
@@ -295,6 +308,18 @@ for world in "${WORLD_LIST[@]}"; do
         timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluation.sweep \
           "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot \
           --protocols "$PROTOCOLS"
+      fi
+      if $GENERALIZATION; then  # the final checkpoint on the rooms it was and was not trained in
+        gen="$eval_dir/generalization.json"
+        if [ -f "$gen" ] && [ "$gen" -nt "$ckpt" ]; then
+          echo "reproduce.sh: $what: generalisation suite scored already"
+        else
+          echo "reproduce.sh: $what: scoring $(basename "$ckpt") on the generalisation suite"
+          timed generalization "$(checkpoint_updates "$ckpt")" \
+            python -m pdsac_learner.evaluation.generalization --checkpoint "$ckpt" \
+            --out "$eval_dir" --seed "$EVAL_SEED" --trials-per-target "$TRIALS" \
+            --label "$method" ${GEN_ROOMS:+--rooms "$GEN_ROOMS"}
+        fi
       fi
       printf '{"updates": %s, "checkpoint": "%s", "protocols": "%s"}\n' \
         "$(checkpoint_updates "$ckpt")" "$(basename "$ckpt")" "$PROTOCOLS" >"$complete.tmp"

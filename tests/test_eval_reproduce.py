@@ -147,6 +147,9 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
     (["--train-arg", "--param", "--train-arg", "seed:=3"], "give training seeds with --seeds"),
     (["--explorer-steps-per-update", "0"], "--explorer-steps-per-update must be a number > 0"),
     (["--explorer-steps-per-update", "-1"], "--explorer-steps-per-update must be a number > 0"),
+    (["--generalization", "--generalization-rooms", "21"],
+     "--generalization-rooms must be an integer from 0 to 20, got '21'"),
+    (["--generalization-rooms", "2"], "--generalization-rooms needs --generalization"),
 ])
 def test_reproduce_bad_arguments(args, message, tmp_path):
     proc = subprocess.run(["bash", str(SCRIPT), *args, "--out", str(tmp_path / "r")],
