@@ -451,7 +451,7 @@ def test_checks_catch_a_drifted_compose_file(tmp_path):
     renamed = _broken_compose(
         tmp_path, [("- learner\n      - --ros-args", "- learnr\n      - --ros-args")]
     )
-    assert "learner: pdsac_learner has no executable learnr (episode_stats, eval_run, evaluate, export, learner, q_grid, train_local)" in (
+    assert "learner: pdsac_learner has no executable learnr (episode_stats, eval_run, evaluate, export, generalization, learner, q_grid, train_local)" in (
         renamed
     )
     same_domain = _broken_compose(
