@@ -108,3 +108,38 @@ def test_commit_results_outside_a_work_tree_is_refused(tmp_path):
     proc = _reproduce(tmp_path / "out", "--commit-results")
     assert proc.returncode == 2
     assert "--commit-results:" in proc.stderr and "not inside a git work tree" in proc.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(600)
+def test_generalization_option_scores_the_final_checkpoint_and_commits_its_json(tmp_path):
+    repo = tmp_path / "repo"
+    _git(tmp_path, "init", "-q", str(repo))
+    (repo / "README").write_text("x\n")
+    _git(repo, "add", "README")
+    _git(repo, "commit", "-q", "-m", "start")
+    out = repo / "results" / "small"
+    run = out / "runs" / "env1" / "sac" / "seed0"
+    (run / "checkpoints").mkdir(parents=True)
+    _checkpoint(run / "checkpoints" / "ckpt_000000005.pt", "sac")
+    args = ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+            "--trials-per-target", "1", "--protocols", "paper", "--report-reps", "200",
+            "--out", str(out), "--generalization", "--generalization-rooms", "1",
+            "--commit-results"]
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=500, cwd=ROOT,
+                          env={**os.environ, **GIT_ENV})
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "scoring ckpt_000000005.pt on the generalisation suite" in proc.stdout
+    doc = json.loads((out / "eval/env1/sac/seed0/generalization.json").read_text())
+    assert doc["rooms"] == 1 and doc["label"] == "sac" and doc["updates"] == 5
+    assert [e["world"] for e in doc["results"]][-1] == "heldout/room00"
+    assert doc["heldout"]["collision_rate_mean"] == 100.0  # the climber hits the ceiling
+    files = _git(repo, "show", "--name-only", "--format=", "HEAD~1").split()
+    assert "results/small/eval/env1/sac/seed0/generalization.json" in files
+    timing = list(csv.DictReader((out / "timing.csv").open()))
+    assert [t["stage"] for t in timing] == ["evaluate", "checkpoints", "generalization"]
+    # Rerun: the suite's JSON is newer than the checkpoint, so it is kept.
+    again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=ROOT,
+                           env={**os.environ, **GIT_ENV})
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "generalisation suite scored already" in again.stdout

@@ -14,6 +14,8 @@ Outputs of one evaluation:
 - bag: rosbag2 (mcap) of the episodes; video: one MP4 per target.
 Over runs and seeds:
 - sweep: every checkpoint of a run on the protocols (entry point eval_run).
+- generalization: one checkpoint on issue 22's suite (the paper's rooms, env2_moved, the
+  held-out rooms) -> generalization.json (entry point generalization).
 - paper: the paper's Tables I-III as data, ours beside them (results.md, results.csv).
 - stats, report: rliable aggregates over seeds and the report.md / statistics.json they make.
 Diagnostics: episode_stats (a run's training outcomes), q_grid (the critic's Q at one state).
