@@ -154,6 +154,23 @@ def test_report_writes_the_readme_headline(tmp_path):
                         r"96\.0 \[9[0-9.]+, 9[0-9.]+\] \| 3 \(0, 1, 2\) \|", row), row
     assert "| env2 | PDSAC | 30k | 81.81 | 75.0 (1 seed) | - | 1 (0) |" in block
     assert "Verdicts in env2 (navigation protocol): PDSAC-P > SAC: holds." in block
+    assert "rooms never seen" not in block  # no run was scored on the held-out rooms
+    # Runs scored on the held-out rooms (reproduce.sh --generalization) add the column.
+    for seed, mean in enumerate((40.0, 50.0, 60.0)):
+        (tmp_path / "eval" / "env2" / "pdsac-p" / f"seed{seed}" / "generalization.json"
+         ).write_text(json.dumps({"heldout": {"rooms": 20, "success_rate_mean": mean}}))
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
+                           str(tmp_path), "--out", str(tmp_path / "r.md"), "--reps", "300",
+                           "--no-figures", "--readme", str(readme), "--command", "make x"],
+                          capture_output=True, text=True, timeout=170)
+    assert proc.returncode == 0, proc.stderr
+    block = _headline_block(readme.read_text())
+    assert "rooms never seen (20 held-out rooms, navigation)" in block.splitlines()[0]
+    row = next(line for line in block.splitlines() if line.startswith("| env2 | PDSAC-P |"))
+    assert re.search(r"\| 50\.0 \[4[0-9.]+, 6[0-9.]+\] \| 3 \(0, 1, 2\) \|$", row), row
+    sac = next(line for line in block.splitlines() if line.startswith("| env2 | SAC |"))
+    assert sac.endswith("| - | 3 (0, 1, 2) |"), sac
+    assert "## Rooms never seen" in (tmp_path / "r.md").read_text()
     assert f"Source: `{tmp_path.as_posix()}/`, made by `make x`" in block
     # the block is what headline() makes of the statistics.json written beside it
     doc = json.loads((tmp_path / "statistics.json").read_text())

@@ -16,6 +16,9 @@ protocol with its lidar-noise column, and the verdict on each relation of the pa
 than stats.MIN_SEEDS seeds gets no verdict ("too few seeds"), and a single seed's number shows
 no interval.
 
+Runs scored with reproduce.sh --generalization (eval/.../generalization.json) add a "rooms
+never seen" column: the mean success over the 20 held-out rooms, per training world.
+
 --readme FILE replaces FILE's headline block, the lines between HEADLINE_BEGIN and HEADLINE_END
 (markers in the file), with the headline table: per world and method the paper's number, ours
 on the paper's protocol and on the navigation protocol, the seeds, and the verdicts; so the
@@ -61,6 +64,19 @@ def final_scores(root: Path, variant: str) -> dict[str, dict[str, dict[int, floa
         doc = json.loads(path.read_text())
         out.setdefault(world, {}).setdefault(method, {})[seed] = (
             doc["summary"]["success_rate"] / 100.0)
+    return out
+
+
+def heldout_scores(root: Path) -> dict[str, dict[str, dict[int, float]]]:
+    """{world: {method: {seed: fraction}}}: each run's mean success over the held-out rooms
+    (eval/<world>/<method>/seed<N>/generalization.json, pdsac_learner.evaluation.generalization;
+    reproduce.sh --generalization), where a run has one."""
+    out: dict = {}
+    for path in root.glob("eval/*/*/seed*/generalization.json"):
+        world, method, seed = path.parents[2].name, path.parents[1].name, seed_of(path.parent)
+        mean = json.loads(path.read_text()).get("heldout", {}).get("success_rate_mean")
+        if seed is not None and isinstance(mean, int | float):
+            out.setdefault(world, {}).setdefault(method, {})[seed] = mean / 100.0
     return out
 
 
@@ -122,6 +138,14 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
                                   for m, (u, c) in stats.curve(by_updates, reps).items()}
             worlds[world] = entry
         doc["variants"][variant] = worlds
+    heldout = {}
+    for world, by_method in heldout_scores(root).items():
+        scores = _arrays(by_method)
+        heldout[world] = {"seeds": {m: sorted(by_method[m]) for m in scores},
+                          "scores": {m: v.tolist() for m, v in scores.items()},
+                          "aggregates": {m: {k: i._asdict() for k, i in a.items()}
+                                         for m, a in stats.aggregates(scores, reps).items()}}
+    doc["heldout"] = heldout  # trained on `world`, scored on the rooms it never saw
     return doc
 
 
@@ -173,6 +197,16 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
             md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
                       f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], k)} | "
                       f"{_ci(agg['iqm'], k)} | {_ci(n.get('mean'), k)} | {_ci(n.get('iqm'), k)} |")
+    if doc.get("heldout"):
+        md += ["", "## Rooms never seen (the 20 held-out rooms, navigation protocol)", "",
+               "| trained on | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] |",
+               "|---|---|---|---:|---:|"]
+        for world in _sorted_worlds(doc["heldout"]):
+            for method, seeds, agg in _table_rows(doc["heldout"], world):
+                k = len(seeds)
+                md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
+                          f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], k)} | "
+                          f"{_ci(agg['iqm'], k)} |")
     md += ["", "## Verdicts on the paper's ordering", "",
            "P(better > worse): rliable's probability of improvement over seeds, with its 95 % "
            "CI; the rule (holds / refuted / inconclusive; too few seeds below "
@@ -200,10 +234,12 @@ def headline(doc: dict) -> str:
     the navigation protocol (mean over seeds with its 95 % CI), the seeds; then each world's
     verdicts on the navigation protocol; doc["source"] names the results folder and command."""
     v = doc["variants"]
-    paper, nav = v.get("paper", {}), v.get("navigation", {})
+    paper, nav, unseen = v.get("paper", {}), v.get("navigation", {}), doc.get("heldout", {})
+    extra = (" rooms never seen (20 held-out rooms, navigation), mean % [95 % CI] |", "---:|"
+             ) if unseen else ("", "")
     md = ["| world | method | updates | paper: success %, 500k updates | ours: paper's protocol, "
-          "mean % [95 % CI] | ours: navigation protocol, mean % [95 % CI] | seeds |",
-          "|---|---|---:|---:|---:|---:|---|"]
+          "mean % [95 % CI] | ours: navigation protocol, mean % [95 % CI] |" + extra[0] +
+          " seeds |", "|---|---|---:|---:|---:|---:|" + extra[1] + "---|"]
     for world in _sorted_worlds(set(paper) | set(nav)):
         methods = set(paper.get(world, {}).get("aggregates", {})) | set(
             nav.get(world, {}).get("aggregates", {}))
@@ -211,7 +247,10 @@ def headline(doc: dict) -> str:
             row = paper_row(world, method)
             cells = []
             seeds: list = []
-            for entry in (paper.get(world, {}), nav.get(world, {})):
+            entries = [paper.get(world, {}), nav.get(world, {})]
+            if unseen:
+                entries.append(unseen.get(world, {}))
+            for entry in entries:
                 agg = entry.get("aggregates", {}).get(method)
                 method_seeds = entry.get("seeds", {}).get(method, [])
                 seeds = seeds or method_seeds
@@ -219,8 +258,9 @@ def headline(doc: dict) -> str:
             updates = doc.get("updates", {}).get(world, {}).get(method, [])
             md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
                       f"{'/'.join(f'{u // 1000}k' for u in updates) or '-'} | "
-                      f"{'-' if row is None else f'{row.success_rate:.2f}'} | {cells[0]} | "
-                      f"{cells[1]} | {len(seeds)} ({', '.join(map(str, seeds))}) |")
+                      f"{'-' if row is None else f'{row.success_rate:.2f}'} | "
+                      + "".join(f"{c} | " for c in cells)
+                      + f"{len(seeds)} ({', '.join(map(str, seeds))}) |")
     md.append("")
     for world in _sorted_worlds(nav):
         verdicts = [f"{r['relation']}: {r['verdict']}" for r in nav[world].get("relations", [])]
