@@ -81,8 +81,9 @@ def test_ros_args_entry_point_with_the_ros_back_end(ros_env, ros_domain, procs, 
         [sys.executable, "-m", "pdsac_learner.evaluate", "--ros-args",
          "-p", f"checkpoint:={ckpt}", "-p", "world:=env1", "-p", "backend:=ros",
          "-p", "trials_per_target:=2", "-p", f"targets:={targets}", "-p", f"ros_domain:={ros_domain + 2}",
-         "-p", f"out:={tmp_path / 'eval'}", "-p", "plot:=false"], env=ros_env)
-    output, _ = proc.communicate(timeout=120)
+         "-p", f"out:={tmp_path / 'eval'}", "-p", "plot:=false",
+         "-p", "sim_timeout:=60.0"], env=ros_env)  # generous: CI machines can be loaded
+    output, _ = proc.communicate(timeout=180)
     assert proc.returncode == 0, output
     summary = json.loads((tmp_path / "eval" / "eval_env1.json").read_text())["summary"]
     assert summary["trials"] == 2 and summary["collision_rate"] == 100.0

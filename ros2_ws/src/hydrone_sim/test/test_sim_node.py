@@ -46,7 +46,7 @@ def client(ros_domain_env):
     def make(qos=None, vertical=False, namespace="/hydrone") -> LockstepClient:
         conn = SimConnection(ros_domain_env, "test_client", namespace)
         created.append(conn)
-        return LockstepClient(conn.node, conn.executor, vertical, reset_timeout=20.0,
+        return LockstepClient(conn.node, conn.executor, vertical, reset_timeout=60.0,
                               **({"qos": qos} if qos else {}))
 
     yield make
