@@ -124,6 +124,7 @@ def test_actor_accepts_signed_weights_only_and_no_replays():
     assert auth.WeightsGuard(None).check(unsigned) is None
 
 
+@pytest.mark.slow  # a timed benchmark: ~12 s
 def test_signing_cost_is_printed_by_the_bench_command():
     done = subprocess.run([sys.executable, "-m", "pdsac_learner.auth", "bench"],
                           capture_output=True, text=True, env=dict(os.environ), timeout=120)

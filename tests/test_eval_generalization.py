@@ -34,6 +34,7 @@ def test_every_new_world_has_its_packaged_episode_file():
 
 
 @pytest.mark.parametrize("key", NEW_WORLDS)
+@pytest.mark.slow  # a flood fill per room: ~3 s of CPU each, 21 rooms
 def test_new_episode_files_are_valid(key):
     header, episodes = nav.load_episodes(key)
     assert header["world"] == key and header["seed"] == nav.NAV_SEED
@@ -42,6 +43,7 @@ def test_new_episode_files_are_valid(key):
 
 
 @pytest.mark.parametrize("key", REGENERATED)
+@pytest.mark.slow  # a flood fill per room: ~3 s of CPU each, 21 rooms
 def test_new_episode_files_equal_a_regeneration(key):
     _, episodes = nav.load_episodes(key)
     assert nav.generate(key, nav.NAV_SEED) == episodes
@@ -58,6 +60,7 @@ def test_protocol_spec_finds_a_held_out_rooms_episodes():
     np.testing.assert_array_equal(spec.targets, [e.goal for e in episodes])
 
 
+@pytest.mark.slow  # whole evaluations / a regeneration: 15-20 s of CPU
 def test_navigation_check_validates_a_held_out_file_and_generate_takes_a_key(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.navigation", "check",
                            "heldout/room01", "env2_moved"], capture_output=True, text=True,
@@ -109,6 +112,7 @@ def _climbing_checkpoint(path) -> str:
     return str(path)
 
 
+@pytest.mark.slow  # whole evaluations / a regeneration: 15-20 s of CPU
 def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys):
     ckpt = _climbing_checkpoint(tmp_path / "ckpt_000000005.pt")
     out = tmp_path / "out"

@@ -40,6 +40,7 @@ def _dilation_reach(world, start):
 
 
 @pytest.mark.parametrize("world", WORLDS)
+@pytest.mark.slow  # regenerates each world's 100 episodes (flood fills): 4-18 s of CPU each
 def test_committed_episodes_are_valid_and_regenerate_from_their_seed(world):
     header, episodes = nav.load_episodes(world)
     assert header["world"] == world and header["seed"] == nav.NAV_SEED

@@ -55,13 +55,14 @@ def test_verdict_rule(interval, strict, expected):
 
 def test_one_or_two_seeds_get_no_verdict():
     scores = {"pdsac-p": np.ones(1), "pdsac": np.zeros(1), "sac-p": np.ones(2), "sac": np.zeros(2)}
-    out = {r["relation"]: (r["verdict"], r["seeds"]) for r in stats.relations(scores, REPS)}
+    out = {r["relation"]: (r["verdict"], r["seeds"]) for r in stats.relations(scores, 200)}
     assert out == {"PDSAC-P >= PDSAC": ("too few seeds", [1, 1]),
                    "PDSAC > SAC-P": ("too few seeds", [1, 2]),
                    "SAC-P >= SAC": ("too few seeds", [2, 2]),
                    "PDSAC-P > SAC": ("too few seeds", [1, 2])}
 
 
+@pytest.mark.slow  # rliable bootstraps in subprocesses: ~20 s of CPU each
 def test_relations_follow_the_papers_ordering():
     scores = {"pdsac-p": np.ones(5), "pdsac": np.ones(5), "sac-p": np.array([0, .25, 0, .5, 0]),
               "sac": np.array([0.0, 0.5, 0.25, 0.0, 0.0])}
@@ -97,6 +98,7 @@ def _fake_results(root):
                     w.writerows([["a", 10000, base / 2 + seed], ["b", 20000, base + seed]])
 
 
+@pytest.mark.slow  # rliable bootstraps in subprocesses: ~20 s of CPU each
 def test_report_from_a_results_folder(tmp_path):
     _fake_results(tmp_path)
     out = tmp_path / "docs" / "results.md"
@@ -129,6 +131,7 @@ def _headline_block(readme_text: str) -> str:
     return readme_text[begin:readme_text.index(report.HEADLINE_END)]
 
 
+@pytest.mark.slow  # rliable bootstraps in subprocesses: ~20 s of CPU each
 def test_report_writes_the_readme_headline(tmp_path):
     _fake_results(tmp_path)
     # One more PDSAC-P seed without a SAC partner changes nothing below; a lone method's single

@@ -253,6 +253,7 @@ json.dump({"lines": lines, "same": metrics[True] == metrics[False]}, sys.stdout)
 """
 
 
+@pytest.mark.slow  # a torch.compile attempt in a subprocess: ~18 s of CPU
 def test_compile_fallback_when_the_c_compiler_is_missing():
     # In a child process: inductor keeps the compiler it found in process-wide caches.
     import json

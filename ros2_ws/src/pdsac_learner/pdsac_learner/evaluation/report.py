@@ -342,6 +342,10 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"results folder {root} does not exist")
         if args.reps < 100:
             raise ValueError(f"--reps must be >= 100, got {args.reps}")
+        readme_text = None
+        if args.readme is not None:  # its markers are checked before the long part
+            readme_text = args.readme.read_text()
+            replace_headline(readme_text, "", str(args.readme))
         doc = build(root, args.reps)
         if not any(doc["variants"].values()):
             raise ValueError(f"no evaluations in {root} (eval/<world>/<method>/seed<N>/*.json "
@@ -351,7 +355,7 @@ def main(argv: list[str] | None = None) -> int:
                          else f"`{root.as_posix()}/`")
         readme = None
         if args.readme is not None:  # checked before anything is written
-            readme = replace_headline(args.readme.read_text(), headline(doc), str(args.readme))
+            readme = replace_headline(readme_text, headline(doc), str(args.readme))
         figures = [] if args.no_figures else write_figures(doc, root / "figures", args.reps)
         numbers = write_text_atomic(root / "statistics.json", json.dumps(doc, indent=1))
         write_text_atomic(out, markdown(doc, args.command, figures, out.parent))
