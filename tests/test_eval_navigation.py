@@ -170,6 +170,7 @@ def test_navigation_protocol_starts_each_trial_at_its_episode():
     assert protocol_spec("paper", "env2", True).sim_params == {"lidar_noise": 0.02}
 
 
+@pytest.mark.slow  # two 100-episode evaluations in a subprocess
 def test_evaluate_cli_runs_the_navigation_protocol_with_noise(tmp_path, capsys):
     from pdsac_learner.checkpoint import save_checkpoint
     from pdsac_learner.config import load_config

@@ -129,6 +129,7 @@ def test_a_spec_is_not_a_world_and_a_crowded_spec_gives_up(tmp_path):
         generate(load_spec(crowded), np.random.default_rng(0))
 
 
+@pytest.mark.slow  # regenerates the 20 held-out rooms
 def test_heldout_files_equal_a_regeneration_and_load_by_name(tmp_path):
     committed = sorted(HELDOUT_DIR.glob("room*.yaml"))
     assert len(committed) == HELDOUT_COUNT == 20

@@ -272,6 +272,7 @@ def test_compile_fallback_when_the_c_compiler_is_missing():
 
 
 @pytest.mark.timeout(240)
+@pytest.mark.slow  # torch.compile of the update
 def test_compiled_update_runs_and_learns():
     torch._dynamo.reset()
     lines = []
