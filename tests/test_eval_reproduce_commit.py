@@ -49,15 +49,20 @@ def _reproduce(out: Path, *extra: str) -> subprocess.CompletedProcess:
         env={**os.environ, **GIT_ENV})
 
 
-@pytest.mark.slow
-@pytest.mark.timeout(900)
-def test_commit_results_commits_each_run_and_a_clone_continues_from_them(tmp_path):
+def _new_repo(tmp_path):
+    """(a git repository with one commit, its results/small folder)."""
     repo = tmp_path / "repo"
     _git(tmp_path, "init", "-q", str(repo))
     (repo / "README").write_text("x\n")
     _git(repo, "add", "README")
     _git(repo, "commit", "-q", "-m", "start")
-    out = repo / "results" / "small"
+    return repo, repo / "results" / "small"
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_commit_results_commits_each_run_and_a_clone_continues_from_them(tmp_path):
+    repo, out = _new_repo(tmp_path)
     for method in ("sac", "pdsac-p"):
         run = out / "runs" / "env1" / method / "seed0"
         (run / "checkpoints").mkdir(parents=True)
@@ -113,12 +118,7 @@ def test_commit_results_outside_a_work_tree_is_refused(tmp_path):
 @pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_generalization_option_scores_the_final_checkpoint_and_commits_its_json(tmp_path):
-    repo = tmp_path / "repo"
-    _git(tmp_path, "init", "-q", str(repo))
-    (repo / "README").write_text("x\n")
-    _git(repo, "add", "README")
-    _git(repo, "commit", "-q", "-m", "start")
-    out = repo / "results" / "small"
+    repo, out = _new_repo(tmp_path)
     run = out / "runs" / "env1" / "sac" / "seed0"
     (run / "checkpoints").mkdir(parents=True)
     _checkpoint(run / "checkpoints" / "ckpt_000000005.pt", "sac")
