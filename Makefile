@@ -44,14 +44,12 @@ bench-navigator: setup
 reproduce: setup
 	@scripts/reproduce.sh $(ARGS)
 
-# docs/results.md, results/medium-paced2/{statistics.json,figures/} and the README's headline
-# table from the committed results of the seed campaign (docs/experiments.md, E9); ~1-3 min.
-CAMPAIGN = scripts/reproduce.sh --budget medium --worlds env2 --seeds 0,1,2,3,4 \
-	--explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50 \
-	--commit-results --out results/medium-paced2
+# docs/results.md, each campaign's statistics.json and figures, and the README's headline table
+# from the committed results of every campaign in results/campaigns.yaml (its commands made
+# them; docs/experiments.md E9); ~1-3 min.
 results: setup
-	@$(IN_ENV) python -m pdsac_learner.evaluation.report results/medium-paced2 \
-		--out docs/results.md --readme README.md --command "$(CAMPAIGN)" $(ARGS)
+	@$(IN_ENV) python -m pdsac_learner.evaluation.campaigns results/campaigns.yaml \
+		--out docs/results.md --readme README.md $(ARGS)
 
 # Regenerate requirements.lock from requirements.in in a scratch venv.
 lock:

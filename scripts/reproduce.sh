@@ -21,7 +21,11 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
                          medium  30,000  the length of `make train`
                          paper   500,000 the paper's length
   --updates N          learner updates per run (overrides --budget)
-  --worlds LIST        comma-separated worlds                         (default env1,env2,env3)
+  --worlds LIST        comma-separated worlds: env1, env2, env3, and random (generated rooms,
+                       a fresh one per episode; docs/worlds.md): a random run has no room of
+                       its own to score, so it needs --generalization and is scored on the
+                       suite only (no per-world protocols, no checkpoint sweep)
+                                                                      (default env1,env2,env3)
   --methods LIST       comma-separated methods               (default sac,sac-p,pdsac,pdsac-p)
   --seeds LIST         comma-separated training seeds, one run per method, world and seed
                        (train.sh --seed)                                    (default 0)
@@ -146,7 +150,9 @@ for m in "${METHOD_LIST[@]}"; do
   case "$m" in sac|sac-p|pdsac|pdsac-p) ;; *) die "unknown method '$m' (sac, sac-p, pdsac, pdsac-p)" ;; esac
 done
 for w in "${WORLD_LIST[@]}"; do
-  case "$w" in env1|env2|env3) ;; *) die "unknown world '$w' (env1, env2, env3)" ;; esac
+  case "$w" in env1|env2|env3) ;; random)
+    $GENERALIZATION || die "--worlds random: a run on generated rooms is scored on the generalisation suite only; add --generalization" ;;
+    *) die "unknown world '$w' (env1, env2, env3, random)" ;; esac
 done
 IFS=, read -r -a PROTOCOL_LIST <<<"$PROTOCOLS"
 [ ${#PROTOCOL_LIST[@]} -ge 1 ] || die "--protocols is empty"
@@ -255,9 +261,12 @@ for world in "${WORLD_LIST[@]}"; do
       eval_dir="$OUT/eval/$world/$method/seed$seed"
       ckpt=$(newest_checkpoint "$run" || true)
       complete="$eval_dir/complete.json"
+      # What "complete" means for this run: its protocols, or the suite alone for generated rooms.
+      run_protocols=("${PROTOCOL_LIST[@]}") done_as="$PROTOCOLS"
+      [ "$world" = random ] && run_protocols=() done_as=generalization
       done_updates=$(sed -n 's/.*"updates": \([0-9]*\),.*/\1/p' "$complete" 2>/dev/null || true)
       if [ -z "$ckpt" ] && [ -n "$done_updates" ] && [ "$done_updates" -ge "$UPDATES" ] \
-         && grep -q "\"protocols\": \"$PROTOCOLS\"" "$complete"; then
+         && grep -q "\"protocols\": \"$done_as\"" "$complete"; then
         # Committed results of a run whose checkpoints are on another machine: nothing to do.
         echo "reproduce.sh: $what: done already (committed results, $complete)"
         continue
@@ -279,7 +288,7 @@ for world in "${WORLD_LIST[@]}"; do
         ckpt=$(newest_checkpoint "$run" || true)
         [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
       fi
-      for protocol in "${PROTOCOL_LIST[@]}"; do
+      for protocol in "${run_protocols[@]}"; do
         result="$eval_dir/$(stem_of "$protocol" "$world").json"
         stage=evaluate; [ "$protocol" = paper ] || stage="evaluate-$protocol"
         if [ -f "$result" ] && [ "$result" -nt "$ckpt" ]; then
@@ -297,11 +306,13 @@ for world in "${WORLD_LIST[@]}"; do
       done
       # Every kept checkpoint on the same protocols: the ordering at equal updates along the way.
       swept=true
-      for protocol in "${PROTOCOL_LIST[@]}"; do
+      for protocol in "${run_protocols[@]}"; do
         per_ckpt="$run/eval/$(table_of "$protocol" "$world")"
         { [ -f "$per_ckpt" ] && [ "$per_ckpt" -nt "$ckpt" ]; } || swept=false
       done
-      if $swept; then
+      if [ ${#run_protocols[@]} = 0 ]; then
+        :  # generated rooms: the suite below is the run's evaluation
+      elif $swept; then
         echo "reproduce.sh: $what: checkpoints evaluated already"
       else
         echo "reproduce.sh: $what: evaluating every checkpoint (${PROTOCOL_LIST[*]})"
@@ -322,7 +333,7 @@ for world in "${WORLD_LIST[@]}"; do
         fi
       fi
       printf '{"updates": %s, "checkpoint": "%s", "protocols": "%s"}\n' \
-        "$(checkpoint_updates "$ckpt")" "$(basename "$ckpt")" "$PROTOCOLS" >"$complete.tmp"
+        "$(checkpoint_updates "$ckpt")" "$(basename "$ckpt")" "$done_as" >"$complete.tmp"
       mv "$complete.tmp" "$complete"
       if $COMMIT; then commit_run; fi
     done

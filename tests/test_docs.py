@@ -199,28 +199,34 @@ def test_readme_shows_the_two_commands_and_ros2_runs():
     assert readme_ros2_runs(README), "README.md shows no `ros2 run` command"
 
 
-HEADLINE_RESULTS = ROOT / "results" / "medium-paced2"  # the folder the README's table is made from
+CAMPAIGNS = ROOT / "results" / "campaigns.yaml"  # the folders the README's table is made from
 
 
 def test_readme_headline_is_generated_from_the_committed_results():
-    """The README's table is headline() of the committed statistics.json, and that file covers
-    exactly the committed evaluations: a run committed without regenerating the report fails
-    here (regenerate with the command in docs/experiments.md, E9)."""
+    """The README's table is headline() of the committed statistics.json of every campaign, and
+    each of those files covers exactly its folder's committed evaluations: a run committed
+    without `make results` fails here."""
     import json
 
-    from pdsac_learner.evaluation import report
+    from pdsac_learner.evaluation import campaigns, report
 
     text = README.read_text()
     begin = text.index(report.HEADLINE_BEGIN) + len(report.HEADLINE_BEGIN) + 1
     block = text[begin:text.index(report.HEADLINE_END)]
-    doc = json.loads((HEADLINE_RESULTS / "statistics.json").read_text())
-    assert block == report.headline(doc)
-    for variant, worlds in doc["variants"].items():
-        committed = report.final_scores(HEADLINE_RESULTS, variant)
-        assert {w: {m: sorted(s) for m, s in ms.items()} for w, ms in committed.items()} == {
-            w: e["seeds"] for w, e in worlds.items() if e.get("seeds")}, variant
+    folders = [c.folder for c in campaigns.load(CAMPAIGNS)]
+    docs = [json.loads((f / "statistics.json").read_text()) for f in folders]
+    assert block == report.headline(docs)
+    for folder, doc in zip(folders, docs, strict=True):
+        for variant, worlds in doc["variants"].items():
+            committed = report.final_scores(folder, variant)
+            assert {w: {m: sorted(s) for m, s in ms.items()} for w, ms in committed.items()} == {
+                w: e["seeds"] for w, e in worlds.items() if e.get("seeds")}, (folder, variant)
+        held = report.heldout_scores(folder)
+        assert {w: {m: sorted(s) for m, s in ms.items()} for w, ms in held.items()} == {
+            w: e["seeds"] for w, e in doc["heldout"].items()}, folder
     results_md = (ROOT / "docs" / "results.md").read_text()
-    for world, entry in doc["variants"]["paper"].items():
-        for method, seeds in entry["seeds"].items():
-            name = report.PAPER_NAMES.get(method, method)
-            assert f"| {world} | {name} | {', '.join(map(str, seeds))} |" in results_md
+    for doc in docs:
+        for world, entry in doc["variants"]["paper"].items():
+            for method, seeds in entry["seeds"].items():
+                name = report.PAPER_NAMES.get(method, method)
+                assert f"| {world} | {name} | {', '.join(map(str, seeds))} |" in results_md

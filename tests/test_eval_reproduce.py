@@ -150,6 +150,8 @@ def test_reproduce_moves_a_run_without_checkpoint_aside(tmp_path):
     (["--generalization", "--generalization-rooms", "21"],
      "--generalization-rooms must be an integer from 0 to 20, got '21'"),
     (["--generalization-rooms", "2"], "--generalization-rooms needs --generalization"),
+    (["--worlds", "env2,random"], "--worlds random: a run on generated rooms is scored on the "
+     "generalisation suite only; add --generalization"),
 ])
 def test_reproduce_bad_arguments(args, message, tmp_path):
     proc = subprocess.run(["bash", str(SCRIPT), *args, "--out", str(tmp_path / "r")],

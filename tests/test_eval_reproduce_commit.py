@@ -118,11 +118,14 @@ def test_commit_results_outside_a_work_tree_is_refused(tmp_path):
 @pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_generalization_option_scores_the_final_checkpoint_and_commits_its_json(tmp_path):
+    """env1 gets its protocol, its checkpoint sweep and the suite; a run on generated rooms
+    (--worlds random) the suite alone, and the reports take both."""
     repo, out = _new_repo(tmp_path)
-    run = out / "runs" / "env1" / "sac" / "seed0"
-    (run / "checkpoints").mkdir(parents=True)
-    _checkpoint(run / "checkpoints" / "ckpt_000000005.pt", "sac")
-    args = ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+    for world in ("env1", "random"):
+        run = out / "runs" / world / "sac" / "seed0"
+        (run / "checkpoints").mkdir(parents=True)
+        _checkpoint(run / "checkpoints" / "ckpt_000000005.pt", "sac")
+    args = ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1,random", "--methods", "sac",
             "--trials-per-target", "1", "--protocols", "paper", "--report-reps", "200",
             "--out", str(out), "--generalization", "--generalization-rooms", "1",
             "--commit-results"]
@@ -134,10 +137,21 @@ def test_generalization_option_scores_the_final_checkpoint_and_commits_its_json(
     assert doc["rooms"] == 1 and doc["label"] == "sac" and doc["updates"] == 5
     assert [e["world"] for e in doc["results"]][-1] == "heldout/room00"
     assert doc["heldout"]["collision_rate_mean"] == 100.0  # the climber hits the ceiling
-    files = _git(repo, "show", "--name-only", "--format=", "HEAD~1").split()
+    files = _git(repo, "show", "--name-only", "--format=", "HEAD~2").split()
     assert "results/small/eval/env1/sac/seed0/generalization.json" in files
+    files = _git(repo, "show", "--name-only", "--format=", "HEAD~1").split()
+    assert sorted(f for f in files if "/eval/random/" in f) == [
+        "results/small/eval/random/sac/seed0/complete.json",
+        "results/small/eval/random/sac/seed0/generalization.json"]
+    assert json.loads((out / "eval/random/sac/seed0/complete.json").read_text())[
+        "protocols"] == "generalization"
     timing = list(csv.DictReader((out / "timing.csv").open()))
-    assert [t["stage"] for t in timing] == ["evaluate", "checkpoints", "generalization"]
+    assert [(t["world"], t["stage"]) for t in timing] == [
+        ("env1", "evaluate"), ("env1", "checkpoints"), ("env1", "generalization"),
+        ("random", "generalization")]
+    stats_doc = json.loads((out / "statistics.json").read_text())
+    assert sorted(stats_doc["generalization"]["table"]) == ["env1", "random"]
+    assert "| random | SAC | 0 | " in (out / "report.md").read_text()
     # Rerun: the suite's JSON is newer than the checkpoint, so it is kept.
     again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=ROOT,
                            env={**os.environ, **GIT_ENV})

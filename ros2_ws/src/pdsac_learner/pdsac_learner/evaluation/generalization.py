@@ -24,6 +24,19 @@ episodes, so also the rate over all of them), and prints a table. Bad input: one
 API: SUITE_WORLDS, heldout_keys(n), suite(rooms) -> [(world, protocol)],
      score(policy, rooms=20, seed=0, trials_per_target=25, echo=None) -> dict (the JSON's
      results and heldout), main(argv).
+
+Over training seeds (a reproduce.sh results folder scored with --generalization; the report's
+"rooms never seen" section, pdsac_learner.evaluation.report):
+     collect(root) -> {trained on: {method: {seed: generalization.json}}} (eval/<world>/<method>/
+         seed<N>/generalization.json; world "random" = trained on generated rooms)
+     statistics(root, reps) -> {"table": {trained on: {method: {seeds, scores, means}}},
+         "claims": [...]}: per suite item (ITEMS: each world and protocol, and "heldout" the
+         mean over the held-out rooms) the mean success over seeds with its 95 % CI, and
+         issue 22's two claims for every method trained on generated rooms, judged by
+         stats.bound_verdict: the held-out mean >= HELDOUT_GOAL (90 %), and on each paper room
+         r it has runs trained in r for, the loss (r-trained mean - random-trained mean, both on
+         r; stats.mean_difference) <= MAX_LOSS (5 points), on each protocol.
+     markdown(statistics) -> list of lines (the section of docs/results.md).
 """
 
 from __future__ import annotations
@@ -45,6 +58,11 @@ RATES = ("success_rate", "collision_rate", "timeout_rate")
 KEYS = ("trials", *RATES, "reward_mean", "reward_std", "mean_time_to_goal", "arrived",
         "collisions", "timeouts")
 FILE_NAME = "generalization.json"
+GENERATED = "random"  # reproduce.sh's world name of runs trained on generated rooms
+HELDOUT = "heldout"  # the item of the held-out rooms' mean
+ITEMS = tuple(f"{w}/{p}" for p in PROTOCOLS for w in SUITE_WORLDS) + (HELDOUT,)
+HELDOUT_GOAL = 0.90  # issue 22: a policy trained on generated rooms reaches >= 90 % held out
+MAX_LOSS = 0.05  # ... and loses at most 5 points on the paper's rooms against one trained there
 
 
 def heldout_keys(n: int | None = None) -> list[str]:
@@ -111,6 +129,125 @@ HEADER = (f"{'world':<16} {'protocol':<10} {'trials':>6} {'success %':>9} {'coll
 def format_entry(e: dict) -> str:
     return (f"{e['world']:<16} {e['protocol']:<10} {e['trials']:>6} {e['success_rate']:>9.1f} "
             f"{e['collision_rate']:>11.1f} {e['timeout_rate']:>9.1f} {e['seconds']:>8.1f}")
+
+
+def collect(root: str | Path) -> dict[str, dict[str, dict[int, dict]]]:
+    """{trained on: {method: {seed: the run's generalization.json}}} of a results folder."""
+    from pdsac_learner.evaluation.paper import seed_of
+
+    out: dict = {}
+    for path in sorted(Path(root).glob(f"eval/*/*/seed*/{FILE_NAME}")):
+        world, method, seed = path.parents[2].name, path.parents[1].name, seed_of(path.parent)
+        if seed is not None:
+            out.setdefault(world, {}).setdefault(method, {})[seed] = json.loads(path.read_text())
+    return out
+
+
+def item_score(doc: dict, item: str) -> float | None:
+    """One run's success fraction on a suite item (None where the run has no such entry)."""
+    if item == HELDOUT:
+        value = doc.get("heldout", {}).get("success_rate_mean")
+    else:
+        world, protocol = item.split("/")
+        value = next((e.get("success_rate") for e in doc.get("results", [])
+                      if e.get("world") == world and e.get("protocol") == protocol), None)
+    return value / 100.0 if isinstance(value, int | float) and math.isfinite(value) else None
+
+
+def _scores(runs: dict[int, dict], item: str) -> dict[int, float]:
+    return {seed: v for seed, doc in sorted(runs.items())
+            if (v := item_score(doc, item)) is not None}
+
+
+def statistics(root: str | Path, reps: int | None = None) -> dict:
+    """The table and the claims of the module docstring, JSON-ready (intervals as dicts)."""
+    import numpy as np
+
+    from pdsac_learner.evaluation import stats
+
+    reps = reps or stats.REPS
+    runs = collect(root)
+    table: dict = {}
+    for world, by_method in runs.items():
+        for method, by_seed in by_method.items():
+            scores = {item: _scores(by_seed, item) for item in ITEMS}
+            scores = {item: v for item, v in scores.items() if v}
+            means = {item: stats.aggregates({"x": np.array(list(v.values()))}, reps)["x"]
+                     ["mean"]._asdict() for item, v in scores.items()}
+            table.setdefault(world, {})[method] = {
+                "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
+                                                     scores.items()}, "means": means}
+    claims = []
+    for method, entry in table.get(GENERATED, {}).items():
+        name = stats.NAMES.get(method, method)
+        held = entry["scores"].get(HELDOUT)
+        if held:
+            interval = stats.Interval(**entry["means"][HELDOUT])
+            claims.append({"method": method, "claim": f"{name} trained on generated rooms: "
+                           f"held-out success >= {HELDOUT_GOAL:.0%}", "quantity": "mean",
+                           "interval": interval._asdict(), "seeds": [len(held)],
+                           "verdict": stats.bound_verdict(interval, HELDOUT_GOAL, False,
+                                                          (len(held),))})
+        for room in PAPER_WORLDS:
+            own = table.get(room, {}).get(method)
+            for protocol in PROTOCOLS:
+                item = f"{room}/{protocol}"
+                if not own or item not in own["scores"] or item not in entry["scores"]:
+                    continue
+                a, b = own["scores"][item], entry["scores"][item]
+                loss = stats.mean_difference(a, b, reps)
+                claims.append({"method": method, "claim": f"{name} in {room} ({protocol} "
+                               f"protocol): generated rooms lose <= {MAX_LOSS * 100:.0f} points "
+                               f"against {room} itself", "quantity": "loss",
+                               "interval": loss._asdict(), "seeds": [len(a), len(b)],
+                               "verdict": stats.bound_verdict(loss, MAX_LOSS, True,
+                                                              (len(a), len(b)))})
+    return {"table": table, "claims": claims}
+
+
+def _cell(interval: dict | None, seeds: int) -> str:
+    from pdsac_learner.evaluation.stats import percent
+
+    return percent(interval, seeds)
+
+
+def markdown(statistics: dict, heading: str = "##") -> list[str]:
+    """The "rooms never seen" section (a markdown heading of level `heading`): every suite
+    item per training world and method, then the claims."""
+    from pdsac_learner.evaluation.stats import NAMES
+
+    worlds_first = (*PAPER_WORLDS, GENERATED)
+    by_world = lambda w: (worlds_first.index(w) if w in worlds_first else 9, w)  # noqa: E731
+    by_method = lambda m: (list(NAMES).index(m) if m in NAMES else 9, m)  # noqa: E731
+
+    table = statistics.get("table", {})
+    if not table:
+        return []
+    items = [i for i in ITEMS if any(i in e["means"] for ms in table.values()
+                                     for e in ms.values())]
+    heads = [("held-out rooms (mean)" if i == HELDOUT else i.replace("/", ", ")) for i in items]
+    md = [f"{heading} Rooms never seen: the generalisation suite (issue 22)", "",
+          "Each run's final policy on the paper's rooms, env 2 with its pillars moved "
+          "(env2_moved) and the 20 held-out rooms (navigation protocol, 100 episodes each); "
+          "mean success % over training seeds [95 % CI] (docs/worlds.md). \"trained on "
+          f"{GENERATED}\": a fresh generated room per episode.", "",
+          "| trained on | method | seeds | " + " | ".join(heads) + " |",
+          "|---|---|---|" + "---:|" * len(items)]
+    for world in sorted(table, key=by_world):
+        for method in sorted(table[world], key=by_method):
+            e = table[world][method]
+            cells = [_cell(e["means"].get(i), len(e["scores"].get(i, []))) for i in items]
+            md.append(f"| {world} | {NAMES.get(method, method)} | "
+                      f"{', '.join(map(str, e['seeds']))} | " + " | ".join(cells) + " |")
+    if statistics.get("claims"):
+        md += ["", "Issue 22's claims (holds: the whole 95 % CI meets the bound; refuted: none "
+               "of it; docs/statistics.md):", "",
+               "| claim | seeds | estimate % [95 % CI] | verdict |", "|---|---|---:|---|"]
+        for c in statistics["claims"]:
+            seeds = " vs ".join(map(str, c["seeds"]))
+            md.append(f"| {c['claim']} | {seeds} | {c['quantity']} "
+                      f"{_cell(c['interval'], min(c['seeds']))} | {c['verdict']} |")
+    return md
 
 
 def main(argv: list[str] | None = None) -> int:

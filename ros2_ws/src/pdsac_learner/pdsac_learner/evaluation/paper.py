@@ -90,6 +90,15 @@ def _order(world: str, method: str) -> tuple:
     return (w, world, m, method)
 
 
+def sorted_worlds(names) -> list[str]:
+    """The paper's worlds in its order, then the others (generated rooms: random) by name."""
+    return sorted(names, key=lambda w: (WORLDS.index(w) if w in WORLDS else 9, w))
+
+
+def sorted_methods(names) -> list[str]:
+    return sorted(names, key=lambda m: (METHODS.index(m) if m in METHODS else 9, m))
+
+
 def seed_of(folder: Path) -> int | None:
     """N of a seed<N> folder; None for anything else (e.g. seed0.incomplete-<time>)."""
     name = folder.name

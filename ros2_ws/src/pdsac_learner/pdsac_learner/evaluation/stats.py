@@ -20,6 +20,12 @@ API:
         profile (fraction of runs with success > tau) and its CI band.
     curve(by_updates {updates: {method: float[seeds]}}) -> {method: (updates int[n],
         Interval arrays float[3, n])}: the IQM at each update count with its CI.
+    mean_difference(x float[seeds], y float[seeds]) -> Interval: mean(x) - mean(y), x and y
+        independent groups of seeds (stratified bootstrap of each).
+    percent(interval dict | None, seeds) -> str: "point [low, high]" in %, "point (1 seed)",
+        or "-" (the report's cells).
+    bound_verdict(interval, bound, at_most, seeds) -> "holds" | "refuted" | "inconclusive" |
+        "too few seeds": the claim "the quantity is <= bound" (at_most) or ">= bound".
 
 Verdict rule (from the probability-of-improvement interval [low, high] of better over worse):
     holds         low > 0.5, or for a non-strict relation (>=) low >= 0.5 (a tie in every
@@ -29,6 +35,8 @@ Verdict rule (from the probability-of-improvement interval [low, high] of better
     too few seeds either method has fewer than MIN_SEEDS (3) seeds: a bootstrap over one or two
                   runs has (nearly) no spread, so its interval would look certain; one seed is
                   an anecdote whatever the numbers say
+The same rule for a bound (bound_verdict, e.g. "held-out success >= 90 %"): holds when the
+whole interval meets the bound, refuted when none of it does, inconclusive otherwise.
 """
 
 from __future__ import annotations
@@ -157,3 +165,37 @@ def curve(by_updates: dict[int, dict[str, np.ndarray]], reps: int = REPS) -> dic
             points.setdefault(method, []).append((updates, *est["iqm"]))
     return {m: (np.array([p[0] for p in v], dtype=np.int64),
                 np.array([p[1:] for p in v], dtype=np.float64).T) for m, v in points.items()}
+
+
+def mean_difference(x, y, reps: int = REPS) -> Interval:
+    """mean(x) - mean(y) with its CI; x and y are resampled independently (two groups of
+    training seeds, e.g. runs trained in two ways)."""
+    from rliable import library
+
+    pair = {"x,y": (_matrix(x), _matrix(y))}
+    with _seeded():
+        points, cis = library.get_interval_estimates(
+            pair, lambda a, b: float(np.mean(a) - np.mean(b)), reps=reps,
+            confidence_interval_size=CONFIDENCE)
+    return Interval(float(points["x,y"]), float(np.ravel(cis["x,y"])[0]),
+                    float(np.ravel(cis["x,y"])[1]))
+
+
+def bound_verdict(interval: Interval, bound: float, at_most: bool,
+                  seeds: tuple[int, ...] = (MIN_SEEDS,)) -> str:
+    """The claim "quantity <= bound" (at_most) or ">= bound", judged from its interval."""
+    if min(seeds) < MIN_SEEDS:
+        return "too few seeds"
+    inside = interval.high <= bound if at_most else interval.low >= bound
+    outside = interval.low > bound if at_most else interval.high < bound
+    return "holds" if inside else "refuted" if outside else "inconclusive"
+
+
+def percent(interval: dict | None, seeds: int = 2) -> str:
+    """point [low, high] in % (an Interval as a dict); one seed has no interval, so it shows
+    none."""
+    if not interval:
+        return "-"
+    if seeds < 2:
+        return f"{100 * interval['point']:.1f} (1 seed)"
+    return f"{100 * interval['point']:.1f} [{100 * interval['low']:.1f}, {100 * interval['high']:.1f}]"

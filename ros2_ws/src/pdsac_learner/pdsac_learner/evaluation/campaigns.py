@@ -1,0 +1,132 @@
+"""docs/results.md and the README's headline table from every campaign (results folder) a
+campaigns file lists: `make results`.
+
+    python -m pdsac_learner.evaluation.campaigns results/campaigns.yaml [--out docs/results.md]
+        [--readme README.md] [--reps 2000] [--no-figures]
+
+The campaigns file (results/campaigns.yaml; YAML):
+    campaigns:                 in the order docs/results.md and the README show them
+      - folder: medium-paced2  a scripts/reproduce.sh results folder, relative to the file
+        title: ...             its section heading in docs/results.md
+        label: 30k updates     (optional) names it in the README's verdict lines
+        commands: [...]        the reproduce.sh command lines that made it (cited; a folder
+                               may take several, e.g. other worlds and methods into one folder)
+Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
+runs (statistics.json, the figures), then docs/results.md (every campaign's report, one section
+each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
+(headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
+README): one line, exit 2, nothing written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.evaluation import report, stats
+from pdsac_learner.evaluation.headline import headline, replace_headline
+
+TITLE = "# Results: the paper's question, with confidence intervals"
+
+
+@dataclass(frozen=True)
+class Campaign:
+    folder: Path
+    title: str
+    label: str
+    commands: tuple[str, ...]
+
+
+def load(path: Path) -> list[Campaign]:
+    """The campaigns of a campaigns file (ValueError naming the file and entry when bad)."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ValueError(f"{path}: not YAML ({' '.join(str(err).split())})") from err
+    items = data.get("campaigns") if isinstance(data, dict) else None
+    if not isinstance(items, list) or not items:
+        raise ValueError(f"{path}: needs a non-empty list `campaigns:`")
+    out = []
+    for i, item in enumerate(items):
+        where = f"{path}: campaigns[{i}]"
+        if not isinstance(item, dict):
+            raise ValueError(f"{where} is not a mapping")
+        unknown = set(item) - {"folder", "title", "label", "commands"}
+        if unknown:
+            raise ValueError(f"{where}: unknown key {sorted(unknown)[0]!r}")
+        for key in ("folder", "title"):
+            if not isinstance(item.get(key), str) or not item[key].strip():
+                raise ValueError(f"{where}: `{key}` must be a non-empty string")
+        commands = item.get("commands", [])
+        if not isinstance(commands, list) or not all(isinstance(c, str) for c in commands):
+            raise ValueError(f"{where}: `commands` must be a list of strings")
+        folder = path.parent / item["folder"]
+        if not folder.is_dir():
+            raise ValueError(f"{where}: results folder {folder} does not exist")
+        out.append(Campaign(folder, item["title"].strip(), str(item.get("label", "")).strip(),
+                            tuple(" ".join(c.split()) for c in commands)))
+    return out
+
+
+def _made_by(commands: tuple[str, ...]) -> str:
+    return " and ".join(f"`{c}`" for c in commands)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="campaigns", description=__doc__.split("\n\n")[0])
+    parser.add_argument("campaigns", type=Path, help="campaigns file (results/campaigns.yaml)")
+    parser.add_argument("--out", type=Path, default=Path("docs/results.md"))
+    parser.add_argument("--readme", type=Path, help="a markdown file with the headline markers")
+    parser.add_argument("--reps", type=int, default=stats.REPS, help="bootstrap resamples")
+    parser.add_argument("--no-figures", action="store_true")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        if args.reps < 100:
+            raise ValueError(f"--reps must be >= 100, got {args.reps}")
+        campaigns = load(args.campaigns)
+        readme_text = None
+        if args.readme is not None:
+            readme_text = args.readme.read_text()
+            replace_headline(readme_text, "", str(args.readme))
+        docs, parts, written = [], [], []
+        for c in campaigns:
+            doc = report.build(c.folder, args.reps)
+            name = os.path.relpath(c.folder).replace(os.sep, "/")
+            doc["source"] = f"`{name}/`" + (f", made by {_made_by(c.commands)}"
+                                            if c.commands else "")
+            if c.label:
+                doc["label"] = c.label
+            docs.append(doc)
+            figures = ([] if args.no_figures
+                       else report.write_figures(doc, c.folder / "figures", args.reps))
+            written += [write_text_atomic(c.folder / "statistics.json",
+                                          json.dumps(doc, indent=1)), *figures]
+            made = (f"Made by {_made_by(c.commands)}, in `{name}/`." if c.commands
+                    else f"In `{name}/`.")
+            parts += [f"## {c.title}", "", made, "",
+                      report.markdown(doc, "", figures, args.out.parent, depth=1)]
+        md = [TITLE, "", f"Generated by `make results` (`python -m "
+              f"pdsac_learner.evaluation.campaigns {args.campaigns.as_posix()}`) from the "
+              "committed results of each campaign below; every number is in its folder's "
+              "statistics.json.", "", *parts]
+        written.append(write_text_atomic(args.out, "\n".join(md)))
+        if readme_text is not None:
+            written.append(write_text_atomic(args.readme, replace_headline(
+                readme_text, headline(docs), str(args.readme))))
+    except (OSError, ValueError, KeyError) as err:
+        print(f"campaigns: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

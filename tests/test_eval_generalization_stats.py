@@ -1,0 +1,149 @@
+"""Issue 22's statistics over seeds (the generalisation suite's JSON of each run), its claims,
+the README's headline with a "rooms never seen" column and a generated-rooms row, and
+docs/results.md made from several campaigns (pdsac_learner.evaluation.campaigns)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from pdsac_learner.evaluation import campaigns, generalization, headline, report, stats
+from pdsac_learner.evaluation.stats import Interval
+
+REPS = 300
+
+
+def test_mean_difference_of_two_groups_of_seeds():
+    assert stats.mean_difference([1.0, 1.0, 1.0], [0.5, 0.5], REPS) == Interval(0.5, 0.5, 0.5)
+    d = stats.mean_difference([1.0, 0.5, 0.75], [0.25, 0.25, 0.25], REPS)
+    assert d.point == pytest.approx(0.5) and 0.25 <= d.low < 0.5 < d.high <= 0.75
+
+
+@pytest.mark.parametrize("interval, bound, at_most, expected", [
+    (Interval(0.94, 0.92, 0.96), 0.9, False, "holds"),
+    (Interval(0.90, 0.90, 0.95), 0.9, False, "holds"),  # the bound itself meets ">="
+    (Interval(0.80, 0.70, 0.89), 0.9, False, "refuted"),
+    (Interval(0.90, 0.85, 0.95), 0.9, False, "inconclusive"),
+    (Interval(-0.08, -0.25, 0.0), 0.05, True, "holds"),
+    (Interval(0.23, 0.18, 0.28), 0.05, True, "refuted"),
+    (Interval(0.05, 0.00, 0.10), 0.05, True, "inconclusive"),
+])  # fmt: skip
+def test_bound_verdict(interval, bound, at_most, expected):
+    assert stats.bound_verdict(interval, bound, at_most) == expected
+    assert stats.bound_verdict(interval, bound, at_most, (3, 2)) == "too few seeds"
+
+
+def _suite_json(folder, paper_env2, nav_env2, heldout, updates=100000):
+    folder.mkdir(parents=True)
+    results = [{"world": "env2", "protocol": "paper", "success_rate": paper_env2},
+               {"world": "env2", "protocol": "navigation", "success_rate": nav_env2},
+               {"world": "heldout/room00", "protocol": "navigation", "success_rate": heldout}]
+    (folder / "generalization.json").write_text(json.dumps({
+        "updates": updates, "results": results,
+        "heldout": {"rooms": 1, "success_rate_mean": heldout}}))
+
+
+def _fake_suite(root):
+    """PDSAC-P trained in env2 (paper 100/100/75, navigation 30-40, held out 40-60) and on
+    generated rooms (paper 100, navigation 10-14, held out 92-96), three seeds each."""
+    for seed in range(3):
+        _suite_json(root / "eval" / "env2" / "pdsac-p" / f"seed{seed}",
+                    (100.0, 100.0, 75.0)[seed], 30.0 + 5 * seed, 40.0 + 10 * seed)
+        _suite_json(root / "eval" / "random" / "pdsac-p" / f"seed{seed}",
+                    100.0, 10.0 + 2 * seed, 92.0 + 2 * seed)
+
+
+def test_statistics_and_claims_from_the_suite_of_each_run(tmp_path):
+    _fake_suite(tmp_path)
+    doc = generalization.statistics(tmp_path, REPS)
+    env2 = doc["table"]["env2"]["pdsac-p"]
+    assert env2["seeds"] == [0, 1, 2] and env2["scores"]["env2/paper"] == [1.0, 1.0, 0.75]
+    assert env2["means"]["heldout"]["point"] == pytest.approx(0.5)
+    assert "env3/paper" not in env2["scores"]  # no such entry: no number, not a zero
+    claims = {c["claim"]: c for c in doc["claims"]}
+    held = claims["PDSAC-P trained on generated rooms: held-out success >= 90%"]
+    assert held["verdict"] == "holds" and held["interval"]["low"] >= 0.92 - 1e-9
+    paper = claims["PDSAC-P in env2 (paper protocol): generated rooms lose <= 5 points against "
+                   "env2 itself"]
+    assert paper["interval"]["point"] == pytest.approx(-1 / 12) and paper["verdict"] == "holds"
+    nav = claims["PDSAC-P in env2 (navigation protocol): generated rooms lose <= 5 points "
+                 "against env2 itself"]
+    assert nav["interval"]["point"] == pytest.approx(0.23) and nav["verdict"] == "refuted"
+    assert len(claims) == 3  # env1 / env3: no run trained there, so no comparison
+    md = "\n".join(generalization.markdown(doc))
+    assert "| trained on | method | seeds | env2, paper | env2, navigation | held-out rooms " \
+           "(mean) |" in md
+    assert "| random | PDSAC-P | 0, 1, 2 | 100.0 [100.0, 100.0] | 12.0 [10.0, 14.0] | " \
+           "94.0 [92.0, 96.0] |" in md
+    assert "| loss 23.0 [" in md and "| refuted |" in md
+
+
+def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
+    _fake_suite(tmp_path)
+    doc = report.build(tmp_path, REPS)
+    doc["source"] = "`x/`"
+    block = headline.headline(doc)
+    lines = block.splitlines()
+    assert "rooms never seen (20 held-out rooms, navigation)" in lines[0]
+    assert "| random | PDSAC-P | 100k | - | - | - | 94.0 [92.0, 96.0] | 3 (0, 1, 2) |" in lines
+    assert any(line.startswith("Rooms never seen (issue 22): PDSAC-P trained on generated "
+                               "rooms: held-out success >= 90%: holds;") for line in lines)
+
+
+def _campaign_folder(root, world_seeds):
+    for seed in world_seeds:
+        folder = root / "eval" / "env2" / "sac" / f"seed{seed}"
+        folder.mkdir(parents=True)
+        for stem in ("eval_env2", "navigation_env2"):
+            (folder / f"{stem}.json").write_text(json.dumps(
+                {"summary": {"success_rate": 25.0 * seed}, "extra": {"updates": 30000}}))
+
+
+def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
+    _campaign_folder(tmp_path / "results" / "a", [0, 1, 2])
+    _fake_suite(tmp_path / "results" / "b")
+    spec = tmp_path / "results" / "campaigns.yaml"
+    spec.write_text("campaigns:\n"
+                    "  - {folder: a, title: Campaign A, label: 30k, commands: [make a]}\n"
+                    "  - folder: b\n    title: Campaign B\n    label: 100k\n"
+                    "    commands: [make b1, make   b2]\n")
+    readme = tmp_path / "README.md"
+    readme.write_text(f"top\n{headline.HEADLINE_BEGIN}\nold\n{headline.HEADLINE_END}\nend\n")
+    out = tmp_path / "docs" / "results.md"
+    assert campaigns.main([str(spec), "--out", str(out), "--readme", str(readme), "--reps",
+                           str(REPS), "--no-figures"]) == 0
+    md = out.read_text()
+    assert md.index("## Campaign A") < md.index("## Campaign B")
+    assert "Made by `make b1` and `make b2`," in md
+    assert "### The paper's protocol, next to the paper" in md
+    assert "### Rooms never seen: the generalisation suite (issue 22)" in md
+    docs = [json.loads((tmp_path / "results" / n / "statistics.json").read_text())
+            for n in ("a", "b")]
+    text = readme.read_text()
+    block = text[text.index(headline.HEADLINE_BEGIN) + len(headline.HEADLINE_BEGIN) + 1:
+                 text.index(headline.HEADLINE_END)]
+    assert block == headline.headline(docs) and text.endswith(f"{headline.HEADLINE_END}\nend\n")
+    assert "| env2 | SAC | 30k | 0.00 | 25.0 [0.0, 50.0] |" in block
+    assert "Verdicts in" not in block  # one method: no relation
+    assert "made by `make a`; `" in block and "made by `make b1` and `make b2`;" in block
+
+
+@pytest.mark.parametrize("text, message", [
+    ("campaigns: []\n", "needs a non-empty list `campaigns:`"),
+    ("campaigns:\n  - {folder: a}\n", "campaigns[0]: `title` must be a non-empty string"),
+    ("campaigns:\n  - {folder: nope, title: T}\n", "results folder"),
+    ("campaigns:\n  - {folder: a, title: T, colour: red}\n", "unknown key 'colour'"),
+    ("campaigns: [\n", "not YAML"),
+])
+def test_campaigns_bad_file_is_one_line(tmp_path, text, message):
+    (tmp_path / "a").mkdir()
+    spec = tmp_path / "campaigns.yaml"
+    spec.write_text(text)
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.campaigns",
+                           str(spec), "--out", str(tmp_path / "r.md")],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert proc.stderr.startswith("campaigns: ") and message in proc.stderr
+    assert not (tmp_path / "r.md").exists()
