@@ -56,6 +56,9 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
                        gets what the 2 cores give (default: off; out: results/<budget>-paced<D>)
   --train-arg ARG      extra argument for scripts/train.sh (repeatable), e.g.
                        --train-arg --param --train-arg replay_ratio:=0.5
+  --sim-param K:=V     simulator setting of training and of every evaluation (repeatable),
+                       e.g. vertical_rangefinders:=true (the policy's sensors: its evaluations
+                       must see them too); recorded in train_args.txt like --train-arg
   -h, --help           this text
 
 Layout of the results folder: runs/<world>/<method>/seed<N>/ (train.sh run directories:
@@ -86,7 +89,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUDGET=small UPDATES="" WORLDS=env1,env2,env3 METHODS=sac,sac-p,pdsac,pdsac-p OUT=""
 TRIALS=25 EVAL_SEED=0 SEEDS=0 BACKEND=inprocess TRAIN_ARGS=() PACE="" PACE_ARGS=()
 PROTOCOLS=paper,navigation,navigation-noise COMMIT=false REPORT_REPS=2000
-GENERALIZATION=false GEN_ROOMS=""
+GENERALIZATION=false GEN_ROOMS="" SIM_ARGS=()
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)"; }
 is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 
@@ -104,6 +107,8 @@ while [ $# -gt 0 ]; do
     --seed) die "--seed is ambiguous: --seeds LIST (training) or --eval-seed S (evaluation)" ;;
     --backend) need_value "$@"; BACKEND="$2"; shift 2 ;;
     --train-arg) need_value "$@"; TRAIN_ARGS+=("$2"); shift 2 ;;
+    --sim-param) need_value "$@"; [[ "$2" =~ ^[a-z_]+:=.+$ ]] \
+        || die "--sim-param wants KEY:=VALUE, got '$2'"; SIM_ARGS+=(--sim-param "$2"); shift 2 ;;
     --explorer-steps-per-update) need_value "$@"; PACE="$2"; shift 2 ;;
     --protocols) need_value "$@"; PROTOCOLS="$2"; shift 2 ;;
     --commit-results) COMMIT=true; shift ;;
@@ -174,7 +179,7 @@ fi
 # The train.sh arguments of the folder's runs: a rerun with others would mix two settings in one
 # table (a folder from before this record, or none yet, was trained with none).
 ARGS_FILE="$OUT/train_args.txt"
-wanted=$(printf '%s\n' "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" | sed '/^$/d')
+wanted=$(printf '%s\n' "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}" | sed '/^$/d')
 if [ -f "$ARGS_FILE" ]; then had=$(cat "$ARGS_FILE"); else had=""; fi
 if [ "$had" != "$wanted" ] && { [ -f "$ARGS_FILE" ] || [ -d "$OUT/runs" ]; }; then
   die "$OUT was trained with other train.sh arguments ('$(echo $had)', now '$(echo $wanted)'; $ARGS_FILE); give the same ones or another --out"
@@ -200,6 +205,7 @@ COMMAND="scripts/reproduce.sh --budget $BUDGET --updates $UPDATES --worlds $WORL
 [ "$PROTOCOLS" = paper ] && COMMAND+=" --protocols paper"  # the old command line otherwise
 [ "$PROTOCOLS" != paper ] && [ "$PROTOCOLS" != paper,navigation,navigation-noise ] && COMMAND+=" --protocols $PROTOCOLS"
 for a in "${TRAIN_ARGS[@]}"; do COMMAND+=" --train-arg $a"; done
+for ((i = 1; i < ${#SIM_ARGS[@]}; i += 2)); do COMMAND+=" --sim-param ${SIM_ARGS[i]}"; done
 $GENERALIZATION && COMMAND+=" --generalization${GEN_ROOMS:+ --generalization-rooms $GEN_ROOMS}"
 
 newest_checkpoint() {  # newest_checkpoint RUN_DIR -> path of the highest-update checkpoint
@@ -284,7 +290,7 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: $what: training for $UPDATES updates"
         timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
           --seed "$seed" --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" \
-          "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}"
+          "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}"
         ckpt=$(newest_checkpoint "$run" || true)
         [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
       fi
@@ -302,7 +308,7 @@ for world in "${WORLD_LIST[@]}"; do
           --checkpoint "$ckpt" --world "$world" --backend "$backend" \
           --protocol "${protocol%-noise}" "${robust[@]}" \
           --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --out "$eval_dir" --label "$method" \
-          --no-plot
+          --no-plot "${SIM_ARGS[@]}"
       done
       # Every kept checkpoint on the same protocols: the ordering at equal updates along the way.
       swept=true
@@ -318,7 +324,7 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: $what: evaluating every checkpoint (${PROTOCOL_LIST[*]})"
         timed checkpoints "$(checkpoint_updates "$ckpt")" python -m pdsac_learner.evaluation.sweep \
           "$run" --world "$world" --trials-per-target "$TRIALS" --seed "$EVAL_SEED" --no-plot \
-          --protocols "$PROTOCOLS"
+          --protocols "$PROTOCOLS" "${SIM_ARGS[@]}"
       fi
       if $GENERALIZATION; then  # the final checkpoint on the rooms it was and was not trained in
         gen="$eval_dir/generalization.json"
@@ -329,7 +335,7 @@ for world in "${WORLD_LIST[@]}"; do
           timed generalization "$(checkpoint_updates "$ckpt")" \
             python -m pdsac_learner.evaluation.generalization --checkpoint "$ckpt" \
             --out "$eval_dir" --seed "$EVAL_SEED" --trials-per-target "$TRIALS" \
-            --label "$method" ${GEN_ROOMS:+--rooms "$GEN_ROOMS"}
+            --label "$method" ${GEN_ROOMS:+--rooms "$GEN_ROOMS"} "${SIM_ARGS[@]}"
         fi
       fi
       printf '{"updates": %s, "checkpoint": "%s", "protocols": "%s"}\n' \

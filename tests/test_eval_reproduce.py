@@ -5,6 +5,7 @@ to evaluation, the table and the figures)."""
 from __future__ import annotations
 
 import csv
+import json
 import math
 import subprocess
 from pathlib import Path
@@ -306,3 +307,47 @@ def test_ordering_table_from_checkpoint_evaluations_and_final_rows(tmp_path):
         "PDSAC-P >= PDSAC fails (37.5 vs 50) |")
     by_updates[("env3", 10000)]["pdsac"] = {0: 12.5, 1: 25.0}  # PDSAC > SAC-P: no SAC-P
     assert "| 18.8 (12.5, 25) | 37.5 (75, 0) | holds |" in ordering_table(by_updates)
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(400)
+def test_reproduce_sim_param_reaches_training_record_and_every_evaluation(tmp_path):
+    """--sim-param vertical_rangefinders:=true: a policy with the two extra ranges is scored on
+    the paper protocol, its checkpoints and the suite (each would refuse its observation size
+    without the setting), and the folder's record keeps the setting."""
+    sim = {"vertical_rangefinders": True}
+    run = tmp_path / "runs" / "env1" / "sac" / "seed0"
+    (run / "checkpoints").mkdir(parents=True)
+    cfg = load_config("sac", overrides={"actor_hidden": [16], "critic_hidden": [16]})
+    agent = Agent(cfg, make_task("env1", sim).obs_dim, 3)
+    with torch.no_grad():
+        agent.policy.net[-1].weight.zero_()
+        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+    agent.updates = 5
+    save_checkpoint(run / "checkpoints" / "ckpt_000000005.pt", agent)
+    # The record a training with the setting leaves (a fabricated run has none).
+    (tmp_path / "train_args.txt").write_text("--sim-param\nvertical_rangefinders:=true\n")
+    proc = subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+         "--trials-per-target", "1", "--protocols", "paper", "--report-reps", "200",
+         "--sim-param", "vertical_rangefinders:=true", "--generalization",
+         "--generalization-rooms", "1", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=380, cwd=ROOT)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    # Without the setting the same folder is refused: the runs were trained with it.
+    again = subprocess.run(["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1",
+                            "--methods", "sac", "--out", str(tmp_path)],
+                           capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert again.returncode == 2 and "now ''" in again.stderr
+    final = json.loads((tmp_path / "eval/env1/sac/seed0/eval_env1.json").read_text())
+    assert final["summary"]["collision_rate"] == 100.0  # it flew: the climber hits the ceiling
+    per_ckpt = list(csv.DictReader(open(run / "eval" / "checkpoints_env1.csv")))
+    assert [(r["updates"], float(r["collision_rate"])) for r in per_ckpt] == [("5", 100.0)]
+    suite = json.loads((tmp_path / "eval/env1/sac/seed0/generalization.json").read_text())
+    assert suite["sim_params"] == sim and suite["heldout"]["collision_rate_mean"] == 100.0
+    assert "--sim-param vertical_rangefinders:=true" in (tmp_path / "results.md").read_text()
+    bad = subprocess.run(["bash", str(SCRIPT), "--sim-param", "vertical", "--out",
+                          str(tmp_path / "x")], capture_output=True, text=True, timeout=30,
+                         cwd=ROOT)
+    assert bad.returncode == 2 and bad.stderr.strip() == (
+        "reproduce.sh: --sim-param wants KEY:=VALUE, got 'vertical'")

@@ -56,6 +56,7 @@ from pdsac_learner.evaluation.loop import (  # noqa: F401
     evaluate,
     format_row,
     make_task,
+    parse_sim_params,
     run_trial,
     summarize,
     world_configs,
@@ -171,20 +172,6 @@ def params_from_cli(argv: list[str]) -> dict:
         params["sim_params"] = " ".join([params["sim_params"], *args.sim_param]).strip()
     params["label"] = args.label
     return params
-
-
-def parse_sim_params(text: str) -> dict:
-    """'key:=value key:=value' -> {key: value}, values parsed as YAML like `-p` does."""
-    out = {}
-    for item in text.split():
-        key, sep, value = item.partition(":=")
-        if not sep or not key:
-            raise EvaluationError(f"simulator setting {item!r} is not KEY:=VALUE")
-        try:
-            out[key] = yaml.safe_load(value)
-        except yaml.YAMLError:
-            out[key] = value
-    return out
 
 
 def _protocol(params: dict, world_name: str, sim_params: dict, targets):

@@ -3,6 +3,8 @@ in and rooms it has never seen.
 
     python -m pdsac_learner.evaluation.generalization --checkpoint CKPT [--out DIR]
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
+        [--sim-param KEY:=VALUE ...]   (the settings the policy was trained with, e.g. its
+                                        vertical_rangefinders; every evaluation gets them)
 
 The suite (SUITE_WORLDS; each entry one in-process evaluation through
 pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
@@ -12,7 +14,8 @@ pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
     heldout/room00..19 the held-out rooms (hydrone_sim.heldout; for scoring only), the
                        navigation protocol (100 committed episodes each); --rooms N: the first N
 Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomically:
-    checkpoint, updates, method, label, seed, trials_per_target, rooms, wall_seconds, steps,
+    checkpoint, updates, method, label, seed, trials_per_target, rooms, sim_params,
+    wall_seconds, steps,
     results: [{world, protocol, trials, success_rate, collision_rate, timeout_rate,
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
                steps, seconds}, ...]  (rates in %, one entry per world and protocol)
@@ -22,8 +25,8 @@ Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomical
 episodes, so also the rate over all of them), and prints a table. Bad input: one line, exit 2.
 
 API: SUITE_WORLDS, heldout_keys(n), suite(rooms) -> [(world, protocol)],
-     score(policy, rooms=20, seed=0, trials_per_target=25, echo=None) -> dict (the JSON's
-     results and heldout), main(argv).
+     score(policy, rooms=20, seed=0, trials_per_target=25, echo=None, sim_params=None) -> dict
+     (the JSON's results and heldout), main(argv).
 
 Over training seeds (a reproduce.sh results folder scored with --generalization; the report's
 "rooms never seen" section, pdsac_learner.evaluation.report):
@@ -97,7 +100,7 @@ def heldout_summary(entries: list[dict]) -> dict:
 
 
 def score(policy, rooms: int | None = None, seed: int = 0, trials_per_target: int = 25,
-          echo=None) -> dict:
+          echo=None, sim_params: dict | None = None) -> dict:
     """Runs the suite on a policy: {results: [...], heldout: {...}} (module docstring);
     echo(entry) is called as each evaluation is done."""
     from pdsac_learner.evaluation.sweep import evaluate_variant
@@ -105,7 +108,7 @@ def score(policy, rooms: int | None = None, seed: int = 0, trials_per_target: in
     entries = []
     for world, protocol in suite(rooms):
         started = time.monotonic()
-        ev = evaluate_variant(policy, world, protocol, trials_per_target, seed)
+        ev = evaluate_variant(policy, world, protocol, trials_per_target, seed, sim_params)
         entries.append(_entry(world, protocol, ev, time.monotonic() - started))
         if echo:
             echo(entries[-1])
@@ -261,30 +264,35 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trials-per-target", type=int, default=25,
                         help="the paper protocol's trials per target")
     parser.add_argument("--label", default="", help="method name in the JSON")
+    parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
+                        help="simulator setting the policy was trained with (repeatable)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         from pdsac_learner.atomic import write_text_atomic
-        from pdsac_learner.evaluation.loop import make_task
+        from pdsac_learner.evaluation.loop import make_task, parse_sim_params
         from pdsac_learner.evaluation.policies import CheckpointPolicy
+
+        sim_params = parse_sim_params(args.sim_param)
 
         heldout_keys(args.rooms)  # bad --rooms before any work
         if args.trials_per_target < 1:
             raise EvaluationError(f"--trials-per-target must be >= 1, got "
                                   f"{args.trials_per_target}")
         checkpoint = Path(args.checkpoint).expanduser()
-        task = make_task(PAPER_WORLDS[0])  # every suite world has the same observation
+        task = make_task(PAPER_WORLDS[0], sim_params)  # every suite world: the same obs
         policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
         out = args.out or checkpoint.parent / "eval"
         print(HEADER, flush=True)
         started = time.monotonic()
         scored = score(policy, args.rooms, args.seed, args.trials_per_target,
-                       echo=lambda e: print(format_entry(e), flush=True))
+                       echo=lambda e: print(format_entry(e), flush=True), sim_params=sim_params)
         seconds = time.monotonic() - started
         held = scored["heldout"]
         doc = {"checkpoint": str(checkpoint), "updates": policy.updates,
                "method": policy.config.get("method", ""), "label": args.label,
                "seed": args.seed, "trials_per_target": args.trials_per_target,
-               "rooms": held["rooms"], "wall_seconds": round(seconds, 1),
+               "rooms": held["rooms"], "sim_params": sim_params,
+               "wall_seconds": round(seconds, 1),
                "steps": sum(e["steps"] for e in scored["results"]), **scored}
         path = write_text_atomic(out / FILE_NAME, json.dumps(_json_safe(doc), indent=1) + "\n")
     except (EvaluationError, OSError) as err:

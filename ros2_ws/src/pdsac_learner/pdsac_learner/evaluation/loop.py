@@ -140,6 +140,23 @@ def world_configs(world_arg: str, sim_params: dict | None = None):
     return world, sim_cfg, task_cfg
 
 
+def parse_sim_params(text: str | Sequence[str]) -> dict:
+    """'key:=value key:=value' (or a list of such items) -> {key: value}, values parsed as
+    YAML like `-p` does."""
+    import yaml
+
+    out = {}
+    for item in (text.split() if isinstance(text, str) else text):
+        key, sep, value = item.partition(":=")
+        if not sep or not key:
+            raise EvaluationError(f"simulator setting {item!r} is not KEY:=VALUE")
+        try:
+            out[key] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            out[key] = value
+    return out
+
+
 def make_task(world_arg: str, sim_params: dict | None = None):
     """The evaluation NavTask of a world (the paper's reward: shaping off)."""
     from hydrone_sim.task import NavTask

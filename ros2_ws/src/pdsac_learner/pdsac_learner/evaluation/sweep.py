@@ -28,7 +28,7 @@ import sys
 from pathlib import Path
 
 from pdsac_learner.csv_log import read_rows
-from pdsac_learner.evaluation.loop import Evaluation, evaluate, make_task
+from pdsac_learner.evaluation.loop import Evaluation, evaluate, make_task, parse_sim_params
 from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.paper import paper_name
 from pdsac_learner.evaluation.policies import CheckpointPolicy
@@ -60,12 +60,14 @@ def train_minutes(updates: int, times: list[tuple[int, float]], start: float) ->
 
 
 def evaluate_variant(policy, world: str, variant: str = "paper", trials_per_target: int = 25,
-                     seed: int = 0) -> Evaluation:
-    """One policy on one protocol variant (paper, navigation, <protocol>-noise), in-process."""
+                     seed: int = 0, sim_params: dict | None = None) -> Evaluation:
+    """One policy on one protocol variant (paper, navigation, <protocol>-noise), in-process;
+    sim_params: the simulator settings the policy was trained with (e.g. its sensors), under
+    the variant's own (the noise of -noise)."""
     protocol, robust = split_variant(variant)
     try:
-        spec = protocol_spec(protocol, world_key(make_task(world).world), robust,
-                             trials_per_target=trials_per_target)
+        spec = protocol_spec(protocol, world_key(make_task(world, sim_params).world), robust,
+                             sim_params=sim_params, trials_per_target=trials_per_target)
     except ProtocolError as err:
         raise EvaluationError(" ".join(str(err).split())) from None
     return evaluate(policy, world, trials_per_target=spec.trials_per_target, seed=seed,
@@ -80,10 +82,10 @@ def table_name(variant: str, world_name: str) -> str:
 
 def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
                  trials_per_target: int = 25, seed: int = 0,
-                 echo=None, variants: tuple[str, ...] = ("paper",)
-                 ) -> tuple[dict[str, list[dict]], str]:
+                 echo=None, variants: tuple[str, ...] = ("paper",),
+                 sim_params: dict | None = None) -> tuple[dict[str, list[dict]], str]:
     """({variant: one row of COLUMNS per checkpoint in update order}, the run's method);
-    echo(variant, row) is called as each row is done."""
+    echo(variant, row) is called as each row is done; sim_params as in evaluate_variant."""
     for variant in variants:
         try:
             split_variant(variant)
@@ -95,7 +97,7 @@ def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
     files = sorted(folder.glob("ckpt_*.pt"))
     if not files:
         raise EvaluationError(f"no checkpoints (ckpt_*.pt) in {folder}")
-    task = make_task(world)  # checks the world before any work
+    task = make_task(world, sim_params)  # checks the world (and settings) before any work
     config = run_dir / "config.json"
     start = config.stat().st_mtime if config.is_file() else math.nan
     times = _metrics_times(run_dir)
@@ -105,7 +107,8 @@ def evaluate_run(run_dir: Path, world: str, checkpoints: Path | None = None,
         policy = CheckpointPolicy(path, task.obs_dim, task.act_dim)
         method = policy.config.get("method", method)
         for variant in variants:
-            summary = evaluate_variant(policy, world, variant, trials_per_target, seed).summary
+            summary = evaluate_variant(policy, world, variant, trials_per_target, seed,
+                                       sim_params).summary
             row = {"checkpoint": path.name, "updates": policy.updates,
                    "train_minutes": train_minutes(policy.updates, times, start)}
             row.update({k: summary[k] for k in COLUMNS[3:]})
@@ -164,17 +167,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--protocols", default="paper", help="comma-separated protocols: "
                         f"paper, navigation, paper-noise, navigation-noise (all of the sweep: "
                         f"{','.join(SWEEP_VARIANTS)}; default paper)")
+    parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
+                        help="simulator setting the run was trained with, e.g. "
+                        "vertical_rangefinders:=true (repeatable)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     variants = tuple(v for v in args.protocols.split(",") if v)
     try:
+        sim_params = parse_sim_params(args.sim_param)
         several = variants != ("paper",)  # one protocol: the table as it always was
         print(f"{'protocol':<17} {HEADER}" if several else HEADER)
         rows, method = evaluate_run(
             args.run_dir, args.world, args.checkpoints, args.trials_per_target, args.seed,
             echo=lambda v, row: print(f"{v:<17} {format_row(row)}" if several
                                       else format_row(row), flush=True),
-            variants=variants)
-        world = make_task(args.world).world.name
+            variants=variants, sim_params=sim_params)
+        world = make_task(args.world, sim_params).world.name
         out = args.run_dir / "eval"
         for variant, table in rows.items():
             name = table_name(variant, world)
