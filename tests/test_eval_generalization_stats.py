@@ -92,23 +92,31 @@ def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
                                "rooms: held-out success >= 90%: holds;") for line in lines)
 
 
-def _campaign_folder(root, world_seeds):
+def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed):
     for seed in world_seeds:
         folder = root / "eval" / "env2" / "sac" / f"seed{seed}"
         folder.mkdir(parents=True)
         for stem in ("eval_env2", "navigation_env2"):
             (folder / f"{stem}.json").write_text(json.dumps(
-                {"summary": {"success_rate": 25.0 * seed}, "extra": {"updates": 30000}}))
+                {"summary": {"success_rate": success(seed)}, "extra": {"updates": 30000}}))
 
 
 def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     _campaign_folder(tmp_path / "results" / "a", [0, 1, 2])
     _fake_suite(tmp_path / "results" / "b")
+    _campaign_folder(tmp_path / "results" / "c", [0, 1, 2], lambda seed: 100.0)
     spec = tmp_path / "results" / "campaigns.yaml"
     spec.write_text("campaigns:\n"
                     "  - {folder: a, title: Campaign A, label: 30k, commands: [make a]}\n"
                     "  - folder: b\n    title: Campaign B\n    label: 100k\n"
-                    "    commands: [make b1, make   b2]\n")
+                    "    commands: [make b1, make   b2]\n"
+                    "comparisons:\n"
+                    "  - title: Setting C\n"
+                    "    better: {folder: c, world: env2, method: sac, name: SAC with C}\n"
+                    "    worse: {folder: a, world: env2, method: sac, name: SAC}\n"
+                    "  - title: Not run\n"
+                    "    better: {folder: c, world: env3, method: sac}\n"
+                    "    worse: {folder: a, world: env2, method: sac}\n    strict: false\n")
     readme = tmp_path / "README.md"
     readme.write_text(f"top\n{headline.HEADLINE_BEGIN}\nold\n{headline.HEADLINE_END}\nend\n")
     out = tmp_path / "docs" / "results.md"
@@ -119,6 +127,14 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert "Made by `make b1` and `make b2`," in md
     assert "### The paper's protocol, next to the paper" in md
     assert "### Rooms never seen: the generalisation suite (issue 22)" in md
+    # C (100 % in all three seeds) beats A (0, 25, 50 %) in every pairing: the relation holds.
+    row = next(line for line in md.splitlines() if line.startswith("| Setting C: SAC with C > "
+                                                                   "SAC | paper |"))
+    assert row.startswith("| Setting C: SAC with C > SAC | paper | 3 vs 3 | 100.0 [100.0, "
+                          "100.0] | 25.0 [0.0, ") and row.endswith("| 1.00 [1.00, 1.00] | holds |")
+    assert "| Not run: sac (c) >= sac (a) | paper | 0 vs 3 | - | - | - | no runs yet |" in md
+    compared = json.loads((tmp_path / "results" / "comparisons.json").read_text())
+    assert compared[0]["variants"]["navigation"]["verdict"] == "holds"
     docs = [json.loads((tmp_path / "results" / n / "statistics.json").read_text())
             for n in ("a", "b")]
     text = readme.read_text()
@@ -136,6 +152,9 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     ("campaigns:\n  - {folder: nope, title: T}\n", "results folder"),
     ("campaigns:\n  - {folder: a, title: T, colour: red}\n", "unknown key 'colour'"),
     ("campaigns: [\n", "not YAML"),
+    ("campaigns:\n  - {folder: a, title: T}\ncomparisons:\n  - title: X\n"
+     "    better: {folder: a, world: env2}\n    worse: {folder: a, world: env2, method: sac}\n",
+     "comparisons[0]: `better` needs folder, world and method"),
 ])
 def test_campaigns_bad_file_is_one_line(tmp_path, text, message):
     (tmp_path / "a").mkdir()

@@ -117,6 +117,11 @@ def test_report_from_a_results_folder(tmp_path):
     for variant in ("paper", "navigation", "navigation-noise"):
         assert f"| env2 | {variant} | PDSAC-P > SAC | 3 vs 3 | 1.00 [1.00, 1.00] | holds |" in md
     assert "scripts/reproduce.sh --seeds 0,1,2" in md
+    # Every checkpoint at equal updates, with the verdict there: 0-2 % against 45-47 % at 10k.
+    over = md[md.index("## Over updates"):]
+    assert "env2, navigation protocol:\n\n| updates | SAC | PDSAC-P | PDSAC-P > SAC |" in over
+    assert "| 10000 | 1.0 [0.0, 2.0] | 46.0 [45.0, 47.0] | holds |" in over
+    assert "| 20000 | 1.0 [0.0, 2.0] | 91.0 [90.0, 92.0] | holds |" in over
     doc = json.loads((tmp_path / "statistics.json").read_text())
     curve = doc["variants"]["navigation"]["env2"]["curve"]["pdsac-p"]
     assert curve["updates"] == [10000, 20000]

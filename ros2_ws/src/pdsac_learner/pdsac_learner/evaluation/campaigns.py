@@ -11,6 +11,13 @@ The campaigns file (results/campaigns.yaml; YAML):
         label: 30k updates     (optional) names it in the README's verdict lines
         commands: [...]        the reproduce.sh command lines that made it (cited; a folder
                                may take several, e.g. other worlds and methods into one folder)
+    comparisons:               (optional) a relation between runs of two campaigns, e.g. one
+      - title: ...             setting against another (the vertical rangefinders)
+        better: {folder: F, world: W, method: M, name: shown as}
+        worse: {folder: F, world: W, method: M, name: shown as}
+        strict: true           ">" (default) or ">=" (false)
+      judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
+      final evaluations; written to comparisons.json beside the file and into docs/results.md.
 Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
 runs (statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
@@ -75,6 +82,98 @@ def load(path: Path) -> list[Campaign]:
     return out
 
 
+@dataclass(frozen=True)
+class Side:
+    folder: Path
+    world: str
+    method: str
+    name: str
+
+
+@dataclass(frozen=True)
+class Comparison:
+    title: str
+    better: Side
+    worse: Side
+    strict: bool
+
+
+def load_comparisons(path: Path) -> list[Comparison]:
+    """The comparisons of a campaigns file (none without the key); ValueError when bad."""
+    import yaml
+
+    data = yaml.safe_load(path.read_text()) or {}
+    items = data.get("comparisons", []) if isinstance(data, dict) else []
+    if not isinstance(items, list):
+        raise ValueError(f"{path}: `comparisons` must be a list")
+    out = []
+    for i, item in enumerate(items):
+        where = f"{path}: comparisons[{i}]"
+        if not isinstance(item, dict) or not isinstance(item.get("title"), str):
+            raise ValueError(f"{where}: needs a `title`")
+        sides = []
+        for key in ("better", "worse"):
+            side = item.get(key)
+            if not isinstance(side, dict) or not all(isinstance(side.get(k), str) and side[k]
+                                                     for k in ("folder", "world", "method")):
+                raise ValueError(f"{where}: `{key}` needs folder, world and method")
+            folder = path.parent / side["folder"]
+            if not folder.is_dir():
+                raise ValueError(f"{where}: results folder {folder} does not exist")
+            sides.append(Side(folder, side["world"], side["method"],
+                              str(side.get("name") or f"{side['method']} ({side['folder']})")))
+        strict = item.get("strict", True)
+        if not isinstance(strict, bool):
+            raise ValueError(f"{where}: `strict` must be true or false")
+        out.append(Comparison(item["title"], *sides, strict))
+    return out
+
+
+def compare(c: Comparison, reps: int) -> dict:
+    """Per protocol: each side's seeds and mean [CI], P(better > worse) [CI] and the verdict
+    (a protocol where either side has no runs yet: the seeds only)."""
+    import numpy as np
+
+    out = {"title": c.title, "relation": f"{c.better.name} {'>' if c.strict else '>='} "
+           f"{c.worse.name}", "variants": {}}
+    for variant in report.TABLE_VARIANTS:
+        scores = [report.final_scores(s.folder, variant).get(s.world, {}).get(s.method, {})
+                  for s in (c.better, c.worse)]
+        entry: dict = {"seeds": [sorted(x) for x in scores]}
+        if all(scores):
+            a, b = (np.array([v for _, v in sorted(x.items())]) for x in scores)
+            means = stats.aggregates({"better": a, "worse": b}, reps)
+            poi = stats.improvement(a, b, reps)
+            entry.update({"means": [means[k]["mean"]._asdict() for k in ("better", "worse")],
+                          "poi": poi._asdict(),
+                          "verdict": stats.verdict(poi, c.strict, (len(a), len(b)))})
+        out["variants"][variant] = entry
+    return out
+
+
+def comparisons_markdown(results: list[dict]) -> list[str]:
+    if not results:
+        return []
+    md = ["## Comparisons across campaigns", "",
+          "Final evaluations of two sets of runs, judged like the paper's relations "
+          "(docs/statistics.md).", "",
+          "| comparison | protocol | seeds | better: mean % [CI] | worse: mean % [CI] | "
+          "P(better > worse) [CI] | verdict |", "|---|---|---|---:|---:|---:|---|"]
+    for r in results:
+        for variant, e in r["variants"].items():
+            seeds = " vs ".join(str(len(s)) for s in e["seeds"])
+            if "poi" not in e:
+                md.append(f"| {r['title']}: {r['relation']} | {variant} | {seeds} | - | - | - "
+                          "| no runs yet |")
+                continue
+            p = e["poi"]
+            md.append(f"| {r['title']}: {r['relation']} | {variant} | {seeds} | "
+                      f"{stats.percent(e['means'][0], len(e['seeds'][0]))} | "
+                      f"{stats.percent(e['means'][1], len(e['seeds'][1]))} | "
+                      f"{p['point']:.2f} [{p['low']:.2f}, {p['high']:.2f}] | {e['verdict']} |")
+    return md + [""]
+
+
 def _made_by(commands: tuple[str, ...]) -> str:
     return " and ".join(f"`{c}`" for c in commands)
 
@@ -91,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.reps < 100:
             raise ValueError(f"--reps must be >= 100, got {args.reps}")
         campaigns = load(args.campaigns)
+        comparisons = load_comparisons(args.campaigns)
         readme_text = None
         if args.readme is not None:
             readme_text = args.readme.read_text()
@@ -112,6 +212,11 @@ def main(argv: list[str] | None = None) -> int:
                     else f"In `{name}/`.")
             parts += [f"## {c.title}", "", made, "",
                       report.markdown(doc, "", figures, args.out.parent, depth=1)]
+        compared = [compare(c, args.reps) for c in comparisons]
+        if compared:
+            written.append(write_text_atomic(args.campaigns.parent / "comparisons.json",
+                                             json.dumps(compared, indent=1)))
+        parts += comparisons_markdown(compared)
         md = [TITLE, "", f"Generated by `make results` (`python -m "
               f"pdsac_learner.evaluation.campaigns {args.campaigns.as_posix()}`) from the "
               "committed results of each campaign below; every number is in its folder's "

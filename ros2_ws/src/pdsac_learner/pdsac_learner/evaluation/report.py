@@ -145,6 +145,13 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
             if by_updates:
                 entry["curve"] = {m: {"updates": u.tolist(), "iqm": c.tolist()}
                                   for m, (u, c) in stats.curve(by_updates, reps).items()}
+                entry["at_updates"] = [  # every evaluated checkpoint: the ordering along the way
+                    {"updates": u, "seeds": {m: len(v) for m, v in by_updates[u].items()},
+                     "means": {m: a["mean"]._asdict()
+                               for m, a in stats.aggregates(by_updates[u], reps).items()},
+                     "relations": [{**r, "poi": r["poi"]._asdict()}
+                                   for r in stats.relations(by_updates[u], reps)]}
+                    for u in sorted(by_updates)]
             worlds[world] = entry
         doc["variants"][variant] = worlds
     heldout = {}
@@ -166,6 +173,34 @@ def _table_rows(worlds: dict, world: str):
     entry = worlds.get(world, {})
     for method in sorted_methods(entry.get("aggregates", {})):
         yield method, entry["seeds"][method], entry["aggregates"][method]
+
+
+def _over_updates(v: dict, h: str) -> list[str]:
+    """Per world and protocol, every evaluated checkpoint: each method's mean [CI] and the
+    verdicts of the relations (the comparison at equal updates along the way)."""
+    md = []
+    for variant in TABLE_VARIANTS:
+        for world in sorted_worlds(v.get(variant, {})):
+            rows = v[variant][world].get("at_updates", [])
+            if not rows:
+                continue
+            methods = sorted_methods({m for r in rows for m in r["means"]})
+            relations = list(dict.fromkeys(x["relation"] for r in rows for x in r["relations"]))
+            if not md:
+                md += ["", f"{h} Over updates: every kept checkpoint", "",
+                       "Mean success % over seeds [95 % CI] of each method's checkpoints at "
+                       "equal updates, and the verdict of each relation there (same rule).", ""]
+            md += [f"{world}, {variant} protocol:", "",
+                   "| updates | " + " | ".join(PAPER_NAMES.get(m, m) for m in methods)
+                   + "".join(f" | {r}" for r in relations) + " |",
+                   "|---:|" + "---:|" * len(methods) + "---|" * len(relations)]
+            for r in rows:
+                verdicts = {x["relation"]: x["verdict"] for x in r["relations"]}
+                md.append(f"| {r['updates']} | " + " | ".join(
+                    _ci(r["means"].get(m), r["seeds"].get(m, 0)) for m in methods)
+                    + "".join(f" | {verdicts.get(x, '-')}" for x in relations) + " |")
+            md.append("")
+    return md
 
 
 def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
@@ -219,6 +254,7 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
                 md.append(f"| {world} | {variant} | {r['relation']} | {a} vs {b} | "
                           f"{p['point']:.2f} [{p['low']:.2f}, {p['high']:.2f}] | "
                           f"{r['verdict']} |")
+    md += _over_updates(v, h)
     if figures:
         md += ["", f"{h} Figures", ""]
         base = md_dir or Path(".")
