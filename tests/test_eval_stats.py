@@ -101,6 +101,11 @@ def _fake_results(root):
 @pytest.mark.slow  # rliable bootstraps in subprocesses: ~20 s of CPU each
 def test_report_from_a_results_folder(tmp_path):
     _fake_results(tmp_path)
+    (tmp_path / "timing.csv").write_text(
+        "world,method,seed,stage,updates,seconds\n"
+        "env2,sac,0,train,30000,600\nenv2,sac,0,evaluate,30000,60\n"
+        "env2,sac,1,train,20000,300\nenv2,sac,1,train,30000,240\n"  # resumed: both parts
+        "env2,pdsac-p,0,train,30000,1200\nenv2,pdsac-p,0,checkpoints,30000,120\nenv2,sac,2,tr")
     out = tmp_path / "docs" / "results.md"
     proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluation.report",
                            str(tmp_path), "--out", str(out), "--reps", "500",
@@ -117,6 +122,8 @@ def test_report_from_a_results_folder(tmp_path):
     for variant in ("paper", "navigation", "navigation-noise"):
         assert f"| env2 | {variant} | PDSAC-P > SAC | 3 vs 3 | 1.00 [1.00, 1.00] | holds |" in md
     assert "scripts/reproduce.sh --seeds 0,1,2" in md
+    assert "Cost here (timing.csv): 3 runs, 0.7 h of training (9-20 min a run, median 10) and " \
+           "0.1 h of evaluation" in md
     # Every checkpoint at equal updates, with the verdict there: 0-2 % against 45-47 % at 10k.
     over = md[md.index("## Over updates"):]
     assert "env2, navigation protocol:\n\n| updates | SAC | PDSAC-P | PDSAC-P > SAC |" in over

@@ -119,6 +119,32 @@ def sweep_scores(root: Path, variant: str) -> dict[str, dict[int, dict[str, dict
     return out
 
 
+def timing(root: Path) -> dict:
+    """What the folder's runs cost (timing.csv, reproduce.sh): runs trained, hours of training
+    and of evaluation, and the minutes of training per run (min, median, max)."""
+    path = root / "timing.csv"
+    if not path.is_file():
+        return {}
+    train: dict[tuple, int] = {}
+    evaluation = 0
+    with path.open(newline="") as f:
+        for row in csv.DictReader(f):
+            try:
+                seconds = int(row["seconds"])
+            except (KeyError, TypeError, ValueError):
+                continue  # a line cut short by an interrupted run
+            key = (row.get("world"), row.get("method"), row.get("seed"))
+            if row.get("stage") == "train":
+                train[key] = train.get(key, 0) + seconds  # a resumed run: both parts
+            else:
+                evaluation += seconds
+    minutes = sorted(v / 60 for v in train.values())
+    return {"runs": len(train), "train_hours": sum(train.values()) / 3600,
+            "eval_hours": evaluation / 3600,
+            "train_minutes": [minutes[0], float(np.median(minutes)), minutes[-1]] if minutes
+            else []}
+
+
 def _arrays(by_method: dict[str, dict[int, float]]) -> dict[str, np.ndarray]:
     return {m: np.array([v for _, v in sorted(by_method[m].items())])
             for m in sorted_methods(by_method)}
@@ -128,7 +154,7 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
     """Every number of the report: per variant and world, each method's seeds, mean and IQM
     with CIs, the relations with their verdicts, and the curves over updates."""
     root = Path(root)
-    doc: dict = {"variants": {}, "updates": final_updates(root)}
+    doc: dict = {"variants": {}, "updates": final_updates(root), "timing": timing(root)}
     for variant in TABLE_VARIANTS:
         finals, sweeps = final_scores(root, variant), sweep_scores(root, variant)
         worlds = {}
@@ -214,6 +240,12 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
         md += [f"Made by `{command}`; regenerate this file from the committed results with "
                "`python -m pdsac_learner.evaluation.report RESULTS` (`make results` makes "
                "docs/results.md from every campaign).", ""]
+    t = doc.get("timing") or {}
+    if t.get("runs"):
+        low, mid, high = t["train_minutes"]
+        md += [f"Cost here (timing.csv): {t['runs']} runs, {t['train_hours']:.1f} h of training "
+               f"({low:.0f}-{high:.0f} min a run, median {mid:.0f}) and {t['eval_hours']:.1f} h "
+               "of evaluation on the 2-core machine.", ""]
     md += ["Success % over training seeds: the mean and the IQM (interquartile mean) with 95 % "
            "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", "",
            f"{h} The paper's protocol, next to the paper", "",
