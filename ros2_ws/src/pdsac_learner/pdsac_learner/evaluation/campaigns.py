@@ -22,7 +22,7 @@ Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes besi
 runs (statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
 (headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
-README): one line, exit 2, nothing written.
+README) is found before anything is written: one line, exit 2.
 """
 
 from __future__ import annotations
