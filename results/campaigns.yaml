@@ -4,9 +4,22 @@
 # that made the folder (rerunning one continues it: committed runs are skipped).
 campaigns:
   - folder: medium-paced2
-    title: "The seed campaign: four methods, 30k updates, paced explorers (issue 20; docs/experiments.md E9)"
+    label: 30k updates
+    title: "The seed campaign: four methods, 30k updates, paced explorers, env 2 then env 3 (issue 20; docs/experiments.md E9)"
     commands:
       - >-
-        scripts/reproduce.sh --budget medium --worlds env2 --seeds 0,1,2,3,4
+        scripts/reproduce.sh --budget medium --worlds env2,env3 --seeds 0,1,2,3,4
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --commit-results --out results/medium-paced2
+  - folder: long-paced2
+    title: "100k updates, paced: trained on generated rooms, in env 2 and in env 3, scored on rooms never seen (issue 22); PDSAC-P against SAC in env 2 (issue 20; docs/experiments.md E10)"
+    label: 100k updates
+    commands:
+      - >-
+        scripts/reproduce.sh --updates 100000 --worlds random,env2,env3 --methods pdsac-p
+        --seeds 0,1,2 --explorer-steps-per-update 2 --train-arg --param --train-arg
+        keep_checkpoints:=50 --generalization --commit-results --out results/long-paced2
+      - >-
+        scripts/reproduce.sh --updates 100000 --worlds env2 --methods pdsac-p,sac
+        --seeds 0,1,2,3,4 --explorer-steps-per-update 2 --train-arg --param --train-arg
+        keep_checkpoints:=50 --generalization --commit-results --out results/long-paced2

@@ -122,8 +122,8 @@ def test_report_from_a_results_folder(tmp_path):
     for variant in ("paper", "navigation", "navigation-noise"):
         assert f"| env2 | {variant} | PDSAC-P > SAC | 3 vs 3 | 1.00 [1.00, 1.00] | holds |" in md
     assert "scripts/reproduce.sh --seeds 0,1,2" in md
-    assert "Cost here (timing.csv): 3 runs, 0.7 h of training (9-20 min a run, median 10) and " \
-           "0.1 h of evaluation" in md
+    assert "Cost here (timing.csv): 3 runs, 39 min of training (9-20 min a run, median 10) and " \
+           "3 min of evaluation" in md
     # Every checkpoint at equal updates, with the verdict there: 0-2 % against 45-47 % at 10k.
     over = md[md.index("## Over updates"):]
     assert "env2, navigation protocol:\n\n| updates | SAC | PDSAC-P | PDSAC-P > SAC |" in over

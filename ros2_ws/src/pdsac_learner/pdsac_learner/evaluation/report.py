@@ -201,6 +201,15 @@ def _table_rows(worlds: dict, world: str):
         yield method, entry["seeds"][method], entry["aggregates"][method]
 
 
+def _duration(hours: float) -> str:
+    return f"{hours * 60:.0f} min" if hours < 1 else f"{hours:.1f} h"
+
+
+def _section(heading: str, head: list[str], rows: list[str]) -> list[str]:
+    """A heading, its table's head and rows, and a blank line; nothing without rows."""
+    return [heading, "", *head, *rows, ""] if rows else []
+
+
 def _over_updates(v: dict, h: str) -> list[str]:
     """Per world and protocol, every evaluated checkpoint: each method's mean [CI] and the
     verdicts of the relations (the comparison at equal updates along the way)."""
@@ -213,7 +222,7 @@ def _over_updates(v: dict, h: str) -> list[str]:
             methods = sorted_methods({m for r in rows for m in r["means"]})
             relations = list(dict.fromkeys(x["relation"] for r in rows for x in r["relations"]))
             if not md:
-                md += ["", f"{h} Over updates: every kept checkpoint", "",
+                md += [f"{h} Over updates: every kept checkpoint", "",
                        "Mean success % over seeds [95 % CI] of each method's checkpoints at "
                        "equal updates, and the verdict of each relation there (same rule).", ""]
             md += [f"{world}, {variant} protocol:", "",
@@ -243,52 +252,57 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
     t = doc.get("timing") or {}
     if t.get("runs"):
         low, mid, high = t["train_minutes"]
-        md += [f"Cost here (timing.csv): {t['runs']} runs, {t['train_hours']:.1f} h of training "
-               f"({low:.0f}-{high:.0f} min a run, median {mid:.0f}) and {t['eval_hours']:.1f} h "
-               "of evaluation on the 2-core machine.", ""]
+        each = "" if t["runs"] == 1 else f" ({low:.0f}-{high:.0f} min a run, median {mid:.0f})"
+        md += [f"Cost here (timing.csv): {t['runs']} run{'s' * (t['runs'] > 1)}, "
+               f"{_duration(t['train_hours'])} of training{each} and "
+               f"{_duration(t['eval_hours'])} of evaluation on the 2-core machine.", ""]
     md += ["Success % over training seeds: the mean and the IQM (interquartile mean) with 95 % "
-           "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", "",
-           f"{h} The paper's protocol, next to the paper", "",
-           "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | paper % |",
-           "|---|---|---|---:|---:|---:|"]
+           "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", ""]
     paper = v.get("paper", {})
+    rows = []
     for world in sorted_worlds(paper):
         for method, seeds, agg in _table_rows(paper, world):
             row = paper_row(world, method)
-            md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
-                      f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], len(seeds))} | "
-                      f"{_ci(agg['iqm'], len(seeds))} | "
-                      f"{'-' if row is None else f'{row.success_rate:.2f}'} |")
-    md += ["", f"{h} The navigation protocol (100 episodes per world)", "",
-           "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | "
-           "lidar noise 0.02 m: mean % [CI] | noise: IQM % [CI] |",
-           "|---|---|---|---:|---:|---:|---:|"]
+            rows.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
+                        f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], len(seeds))} | "
+                        f"{_ci(agg['iqm'], len(seeds))} | "
+                        f"{'-' if row is None else f'{row.success_rate:.2f}'} |")
+    md += _section(f"{h} The paper's protocol, next to the paper", [
+        "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | paper % |",
+        "|---|---|---|---:|---:|---:|"], rows)
     nav, noisy = v.get("navigation", {}), v.get("navigation-noise", {})
+    rows = []
     for world in sorted_worlds(nav):
         for method, seeds, agg in _table_rows(nav, world):
             n = noisy.get(world, {}).get("aggregates", {}).get(method, {})
             k = len(seeds)
-            md.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
-                      f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], k)} | "
-                      f"{_ci(agg['iqm'], k)} | {_ci(n.get('mean'), k)} | {_ci(n.get('iqm'), k)} |")
+            rows.append(f"| {world} | {PAPER_NAMES.get(method, method)} | "
+                        f"{', '.join(map(str, seeds))} | {_ci(agg['mean'], k)} | "
+                        f"{_ci(agg['iqm'], k)} | {_ci(n.get('mean'), k)} | "
+                        f"{_ci(n.get('iqm'), k)} |")
+    md += _section(f"{h} The navigation protocol (100 episodes per world)", [
+        "| world | method | seeds | mean success % [95 % CI] | IQM % [95 % CI] | "
+        "lidar noise 0.02 m: mean % [CI] | noise: IQM % [CI] |",
+        "|---|---|---|---:|---:|---:|---:|"], rows)
     if doc.get("generalization", {}).get("table"):
-        md += ["", *generalization.markdown(doc["generalization"], h)]
-    md += ["", f"{h} Verdicts on the paper's ordering", "",
-           "P(better > worse): rliable's probability of improvement over seeds, with its 95 % "
-           "CI; the rule (holds / refuted / inconclusive; too few seeds below "
-           f"{stats.MIN_SEEDS} per method) is in docs/statistics.md.", "",
-           "| world | protocol | relation | seeds | P(better > worse) [95 % CI] | verdict |",
-           "|---|---|---|---|---:|---|"]
+        md += [*generalization.markdown(doc["generalization"], h), ""]
+    rows = []
     for variant in TABLE_VARIANTS:
         for world in sorted_worlds(v.get(variant, {})):
             for r in v[variant][world].get("relations", []):
                 p, (a, b) = r["poi"], r["seeds"]
-                md.append(f"| {world} | {variant} | {r['relation']} | {a} vs {b} | "
-                          f"{p['point']:.2f} [{p['low']:.2f}, {p['high']:.2f}] | "
-                          f"{r['verdict']} |")
+                rows.append(f"| {world} | {variant} | {r['relation']} | {a} vs {b} | "
+                            f"{p['point']:.2f} [{p['low']:.2f}, {p['high']:.2f}] | "
+                            f"{r['verdict']} |")
+    md += _section(f"{h} Verdicts on the paper's ordering", [
+        "P(better > worse): rliable's probability of improvement over seeds, with its 95 % "
+        "CI; the rule (holds / refuted / inconclusive; too few seeds below "
+        f"{stats.MIN_SEEDS} per method) is in docs/statistics.md.", "",
+        "| world | protocol | relation | seeds | P(better > worse) [95 % CI] | verdict |",
+        "|---|---|---|---|---:|---|"], rows)
     md += _over_updates(v, h)
     if figures:
-        md += ["", f"{h} Figures", ""]
+        md += [f"{h} Figures", ""]
         base = md_dir or Path(".")
         for path in figures:
             if path.suffix == ".png":
