@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import generalization, stats
+from pdsac_learner.evaluation import generalization, stats, timing
 from pdsac_learner.evaluation.headline import (  # noqa: F401 (HEADLINE_*: the markers)
     HEADLINE_BEGIN,
     HEADLINE_END,
@@ -119,32 +119,6 @@ def sweep_scores(root: Path, variant: str) -> dict[str, dict[int, dict[str, dict
     return out
 
 
-def timing(root: Path) -> dict:
-    """What the folder's runs cost (timing.csv, reproduce.sh): runs trained, hours of training
-    and of evaluation, and the minutes of training per run (min, median, max)."""
-    path = root / "timing.csv"
-    if not path.is_file():
-        return {}
-    train: dict[tuple, int] = {}
-    evaluation = 0
-    with path.open(newline="") as f:
-        for row in csv.DictReader(f):
-            try:
-                seconds = int(row["seconds"])
-            except (KeyError, TypeError, ValueError):
-                continue  # a line cut short by an interrupted run
-            key = (row.get("world"), row.get("method"), row.get("seed"))
-            if row.get("stage") == "train":
-                train[key] = train.get(key, 0) + seconds  # a resumed run: both parts
-            else:
-                evaluation += seconds
-    minutes = sorted(v / 60 for v in train.values())
-    return {"runs": len(train), "train_hours": sum(train.values()) / 3600,
-            "eval_hours": evaluation / 3600,
-            "train_minutes": [minutes[0], float(np.median(minutes)), minutes[-1]] if minutes
-            else []}
-
-
 def _arrays(by_method: dict[str, dict[int, float]]) -> dict[str, np.ndarray]:
     return {m: np.array([v for _, v in sorted(by_method[m].items())])
             for m in sorted_methods(by_method)}
@@ -154,7 +128,7 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
     """Every number of the report: per variant and world, each method's seeds, mean and IQM
     with CIs, the relations with their verdicts, and the curves over updates."""
     root = Path(root)
-    doc: dict = {"variants": {}, "updates": final_updates(root), "timing": timing(root)}
+    doc: dict = {"variants": {}, "updates": final_updates(root), "timing": timing.summary(root)}
     for variant in TABLE_VARIANTS:
         finals, sweeps = final_scores(root, variant), sweep_scores(root, variant)
         worlds = {}
@@ -201,10 +175,6 @@ def _table_rows(worlds: dict, world: str):
         yield method, entry["seeds"][method], entry["aggregates"][method]
 
 
-def _duration(hours: float) -> str:
-    return f"{hours * 60:.0f} min" if hours < 1 else f"{hours:.1f} h"
-
-
 def _section(heading: str, head: list[str], rows: list[str]) -> list[str]:
     """A heading, its table's head and rows, and a blank line; nothing without rows."""
     return [heading, "", *head, *rows, ""] if rows else []
@@ -249,13 +219,7 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
         md += [f"Made by `{command}`; regenerate this file from the committed results with "
                "`python -m pdsac_learner.evaluation.report RESULTS` (`make results` makes "
                "docs/results.md from every campaign).", ""]
-    t = doc.get("timing") or {}
-    if t.get("runs"):
-        low, mid, high = t["train_minutes"]
-        each = "" if t["runs"] == 1 else f" ({low:.0f}-{high:.0f} min a run, median {mid:.0f})"
-        md += [f"Cost here (timing.csv): {t['runs']} run{'s' * (t['runs'] > 1)}, "
-               f"{_duration(t['train_hours'])} of training{each} and "
-               f"{_duration(t['eval_hours'])} of evaluation on the 2-core machine.", ""]
+    md += timing.cost_lines(doc.get("timing") or {})
     md += ["Success % over training seeds: the mean and the IQM (interquartile mean) with 95 % "
            "stratified bootstrap confidence intervals (rliable; docs/statistics.md). ", ""]
     paper = v.get("paper", {})
