@@ -49,14 +49,19 @@ class Campaign:
     commands: tuple[str, ...]
 
 
-def load(path: Path) -> list[Campaign]:
-    """The campaigns of a campaigns file (ValueError naming the file and entry when bad)."""
+def _read(path: Path):
     import yaml
 
     try:
-        data = yaml.safe_load(path.read_text())
+        return yaml.safe_load(path.read_text())
     except yaml.YAMLError as err:
         raise ValueError(f"{path}: not YAML ({' '.join(str(err).split())})") from err
+
+
+def load(path: Path, data=None) -> list[Campaign]:
+    """The campaigns of a campaigns file (ValueError naming the file and entry when bad);
+    data: the file already parsed."""
+    data = _read(path) if data is None else data
     items = data.get("campaigns") if isinstance(data, dict) else None
     if not isinstance(items, list) or not items:
         raise ValueError(f"{path}: needs a non-empty list `campaigns:`")
@@ -98,11 +103,9 @@ class Comparison:
     strict: bool
 
 
-def load_comparisons(path: Path) -> list[Comparison]:
+def load_comparisons(path: Path, data=None) -> list[Comparison]:
     """The comparisons of a campaigns file (none without the key); ValueError when bad."""
-    import yaml
-
-    data = yaml.safe_load(path.read_text()) or {}
+    data = (_read(path) if data is None else data) or {}
     items = data.get("comparisons", []) if isinstance(data, dict) else []
     if not isinstance(items, list):
         raise ValueError(f"{path}: `comparisons` must be a list")
@@ -189,8 +192,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.reps < 100:
             raise ValueError(f"--reps must be >= 100, got {args.reps}")
-        campaigns = load(args.campaigns)
-        comparisons = load_comparisons(args.campaigns)
+        data = _read(args.campaigns)  # parsed once for both parts
+        campaigns = load(args.campaigns, data)
+        comparisons = load_comparisons(args.campaigns, data)
         readme_text = None
         if args.readme is not None:
             readme_text = args.readme.read_text()

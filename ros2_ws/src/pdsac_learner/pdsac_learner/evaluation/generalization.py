@@ -208,16 +208,11 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
     return {"table": table, "claims": claims}
 
 
-def _cell(interval: dict | None, seeds: int) -> str:
-    from pdsac_learner.evaluation.stats import percent
-
-    return percent(interval, seeds)
-
-
 def markdown(statistics: dict, heading: str = "##") -> list[str]:
     """The "rooms never seen" section (a markdown heading of level `heading`): every suite
     item per training world and method, then the claims."""
     from pdsac_learner.evaluation.stats import NAMES
+    from pdsac_learner.evaluation.stats import percent as _cell
 
     worlds_first = (*PAPER_WORLDS, GENERATED)
     by_world = lambda w: (worlds_first.index(w) if w in worlds_first else 9, w)  # noqa: E731
