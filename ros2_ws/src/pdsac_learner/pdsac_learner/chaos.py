@@ -68,6 +68,20 @@ def schedule(seed: int, actors: int, short: bool) -> tuple[list[tuple], random.R
     return events, rng, paused
 
 
+def due_now(events: list[tuple], progress: float, rng: random.Random | None,
+            victims: list[str], stopped: str | None) -> list[tuple[str, str]]:
+    """The faults due at this progress: the scheduled events reached (popped from events), and
+    a random kill when rng is given, of a victim neither stopped nor killed by one of those
+    events in the same tick (two SIGKILLs of one process are one fault and one restart)."""
+    due = []
+    while events and events[0][0] <= progress:
+        due.append(events.pop(0)[1:])
+    if rng is not None:
+        busy = {target for action, target in due if action == "kill"} | {stopped}
+        due.append(("kill", rng.choice([v for v in victims if v not in busy])))
+    return due
+
+
 def rogue_messages(nonce: int, n_each: int = 10) -> list:
     """Malformed kinds (unsigned), valid but unsigned, and valid ones signed for the run's
     nonce (sniffed from /pdsac/policy) with a wrong key."""
@@ -80,6 +94,8 @@ def rogue_messages(nonce: int, n_each: int = 10) -> list:
         wrong.sign(msg)
         messages.append(msg)
     return messages
+
+START_LINE = re.compile(r"=== \d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ start: ")
 
 
 class Run:
@@ -101,7 +117,8 @@ class Run:
             return ""
 
     def starts(self, name: str) -> int:
-        return sum(1 for line in self.log(name).splitlines() if line.startswith("=== "))
+        # Anywhere in a line: a SIGKILLed process may leave its last line without a newline.
+        return len(START_LINE.findall(self.log(name)))
 
     def rows(self, name: str) -> list[dict]:
         try:
@@ -206,7 +223,7 @@ def actor_sessions(log: str) -> dict[str, list[tuple[float, int]]]:
     sessions: dict[str, list[tuple[float, int]]] = {}
     current = None
     for line in log.splitlines():
-        if line.startswith("=== "):
+        if START_LINE.search(line):
             current = None
         elif (m := LOG_LINE.match(line)):
             if (s := re.search(r"session ([0-9a-f]{16})", m.group(2))):
@@ -314,12 +331,10 @@ def main(argv: list[str] | None = None) -> int:
             now = time.time() - t_start
             rows = run.rows("metrics.csv")
             progress = int(rows[-1]["updates"]) / updates if rows else 0.0
-            due = []
-            while events and events[0][0] <= progress:
-                due.append(events.pop(0)[1:])
-            if progress < 0.85 and now >= next_kill:  # not the paused sim: its pause counts
-                due.append(("kill", rng.choice([v for v in victims
-                                                if resume_at is None or v != paused])))
+            kill_due = progress < 0.85 and now >= next_kill
+            due = due_now(events, progress, rng if kill_due else None, victims,
+                          paused if resume_at is not None else None)
+            if kill_due:
                 next_kill = now + rng.uniform(*gap)
             if resume_at is not None and now >= resume_at:
                 due.append(("cont", paused))
