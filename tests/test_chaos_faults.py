@@ -3,7 +3,8 @@ counted from a process's log (the short schedule itself is in test_chaos.py)."""
 
 import random
 
-from pdsac_learner.chaos import Run, actor_sessions, due_now, schedule
+from pdsac_learner.chaos import due_now, schedule
+from pdsac_learner.run_dir import Run, actor_sessions
 
 
 def test_a_random_kill_never_doubles_a_scheduled_kill_in_the_same_tick():

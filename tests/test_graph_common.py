@@ -8,6 +8,8 @@ import signal
 import time
 from pathlib import Path
 
+from pdsac_learner.run_dir import run_processes  # noqa: F401  (the tests import it from here)
+
 REPO = Path(__file__).resolve().parent.parent
 TRAIN_SH = REPO / "scripts" / "train.sh"
 INSTALL = REPO / "ros2_ws" / "install"
@@ -90,22 +92,6 @@ def alive(pid: int | None) -> bool:
     except OSError:
         return False
     return state != "Z"
-
-
-def run_processes(out: Path) -> list[int]:
-    """pids of live processes whose environment marks them as part of the run in `out`."""
-    marker = f"HYDRONE_RUN_DIR={out}".encode()
-    found = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit() or int(entry.name) == os.getpid():
-            continue
-        try:
-            environ = (entry / "environ").read_bytes()
-        except OSError:
-            continue
-        if marker in environ.split(b"\0") and alive(int(entry.name)):
-            found.append(int(entry.name))
-    return found
 
 
 def supervisors(out: Path) -> list[int]:
