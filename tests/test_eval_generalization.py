@@ -128,7 +128,17 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
         # Climbing straight up hits the ceiling: a collision in every room, never an arrival.
         assert e["collision_rate"] == 100.0 and e["success_rate"] == 0.0, e
         assert e["collisions"] == e["trials"] and e["steps"] > 0
+    for e in doc["results"]:
+        bins = e.get("by_distance")
+        assert (bins is not None) == (e["protocol"] == "navigation"), e["world"]
+        if bins:  # every episode in one bin of its start-goal distance, outcomes summed
+            assert [b["from_m"] for b in bins] == list(gen.DISTANCE_EDGES)
+            assert sum(b["episodes"] for b in bins) == sum(b["collisions"] for b in bins) == 100
+            assert all(b["success_rate"] in (0.0, None) for b in bins)
     held = doc["heldout"]
+    pooled = [sum(b["episodes"] for b in bins) for bins in
+              zip(*(e["by_distance"] for e in held["per_room"]))]
+    assert [b["episodes"] for b in held["by_distance"]] == pooled and sum(pooled) == 200
     assert held["rooms"] == 2 and held["success_rate_mean"] == 0.0
     assert held["collision_rate_mean"] == 100.0
     assert held["per_room"] == doc["results"][-2:]
@@ -136,6 +146,7 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
     printed = capsys.readouterr().out
     assert "heldout/room01   navigation    100       0.0       100.0" in printed
     assert "held-out rooms (2): success 0.0 %" in printed
+    assert "held-out rooms by start-goal distance: 3-4 m 0 % (" in printed
     assert f"json: {out / 'generalization.json'}" in printed
 
 

@@ -166,3 +166,48 @@ def test_campaigns_bad_file_is_one_line(tmp_path, text, message):
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
     assert proc.stderr.startswith("campaigns: ") and message in proc.stderr
     assert not (tmp_path / "r.md").exists()
+
+
+def _binned_eval(episodes):
+    """A stand-in Evaluation: [(start-goal distance m, outcome)] along x from the origin."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    return SimpleNamespace(
+        results=[SimpleNamespace(outcome=o) for _, o in episodes],
+        trajectories=[SimpleNamespace(goal=np.array([d, 0.0, 2.0]),
+                                      positions=np.array([[0.0, 0.0, 2.0], [0.1, 0.0, 2.0]]))
+                      for d, _ in episodes])
+
+
+def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
+    bins = generalization.distance_bins(_binned_eval(
+        [(3.2, "arrived"), (3.9, "collision"), (4.0, "arrived"), (6.5, "timeout"),
+         (12.0, "collision"), (2.5, "arrived")]))  # 2.5 m: below the first edge, first bin
+    assert [(b["from_m"], b["to_m"]) for b in bins] == [(3, 4), (4, 5), (5, 6), (6, 7), (7, None)]
+    assert [b["episodes"] for b in bins] == [3, 1, 0, 1, 1]
+    assert [b["success_rate"] for b in bins] == [pytest.approx(200 / 3), 100.0, None, 0.0, 0.0]
+    assert bins[0]["collisions"] == 1 and bins[3]["timeouts"] == 1 and bins[4]["collisions"] == 1
+    assert generalization.format_bins(bins) == \
+        "3-4 m 67 % (3), 4-5 m 100 % (1), 6-7 m 0 % (1), >= 7 m 0 % (1)"
+    twice = generalization.merge_bins([bins, bins])
+    assert [b["episodes"] for b in twice] == [6, 2, 0, 2, 2]
+    assert twice[0]["success_rate"] == pytest.approx(200 / 3)
+
+    # Over seeds: the statistics pool each run's held-out bins; the page shows one row per
+    # training world and method (a run without bins, written before they existed, adds none).
+    _fake_suite(tmp_path)
+    for seed in (0, 1):
+        path = tmp_path / "eval" / "random" / "pdsac-p" / f"seed{seed}" / "generalization.json"
+        doc = json.loads(path.read_text())
+        doc["heldout"]["by_distance"] = bins
+        path.write_text(json.dumps(doc))
+    stats_doc = generalization.statistics(tmp_path, REPS)
+    pooled = stats_doc["table"]["random"]["pdsac-p"]["heldout_by_distance"]
+    assert [b["episodes"] for b in pooled] == [6, 2, 0, 2, 2]
+    assert stats_doc["table"]["env2"]["pdsac-p"]["heldout_by_distance"] == []
+    md = "\n".join(generalization.markdown(stats_doc))
+    assert "| trained on | method | 3-4 m | 4-5 m | 5-6 m | 6-7 m | >= 7 m |" in md
+    assert "| random | PDSAC-P | 66.7 (6) | 100.0 (2) | - | 0.0 (2) | 0.0 (2) |" in md
+    assert "| env2 | PDSAC-P | 66.7" not in md
