@@ -144,6 +144,11 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert "| env2 | SAC | 30k | 0.00 | 25.0 [0.0, 50.0] |" in block
     assert "Verdicts in" not in block  # one method: no relation
     assert "made by `make a`; `" in block and "made by `make b1` and `make b2`;" in block
+    # Each folder's report.md is rewritten from the same numbers, citing its commands.
+    own = (tmp_path / "results" / "b" / "report.md").read_text()
+    assert own.startswith("# Results: the paper's question") and "Made by `make b1` and `make " \
+        "b2`; regenerate" in own
+    assert report.markdown(docs[1], "make b1` and `make b2", [], tmp_path / "results" / "b") == own
 
 
 @pytest.mark.parametrize("text, message", [

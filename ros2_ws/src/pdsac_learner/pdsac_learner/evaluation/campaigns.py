@@ -19,7 +19,7 @@ The campaigns file (results/campaigns.yaml; YAML):
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations; written to comparisons.json beside the file and into docs/results.md.
 Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
-runs (statistics.json, the figures), then docs/results.md (every campaign's report, one section
+runs (report.md citing the campaign's commands, statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
 (headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
 README) is found before anything is written: one line, exit 2.
@@ -210,8 +210,11 @@ def main(argv: list[str] | None = None) -> int:
             docs.append(doc)
             figures = ([] if args.no_figures
                        else report.write_figures(doc, c.folder / "figures", args.reps))
+            # The folder's own report too, so that it never lags its statistics.json.
             written += [write_text_atomic(c.folder / "statistics.json",
-                                          json.dumps(doc, indent=1)), *figures]
+                                          json.dumps(doc, indent=1)), *figures,
+                        write_text_atomic(c.folder / "report.md", report.markdown(
+                            doc, "` and `".join(c.commands), figures, c.folder))]
             made = (f"Made by {_made_by(c.commands)}, in `{name}/`." if c.commands
                     else f"In `{name}/`.")
             parts += [f"## {c.title}", "", made, "",
