@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from pdsac_learner.evaluation import generalization as gen
 from pdsac_learner.evaluation import navigation as nav
+from pdsac_learner.evaluation import outcomes
 from pdsac_learner.evaluation.protocols import protocol_spec
 
 HELDOUT = [f"heldout/room{i:02d}" for i in range(20)]
@@ -128,16 +129,21 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
         # Climbing straight up hits the ceiling: a collision in every room, never an arrival.
         assert e["collision_rate"] == 100.0 and e["success_rate"] == 0.0, e
         assert e["collisions"] == e["trials"] and e["steps"] > 0
+        # Every collision has one cause: the ceiling in the empty env1; elsewhere an overhead
+        # shape may come first, seen by the scan or not (a bar above the scan plane).
+        assert sum(e["collision_causes"].values()) == e["trials"]
+        if e["world"] == "env1":
+            assert e["collision_causes"] == {"altitude": e["trials"], "scan": 0, "contact": 0}
     for e in doc["results"]:
         bins = e.get("by_distance")
         assert (bins is not None) == (e["protocol"] == "navigation"), e["world"]
         if bins:  # every episode in one bin of its start-goal distance, outcomes summed
-            assert [b["from_m"] for b in bins] == list(gen.DISTANCE_EDGES)
+            assert [b["from_m"] for b in bins] == list(outcomes.DISTANCE_EDGES)
             assert sum(b["episodes"] for b in bins) == sum(b["collisions"] for b in bins) == 100
             assert all(b["success_rate"] in (0.0, None) for b in bins)
     held = doc["heldout"]
     pooled = [sum(b["episodes"] for b in bins) for bins in
-              zip(*(e["by_distance"] for e in held["per_room"]))]
+              zip(*(e["by_distance"] for e in held["per_room"]), strict=True)]
     assert [b["episodes"] for b in held["by_distance"]] == pooled and sum(pooled) == 200
     assert held["rooms"] == 2 and held["success_rate_mean"] == 0.0
     assert held["collision_rate_mean"] == 100.0
@@ -147,6 +153,11 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
     assert "heldout/room01   navigation    100       0.0       100.0" in printed
     assert "held-out rooms (2): success 0.0 %" in printed
     assert "held-out rooms by start-goal distance: 3-4 m 0 % (" in printed
+    causes = held["collision_causes"]
+    assert causes == {c: sum(e["collision_causes"][c] for e in held["per_room"])
+                      for c in ("altitude", "scan", "contact")}
+    assert (f"held-out collisions by cause: altitude {causes['altitude']}, scan "
+            f"{causes['scan']}, contact {causes['contact']} of 200") in printed
     assert f"json: {out / 'generalization.json'}" in printed
 
 

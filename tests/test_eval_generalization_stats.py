@@ -9,7 +9,7 @@ import subprocess
 import sys
 
 import pytest
-from pdsac_learner.evaluation import campaigns, generalization, headline, report, stats
+from pdsac_learner.evaluation import campaigns, generalization, headline, outcomes, report, stats
 from pdsac_learner.evaluation.stats import Interval
 
 REPS = 300
@@ -187,16 +187,16 @@ def _binned_eval(episodes):
 
 
 def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
-    bins = generalization.distance_bins(_binned_eval(
+    bins = outcomes.distance_bins(_binned_eval(
         [(3.2, "arrived"), (3.9, "collision"), (4.0, "arrived"), (6.5, "timeout"),
          (12.0, "collision"), (2.5, "arrived")]))  # 2.5 m: below the first edge, first bin
     assert [(b["from_m"], b["to_m"]) for b in bins] == [(3, 4), (4, 5), (5, 6), (6, 7), (7, None)]
     assert [b["episodes"] for b in bins] == [3, 1, 0, 1, 1]
     assert [b["success_rate"] for b in bins] == [pytest.approx(200 / 3), 100.0, None, 0.0, 0.0]
     assert bins[0]["collisions"] == 1 and bins[3]["timeouts"] == 1 and bins[4]["collisions"] == 1
-    assert generalization.format_bins(bins) == \
+    assert outcomes.format_bins(bins) == \
         "3-4 m 67 % (3), 4-5 m 100 % (1), 6-7 m 0 % (1), >= 7 m 0 % (1)"
-    twice = generalization.merge_bins([bins, bins])
+    twice = outcomes.merge_bins([bins, bins])
     assert [b["episodes"] for b in twice] == [6, 2, 0, 2, 2]
     assert twice[0]["success_rate"] == pytest.approx(200 / 3)
 
@@ -207,12 +207,17 @@ def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
         path = tmp_path / "eval" / "random" / "pdsac-p" / f"seed{seed}" / "generalization.json"
         doc = json.loads(path.read_text())
         doc["heldout"]["by_distance"] = bins
+        doc["heldout"]["collision_causes"] = {"altitude": 1, "scan": 2 + seed, "contact": 0}
         path.write_text(json.dumps(doc))
     stats_doc = generalization.statistics(tmp_path, REPS)
     pooled = stats_doc["table"]["random"]["pdsac-p"]["heldout_by_distance"]
     assert [b["episodes"] for b in pooled] == [6, 2, 0, 2, 2]
     assert stats_doc["table"]["env2"]["pdsac-p"]["heldout_by_distance"] == []
     md = "\n".join(generalization.markdown(stats_doc))
-    assert "| trained on | method | 3-4 m | 4-5 m | 5-6 m | 6-7 m | >= 7 m |" in md
-    assert "| random | PDSAC-P | 66.7 (6) | 100.0 (2) | - | 0.0 (2) | 0.0 (2) |" in md
+    assert stats_doc["table"]["random"]["pdsac-p"]["heldout_collision_causes"] == {
+        "altitude": 2, "scan": 5, "contact": 0}
+    assert ("| trained on | method | 3-4 m | 4-5 m | 5-6 m | 6-7 m | >= 7 m | collisions: "
+            "altitude | collisions: scan | collisions: contact |") in md
+    assert ("| random | PDSAC-P | 66.7 (6) | 100.0 (2) | - | 0.0 (2) | 0.0 (2) | 29 (2) | "
+            "71 (5) | 0 (0) |") in md
     assert "| env2 | PDSAC-P | 66.7" not in md

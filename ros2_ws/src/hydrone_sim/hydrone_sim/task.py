@@ -45,7 +45,7 @@ Observation (float32), in this order:
 
 Outcome of a step (`step` = control steps since the reset, this one included):
     collision  min horizontal range < collision_range (NaN counts as range_min), z < z_min,
-               z > z_max, or in_contact                -> collision_reward, terminated
+               z > z_max, or in_contact (collision_cause: which) -> collision_reward, terminated
     arrived    distance < arrival_radius, no collision -> arrival_reward, terminated
     timeout    step >= max_steps otherwise             -> step_reward, truncated
     running    otherwise                               -> step_reward
@@ -175,21 +175,31 @@ class NavTask:
         self, ranges, position, quaternion, goal, in_contact, step, prev_distance=None
     ) -> StepResult:
         cfg = self.config
-        nearest = float(np.asarray(ranges)[: self.n_beams].min())
-        if nearest != nearest:  # NaN somewhere: a return too close to measure
-            nearest = self._range_min
-        z = float(position[2])
         distance = self.distance(position, goal)
         reward = 0.0
         if cfg.shaping != 0.0 and prev_distance is not None:
             reward = cfg.shaping * (prev_distance - distance)
-        if in_contact or nearest < self._collision_range or z < cfg.z_min or z > cfg.z_max:
+        if self.collision_cause(ranges, position, in_contact) is not None:
             return StepResult(reward + cfg.collision_reward, True, False, "collision")
         if distance < cfg.arrival_radius:
             return StepResult(reward + cfg.arrival_reward, True, False, "arrived")
         if step >= cfg.max_steps:
             return StepResult(reward + cfg.step_reward, False, True, "timeout")
         return StepResult(reward + cfg.step_reward, False, False, "running")
+
+    def collision_cause(self, ranges, position, in_contact) -> str | None:
+        """Why this step is a collision, or None: "altitude" (z outside [z_min, z_max]), else
+        "scan" (an obstacle in the horizontal scan nearer than collision_range), else "contact"
+        (touching a shape the scan does not see, e.g. a low block or an overhead bar)."""
+        z = float(position[2])
+        if z < self.config.z_min or z > self.config.z_max:
+            return "altitude"
+        nearest = float(np.asarray(ranges)[: self.n_beams].min())
+        if nearest != nearest:  # NaN somewhere: a return too close to measure
+            nearest = self._range_min
+        if nearest < self._collision_range:
+            return "scan"
+        return "contact" if in_contact else None
 
     def goal_is_valid(self, goal, start=None) -> bool:
         goal = np.asarray(goal, dtype=np.float64)

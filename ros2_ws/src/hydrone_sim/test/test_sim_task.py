@@ -114,17 +114,19 @@ def test_arrival_with_a_collision_is_a_collision():
 
 
 @pytest.mark.parametrize(
-    ("position", "nearest", "contact"),
-    [((0, 0, 2.5), 0.64, False), ((0, 0, 0.19), 5.0, False), ((0, 0, 4.01), 5.0, False),
-     ((0, 0, 2.5), 5.0, True)],
-    ids=["min-range", "too-low", "too-high", "contact"],
+    ("position", "nearest", "contact", "cause"),
+    [((0, 0, 2.5), 0.64, False, "scan"), ((0, 0, 0.19), 5.0, False, "altitude"),
+     ((0, 0, 4.01), 5.0, False, "altitude"), ((0, 0, 2.5), 5.0, True, "contact"),
+     ((0, 0, 4.01), 0.6, True, "altitude"), ((0, 0, 2.5), 0.6, True, "scan")],
+    ids=["min-range", "too-low", "too-high", "contact", "all-three", "scan-and-contact"],
 )  # fmt: skip
-def test_each_collision_rule(position, nearest, contact):
+def test_each_collision_rule_and_its_cause(position, nearest, contact, cause):
     task = make_task()
     ranges = FAR.copy()
     ranges[7] = nearest
     assert outcome(task, position, ranges=ranges, contact=contact) == (-20.0, True, False,
                                                                        "collision")  # fmt: skip
+    assert task.collision_cause(ranges, np.array(position, float), contact) == cause
 
 
 def test_the_edges_of_the_collision_rules_are_not_collisions():
@@ -133,6 +135,7 @@ def test_the_edges_of_the_collision_rules_are_not_collisions():
     ranges[7] = 0.65
     for position in [(0, 0, 0.2), (0, 0, 4.0), (0, 0, 2.5)]:
         assert outcome(task, position, ranges=ranges).outcome == "running"
+        assert task.collision_cause(ranges, np.array(position, float), False) is None
 
 
 def test_timeout_is_truncation_not_termination():

@@ -22,7 +22,8 @@ Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask
   evaluated is what runs on a robot.
 
 Outputs in --out (default: <checkpoint folder>/eval): eval_<world>.json (summary + trials),
-eval_<world>.csv (one row per trial), trajectories_<world>.npz, trajectories_<world>.png/.pdf
+eval_<world>.csv (one row per trial; a collision's collision_cause: altitude, scan or
+contact, hydrone_sim.task.NavTask.collision_cause), trajectories_<world>.npz, trajectories_<world>.png/.pdf
 and, with --bag, bag_<world>/ (rosbag2, mcap: scan, odom, /tf, cmd_vel, goal, the room's
 markers), with --video, video_<world>_target<i>.mp4 (pdsac_learner.evaluation.video). Another
 protocol puts its name in each: eval_navigation_<world>.json, bag_navigation_<world>/,

@@ -20,10 +20,12 @@ Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomical
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
                steps, seconds}, ...]  (rates in %, one entry per world and protocol)
     heldout: {rooms: N, success_rate_mean, collision_rate_mean, timeout_rate_mean,
-              success_rate_min, by_distance, per_room: [the held-out entries of results]}
+              success_rate_min, by_distance, collision_causes,
+              per_room: [the held-out entries of results]}
     (each navigation entry and heldout also has by_distance: [{from_m, to_m, episodes,
     arrived, collisions, timeouts, success_rate}] per bin of DISTANCE_EDGES of the episodes'
-    straight start-goal distance, pooled over the rooms in heldout)
+    straight start-goal distance, pooled over the rooms in heldout; every entry and heldout
+    has collision_causes: {altitude, scan, contact} counts, CAUSES)
 (heldout.success_rate_mean is the "rooms never seen" figure: the mean over rooms, each 100
 episodes, so also the rate over all of them), and prints a table. Bad input: one line, exit 2.
 
@@ -54,6 +56,14 @@ import sys
 import time
 from pathlib import Path
 
+from pdsac_learner.evaluation.outcomes import (
+    CAUSES,
+    bin_name,
+    collision_causes,
+    distance_bins,
+    format_bins,
+    merge_bins,
+)
 from pdsac_learner.evaluation.trials import EvaluationError, one_line
 
 PAPER_WORLDS = ("env1", "env2", "env3")
@@ -69,10 +79,6 @@ HELDOUT = "heldout"  # the item of the held-out rooms' mean
 ITEMS = tuple(f"{w}/{p}" for p in PROTOCOLS for w in SUITE_WORLDS) + (HELDOUT,)
 HELDOUT_GOAL = 0.90  # issue 22: a policy trained on generated rooms reaches >= 90 % held out
 MAX_LOSS = 0.05  # ... and loses at most 5 points on the paper's rooms against one trained there
-# m: the bins [3, 4), [4, 5), ... [7, inf) of the straight start-goal distance of navigation
-# episodes (their goals lie >= 3 m from the start), where a policy's failures are counted.
-DISTANCE_EDGES = (3.0, 4.0, 5.0, 6.0, 7.0)
-_OUTCOME_KEYS = {"arrived": "arrived", "collision": "collisions", "timeout": "timeouts"}
 
 
 def heldout_keys(n: int | None = None) -> list[str]:
@@ -91,42 +97,11 @@ def suite(rooms: int | None = None) -> list[tuple[str, str]]:
             + [(w, "navigation") for w in heldout_keys(rooms)])
 
 
-def distance_bins(ev) -> list[dict]:
-    """Episodes and outcomes per bin of DISTANCE_EDGES (from_m, to_m: None = no upper end) of
-    an Evaluation's start-goal distances (a distance below the first edge counts in the first
-    bin); success_rate in %, None for an empty bin."""
-    import bisect
-
-    import numpy as np
-
-    bins = [{"from_m": lo, "to_m": hi, "episodes": 0, "arrived": 0, "collisions": 0,
-             "timeouts": 0} for lo, hi in zip(DISTANCE_EDGES, (*DISTANCE_EDGES[1:], None))]
-    for result, trajectory in zip(ev.results, ev.trajectories, strict=True):
-        distance = float(np.linalg.norm(trajectory.goal - trajectory.positions[0]))
-        b = bins[max(0, bisect.bisect_right(DISTANCE_EDGES, distance) - 1)]
-        b["episodes"] += 1
-        b[_OUTCOME_KEYS[result.outcome]] += 1
-    return merge_bins([bins])
-
-
-def merge_bins(lists: list[list[dict]]) -> list[dict]:
-    """distance_bins of several evaluations summed (the same edges), success_rate anew."""
-    counts = ("episodes", *_OUTCOME_KEYS.values())
-    merged = [{"from_m": b["from_m"], "to_m": b["to_m"], **dict.fromkeys(counts, 0)}
-              for b in lists[0]] if lists else []
-    for bins in lists:
-        for total, b in zip(merged, bins, strict=True):
-            for key in counts:
-                total[key] += b[key]
-    for b in merged:
-        b["success_rate"] = 100.0 * b["arrived"] / b["episodes"] if b["episodes"] else None
-    return merged
-
-
 def _entry(world: str, protocol: str, ev, seconds: float) -> dict:
     summary = ev.summary
     entry = {"world": world, "protocol": protocol, **{k: summary[k] for k in KEYS},
              "steps": sum(r.steps for r in ev.results), "seconds": round(seconds, 2)}
+    entry["collision_causes"] = collision_causes(ev.results)
     if protocol == "navigation":
         entry["by_distance"] = distance_bins(ev)
     return entry
@@ -140,17 +115,9 @@ def heldout_summary(entries: list[dict]) -> dict:
     return {"rooms": len(rooms), **{f"{k}_mean": mean(k) for k in RATES},
             "success_rate_min": min((e["success_rate"] for e in rooms), default=math.nan),
             "by_distance": merge_bins([e["by_distance"] for e in rooms if "by_distance" in e]),
+            "collision_causes": {c: sum(e.get("collision_causes", {}).get(c, 0) for e in rooms)
+                                 for c in CAUSES},
             "per_room": rooms}
-
-
-def format_bins(bins: list[dict]) -> str:
-    """'3-4 m 70 % (154), ..., >= 7 m 20 % (101)': success % (episodes) per non-empty bin."""
-    return ", ".join(f"{_bin_name(b)} {b['success_rate']:.0f} % ({b['episodes']})"
-                     for b in bins if b["episodes"])
-
-
-def _bin_name(b: dict) -> str:
-    return f"{b['from_m']:g}-{b['to_m']:g} m" if b["to_m"] is not None else f">= {b['from_m']:g} m"
 
 
 def score(policy, rooms: int | None = None, seed: int = 0, trials_per_target: int = 25,
@@ -233,10 +200,14 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
                      ["mean"]._asdict() for item, v in scores.items()}
             bins = [d["heldout"]["by_distance"] for d in by_seed.values()
                     if d.get("heldout", {}).get("by_distance")]
+            causes = [d["heldout"]["collision_causes"] for d in by_seed.values()
+                      if d.get("heldout", {}).get("collision_causes")]
             table.setdefault(world, {})[method] = {
                 "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
                                                      scores.items()}, "means": means,
-                "heldout_by_distance": merge_bins(bins) if bins else []}
+                "heldout_by_distance": merge_bins(bins) if bins else [],
+                "heldout_collision_causes": ({c: sum(x[c] for x in causes) for c in CAUSES}
+                                             if causes else {})}
     claims = []
     for method, entry in table.get(GENERATED, {}).items():
         name = stats.NAMES.get(method, method)
@@ -294,17 +265,24 @@ def markdown(statistics: dict, heading: str = "##") -> list[str]:
             cells = [_cell(e["means"].get(i), len(e["scores"].get(i, []))) for i in items]
             md.append(f"| {world} | {NAMES.get(method, method)} | "
                       f"{', '.join(map(str, e['seeds']))} | " + " | ".join(cells) + " |")
-    binned = [(w, m, table[w][m]["heldout_by_distance"]) for w in sorted(table, key=by_world)
+    binned = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
               for m in sorted(table[w], key=by_method) if table[w][m].get("heldout_by_distance")]
     if binned:
-        names = [_bin_name(b) for b in binned[0][2]]
-        md += ["", "Held-out success by the straight start-goal distance: success % (episodes), "
-               "pooled over the 20 rooms and the seeds.", "",
-               "| trained on | method | " + " | ".join(names) + " |",
-               "|---|---|" + "---:|" * len(names)]
-        for world, method, bins in binned:
+        names = [bin_name(b) for b in binned[0][2]["heldout_by_distance"]]
+        md += ["", "Held-out success by the straight start-goal distance, success % (episodes), "
+               "and the held-out collisions by cause, % of the collisions (altitude: outside "
+               "[z_min, z_max]; scan: an obstacle in the horizontal scan; contact: a shape the "
+               "scan does not see); pooled over the 20 rooms and the seeds.", "",
+               "| trained on | method | " + " | ".join(names) + " | "
+               + " | ".join(f"collisions: {c}" for c in CAUSES) + " |",
+               "|---|---|" + "---:|" * (len(names) + len(CAUSES))]
+        for world, method, e in binned:
             cells = [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-"
-                     for b in bins]
+                     for b in e["heldout_by_distance"]]
+            causes = e.get("heldout_collision_causes") or {}
+            total = sum(causes.values())
+            cells += [f"{100.0 * causes[c] / total:.0f} ({causes[c]})" if total else "-"
+                      for c in CAUSES]
             md.append(f"| {world} | {NAMES.get(method, method)} | " + " | ".join(cells) + " |")
     if statistics.get("claims"):
         md += ["", "Issue 22's claims (holds: the whole 95 % CI meets the bound; refuted: none "
@@ -370,6 +348,9 @@ def main(argv: list[str] | None = None) -> int:
               f"(min {held['success_rate_min']:.1f}), collision "
               f"{held['collision_rate_mean']:.1f} %, timeout {held['timeout_rate_mean']:.1f} %")
         print(f"held-out rooms by start-goal distance: {format_bins(held['by_distance'])}")
+        causes = held["collision_causes"]
+        print("held-out collisions by cause: " + ", ".join(f"{c} {causes[c]}" for c in CAUSES)
+              + f" of {sum(causes.values())}")
     print(f"{len(scored['results'])} evaluations, {doc['steps']} steps in {seconds:.1f} s")
     print(f"json: {path}")
     return 0

@@ -37,6 +37,7 @@ class TrialResult:
     steps: int
     duration: float  # s of simulated time
     final_distance: float  # m
+    collision_cause: str = ""  # a collision's: altitude, scan or contact (NavTask.collision_cause)
 
 
 @dataclass
@@ -87,8 +88,10 @@ def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Tra
             break
     period = (frames[-1].stamp_ns - frames[0].stamp_ns) / 1e9 / step
     final = float(np.linalg.norm(frames[-1].position - goal))
+    cause = (task.collision_cause(f.ranges, f.position, f.in_contact)
+             if result.outcome == "collision" else "")
     res = TrialResult(trial.index, trial.target_index, *trial.target, trial.seed,
-                      result.outcome, total, step, step * period, final)
+                      result.outcome, total, step, step * period, final, cause or "")
     traj = Trajectory(
         trial.index, trial.target_index, goal, result.outcome, total,
         np.array([f.stamp_ns for f in frames], dtype=np.int64),
