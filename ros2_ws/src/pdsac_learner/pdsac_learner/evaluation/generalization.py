@@ -63,6 +63,7 @@ from pdsac_learner.evaluation.outcomes import (
     distance_bins,
     format_bins,
     merge_bins,
+    merge_causes,
 )
 from pdsac_learner.evaluation.trials import EvaluationError, one_line
 
@@ -115,8 +116,7 @@ def heldout_summary(entries: list[dict]) -> dict:
     return {"rooms": len(rooms), **{f"{k}_mean": mean(k) for k in RATES},
             "success_rate_min": min((e["success_rate"] for e in rooms), default=math.nan),
             "by_distance": merge_bins([e["by_distance"] for e in rooms if "by_distance" in e]),
-            "collision_causes": {c: sum(e.get("collision_causes", {}).get(c, 0) for e in rooms)
-                                 for c in CAUSES},
+            "collision_causes": merge_causes([e.get("collision_causes", {}) for e in rooms]),
             "per_room": rooms}
 
 
@@ -206,8 +206,7 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
                 "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
                                                      scores.items()}, "means": means,
                 "heldout_by_distance": merge_bins(bins) if bins else [],
-                "heldout_collision_causes": ({c: sum(x[c] for x in causes) for c in CAUSES}
-                                             if causes else {})}
+                "heldout_collision_causes": merge_causes(causes) if causes else {}}
     claims = []
     for method, entry in table.get(GENERATED, {}).items():
         name = stats.NAMES.get(method, method)

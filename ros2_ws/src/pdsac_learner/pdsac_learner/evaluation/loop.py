@@ -91,7 +91,7 @@ def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Tra
     cause = (task.collision_cause(f.ranges, f.position, f.in_contact)
              if result.outcome == "collision" else "")
     res = TrialResult(trial.index, trial.target_index, *trial.target, trial.seed,
-                      result.outcome, total, step, step * period, final, cause or "")
+                      result.outcome, total, step, step * period, final, cause)
     traj = Trajectory(
         trial.index, trial.target_index, goal, result.outcome, total,
         np.array([f.stamp_ns for f in frames], dtype=np.int64),

@@ -4,7 +4,7 @@ pdsac_learner.evaluation.generalization).
 
     distance_bins(ev) -> [{from_m, to_m, episodes, arrived, collisions, timeouts, success_rate}]
     merge_bins([bins, ...]) -> the bins summed;  format_bins(bins) -> '3-4 m 70 % (154), ...'
-    collision_causes(results) -> {altitude, scan, contact: collisions}
+    collision_causes(results) -> {altitude, scan, contact: collisions}; merge_causes([...])
 """
 
 from __future__ import annotations
@@ -68,3 +68,8 @@ def format_bins(bins: list[dict]) -> str:
 
 def bin_name(b: dict) -> str:
     return f"{b['from_m']:g}-{b['to_m']:g} m" if b["to_m"] is not None else f">= {b['from_m']:g} m"
+
+
+def merge_causes(counts: list[dict]) -> dict[str, int]:
+    """collision_causes of several evaluations summed (a missing cause counts 0)."""
+    return {c: sum(x.get(c, 0) for x in counts) for c in CAUSES}
