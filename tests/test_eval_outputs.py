@@ -217,6 +217,16 @@ def test_bad_input_gives_one_line_and_exit_2(case, tmp_path, capsys):
     assert not (tmp_path / "out").exists()
 
 
+def test_evaluation_repeats_the_observation_settings_but_never_the_training_rewards():
+    from pdsac_learner.evaluate import EvaluationError, world_configs
+
+    _, _, task_cfg = world_configs("env1", {"observe_altitude": True, "include_prev_action": True})
+    assert task_cfg.observe_altitude and task_cfg.include_prev_action
+    assert (task_cfg.shaping, task_cfg.clearance_penalty) == (0.0, 0.0)
+    with pytest.raises(EvaluationError, match="unknown simulator setting 'clearance_penalty'"):
+        world_configs("env1", {"clearance_penalty": 1.0})
+
+
 @pytest.mark.slow
 def test_bad_input_in_a_real_process_has_no_traceback(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "pdsac_learner.evaluate", "--checkpoint",

@@ -54,6 +54,11 @@ def test_reward_bounds_of_the_paper_task():
     sim_cfg, task_cfg = make_configs(task={"step_reward": -1.0})
     low, _ = reward_bounds(task_cfg, sim_cfg, 2, 0.5)
     np.testing.assert_allclose(low[1:], [-21.0, -21.5], atol=0.05)
+    # The clearance penalty: at most clearance_penalty * clearance_margin per step.
+    sim_cfg, task_cfg = make_configs(task={"clearance_penalty": 2.0, "clearance_margin": 1.5})
+    low, high = reward_bounds(task_cfg, sim_cfg, 2, 0.5)
+    np.testing.assert_allclose(low[1:], [-23.0, -24.5], atol=0.05)
+    np.testing.assert_allclose(high[1:], 200.0, atol=0.05)
 
 
 def test_good_batch_becomes_rows(validator):

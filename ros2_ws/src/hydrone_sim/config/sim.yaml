@@ -40,6 +40,9 @@
     max_steps: 500
     shaping: 0.0               # off in every reported number
     include_prev_action: false
+    observe_altitude: false    # not in the paper: (z - z_min) / (z_max - z_min) joins the input
+    clearance_penalty: 0.0     # per step and m inside clearance_margin; off in every reported number
+    clearance_margin: 1.0      # m, nearest horizontal return below this costs clearance_penalty
     goal_clearance: 0.8        # m
     min_goal_distance: 1.0     # m
     # Not in the paper (every episode of its code starts at the world's start): half of the

@@ -95,6 +95,14 @@ class TaskConfig:
     max_steps: int = _f(500, "steps per episode, then truncation")
     shaping: float = _f(0.0, "progress shaping coefficient per m of distance gained (0: off)")
     include_prev_action: bool = _f(False, "append the previous action to the observation")
+    observe_altitude: bool = _f(
+        False, "append the altitude, (z - z_min) / (z_max - z_min) in [0, 1], to the observation"
+    )
+    clearance_penalty: float = _f(
+        0.0, "reward per step and per m the nearest horizontal return lies inside "
+        "clearance_margin (training shaping; 0: off)"
+    )
+    clearance_margin: float = _f(1.0, "m, the band above collision_range clearance_penalty acts in")
     goal_clearance: float = _f(0.8, "m, sampled goals keep this distance from every obstacle")
     min_goal_distance: float = _f(1.0, "m, sampled goals keep this distance from the start")
     random_start: float = _f(
@@ -177,7 +185,13 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "min_goal_distance": _NON_NEGATIVE,
     "random_start": ("in [0, 1]", 0.0, 1.0, False),
     "start_radius": _NON_NEGATIVE,
+    "clearance_penalty": _NON_NEGATIVE,
+    "clearance_margin": _NON_NEGATIVE,
 }
+
+# The task fields that shape the observation, so a policy's evaluation must repeat its
+# training's values (the others are the protocol's, which evaluation keeps fixed).
+OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude")
 
 
 def default_params_path() -> Path:

@@ -7,7 +7,8 @@ API:
           to the sim's room whenever a generated room replaces it). None: mapless (a robot's
           navigator): observe / outcome / action_to_cmd / check_state work, goal sampling and
           eval targets do not, and positions and goals are only checked to be finite.
-      obs_dim, act_dim = 3, n_ranges (n_beams, + 2 with vertical_rangefinders)
+      obs_dim = n_ranges + 3 (+ 1 with observe_altitude, + 3 with include_prev_action);
+          act_dim = 3; n_ranges = n_beams (+ 2 with vertical_rangefinders)
       eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
       action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,
           linear_z] (clipped), scaled by the limits to (m/s, rad/s, m/s).
@@ -41,6 +42,8 @@ Observation (float32), in this order:
     distance to the goal                    m, 3-D
     yaw error                               rad, atan2(dy, dx) - yaw, wrapped to [-pi, pi]
     elevation error                         rad, atan2(dz, hypot(dx, dy)) - pitch, wrapped
+    altitude                                only with observe_altitude: (z - z_min) /
+                                            (z_max - z_min), clipped to [0, 1]
     previous action (3)                     only with include_prev_action (zeros at step 0)
 
 Outcome of a step (`step` = control steps since the reset, this one included):
@@ -50,7 +53,9 @@ Outcome of a step (`step` = control steps since the reset, this one included):
     timeout    step >= max_steps otherwise             -> step_reward, truncated
     running    otherwise                               -> step_reward
 plus shaping * (prev_distance - distance) on every step when shaping != 0 and prev_distance is
-given (progress shaping for training only; every reported number uses shaping = 0).
+given (progress shaping), and - clearance_penalty * max(0, clearance_margin - nearest) with the
+nearest horizontal return (clearance shaping, not in the paper): both for training only, every
+reported number uses shaping = clearance_penalty = 0.
 
 Goals: uniform in the world's goal region, rejected while closer than goal_clearance to any
 obstacle surface (World.clearance, exact signed distances) or, when `start` is given, closer
@@ -126,7 +131,12 @@ class NavTask:
         self.sim_config = sim = sim_config or SimConfig()
         self.n_beams = sim.n_beams
         self.n_ranges = sim.n_beams + (2 if sim.vertical_rangefinders else 0)
-        self.obs_dim = self.n_ranges + 3 + (3 if self.config.include_prev_action else 0)
+        cfg = self.config
+        # Index of the altitude (None without it), then where the previous action starts.
+        self._altitude = self.n_ranges + 3 if cfg.observe_altitude else None
+        self._prev = self.n_ranges + 3 + (1 if cfg.observe_altitude else 0)
+        self.obs_dim = self._prev + (3 if cfg.include_prev_action else 0)
+        self._band = (cfg.z_min, 1.0 / (cfg.z_max - cfg.z_min))
         self._limits = np.array([sim.max_linear, sim.max_angular, sim.max_vertical])
         self._range_min, self._range_max = sim.range_min, sim.range_max
         # Ranges are float32 (LaserScan's type): compare them with the float32 threshold, so a
@@ -165,8 +175,11 @@ class NavTask:
         obs[n] = math.sqrt(dx * dx + dy * dy + dz * dz)
         obs[n + 1] = _wrap(math.atan2(dy, dx) - yaw)
         obs[n + 2] = _wrap(math.atan2(dz, math.hypot(dx, dy)) - pitch)
+        if self._altitude is not None:
+            z_min, scale = self._band
+            obs[self._altitude] = min(max((float(position[2]) - z_min) * scale, 0.0), 1.0)
         if self.config.include_prev_action:
-            obs[n + 3 :] = (
+            obs[self._prev :] = (
                 0.0 if prev_action is None else np.minimum(np.maximum(prev_action, -1), 1)
             )
         return obs
@@ -179,6 +192,10 @@ class NavTask:
         reward = 0.0
         if cfg.shaping != 0.0 and prev_distance is not None:
             reward = cfg.shaping * (prev_distance - distance)
+        if cfg.clearance_penalty != 0.0:
+            inside = cfg.clearance_margin - self._nearest(ranges)
+            if inside > 0.0:
+                reward -= cfg.clearance_penalty * inside
         if self.collision_cause(ranges, position, in_contact) is not None:
             return StepResult(reward + cfg.collision_reward, True, False, "collision")
         if distance < cfg.arrival_radius:
@@ -194,12 +211,14 @@ class NavTask:
         z = float(position[2])
         if z < self.config.z_min or z > self.config.z_max:
             return "altitude"
-        nearest = float(np.asarray(ranges)[: self.n_beams].min())
-        if nearest != nearest:  # NaN somewhere: a return too close to measure
-            nearest = self._range_min
-        if nearest < self._collision_range:
+        if self._nearest(ranges) < self._collision_range:
             return "scan"
         return "contact" if in_contact else None
+
+    def _nearest(self, ranges) -> float:
+        """The nearest horizontal return (m; NaN, a return too close to measure: range_min)."""
+        nearest = float(np.asarray(ranges)[: self.n_beams].min())
+        return self._range_min if nearest != nearest else nearest
 
     def goal_is_valid(self, goal, start=None) -> bool:
         goal = np.asarray(goal, dtype=np.float64)
@@ -265,10 +284,10 @@ class NavTask:
         index = np.arange(self.obs_dim, dtype=np.int64)
         index[:b] = index[:b][::-1]
         obs_sign = np.ones(self.obs_dim, dtype=np.float32)
-        obs_sign[n + 1] = -1.0  # yaw error
+        obs_sign[n + 1] = -1.0  # yaw error (the altitude keeps its sign)
         act_sign = np.array([1.0, -1.0, 1.0], dtype=np.float32)  # [linear, angular, vertical]
         if self.config.include_prev_action:
-            obs_sign[n + 3 :] = act_sign
+            obs_sign[self._prev :] = act_sign
         return Mirror(index, obs_sign, act_sign)
 
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -279,7 +298,7 @@ class NavTask:
         high[n] = self.world.extent_diagonal() if self.world is not None else np.inf
         low[n + 1 : n + 3], high[n + 1 : n + 3] = -math.pi, math.pi
         if self.config.include_prev_action:
-            low[n + 3 :] = -1.0
+            low[self._prev :] = -1.0
         return low, high
 
     # --- bounds of what the sim sends and takes (one place: the task) -----------------------

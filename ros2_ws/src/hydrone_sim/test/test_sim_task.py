@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pybullet as pb
 import pytest
-from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.config import SimConfig, TaskConfig, make_configs
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import available_worlds, load_world, quaternion_from_rpy, reachable
 
@@ -80,8 +80,37 @@ def test_previous_action_and_vertical_ranges_extend_the_observation():
     assert outcome(task, (0, 0, 0.5), ranges=low).outcome == "running"
 
 
+def test_altitude_joins_the_observation_before_the_previous_action():
+    task = make_task(observe_altitude=True, include_prev_action=True)
+    assert task.obs_dim == 30
+    for z, expected in ((2.1, 0.5), (0.2, 0.0), (4.0, 1.0), (5.0, 1.0), (-1.0, 0.0)):
+        obs = task.observe(FAR, np.array([0.0, 0.0, z]), IDENTITY, [1.0, 0, 0], [0.5, 0, 0])
+        assert obs[26] == pytest.approx(expected)  # (z - 0.2) / (4.0 - 0.2), clipped
+        np.testing.assert_array_equal(obs[27:], [0.5, 0.0, 0.0])
+    # the blocks before it are the plain observation's
+    plain = make_task().observe(FAR, np.array([0.0, 0.0, -1.0]), IDENTITY, [1.0, 0, 0])
+    np.testing.assert_array_equal(obs[:26], plain)
+
+
+def test_clearance_penalty_costs_each_m_inside_the_margin_and_is_off_by_default():
+    near = FAR.copy()
+    near[4] = 0.8
+    assert outcome(make_task(), (0, 0, 2.5), ranges=near).reward == 0.0
+    task = make_task(clearance_penalty=5.0, clearance_margin=1.0)
+    assert outcome(task, (0, 0, 2.5), ranges=near).reward == pytest.approx(-1.0)
+    assert outcome(task, (0, 0, 2.5)).reward == 0.0  # nothing within the margin
+    vertical = make_task(sim=SimConfig(vertical_rangefinders=True), clearance_penalty=5.0)
+    low = np.concatenate([FAR, [np.inf, 0.3]]).astype(np.float32)  # the floor is not an obstacle
+    assert outcome(vertical, (0, 0, 2.5), ranges=low).reward == 0.0
+    near[4] = np.nan  # too close to measure: range_min 0.5, a collision, and the penalty
+    hit = outcome(task, (0, 0, 2.5), ranges=near)
+    assert hit.outcome == "collision" and hit.reward == pytest.approx(-20.0 - 2.5)
+    with pytest.raises(ValueError, match="clearance_penalty must be >= 0"):
+        make_configs(task={"clearance_penalty": -1.0})
+
+
 def test_observation_bounds_hold_the_observations():
-    task = make_task("env3", include_prev_action=True)
+    task = make_task("env3", include_prev_action=True, observe_altitude=True)
     low, high = task.observation_bounds()
     rng = np.random.default_rng(0)
     for _ in range(200):
@@ -284,6 +313,7 @@ def test_start_radius_puts_random_starts_near_the_goal():
 @pytest.mark.parametrize("sim_kw, task_kw", [
     ({}, {}),
     ({"vertical_rangefinders": True, "n_beams": 16, "fov": 3.0}, {"include_prev_action": True}),
+    ({}, {"observe_altitude": True, "include_prev_action": True}),
 ])
 def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, task_kw):
     """env2 is symmetric under y -> -y: the mirrored observation of a pose must be what the

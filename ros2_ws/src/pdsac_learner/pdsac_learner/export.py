@@ -16,7 +16,8 @@ METADATA_KEY (onnxruntime: session.get_modelmeta().custom_metadata_map):
     obs_dim, act_dim
     observation              n_beams, fov, angle_min, angle_increment (the lidar fan, as
                              hydrone_sim.physics lays it out), range_min, range_max,
-                             vertical_rangefinders, include_prev_action, layout (name, start,
+                             vertical_rangefinders, include_prev_action, observe_altitude,
+                             layout (name, start,
                              size of each block, as NavTask.observe writes them)
     action                   order, low/high (-1, 1), limits (m/s, rad/s, m/s: the scale of
                              NavTask.action_to_cmd)
@@ -97,6 +98,8 @@ def observation_layout(task) -> list[dict]:
     blocks += [("distance", 1, "m, 3-D distance to the goal"),
                ("yaw_error", 1, "rad, atan2(dy, dx) - yaw, wrapped"),
                ("elevation_error", 1, "rad, atan2(dz, hypot(dx, dy)) - pitch, wrapped")]
+    if task.config.observe_altitude:
+        blocks.append(("altitude", 1, "(z - z_min) / (z_max - z_min), clipped to [0, 1]"))
     if task.config.include_prev_action:
         blocks.append(("prev_action", 3, "previous action in [-1, 1]"))
     out, start = [], 0
@@ -144,6 +147,7 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
             "range_max": sim_cfg.range_max,
             "vertical_rangefinders": sim_cfg.vertical_rangefinders,
             "include_prev_action": task_cfg.include_prev_action,
+            "observe_altitude": task_cfg.observe_altitude,
             "layout": observation_layout(task),
         },
         "action": {
@@ -261,7 +265,8 @@ def run(params: dict) -> int:
     obs = meta["observation"]
     print(f"{path}: obs_dim {meta['obs_dim']} ({obs['n_beams']} beams, fov {obs['fov']:.4f} "
           f"rad, vertical {str(obs['vertical_rangefinders']).lower()}, prev action "
-          f"{str(obs['include_prev_action']).lower()}), act_dim {meta['act_dim']}, "
+          f"{str(obs['include_prev_action']).lower()}, altitude "
+          f"{str(obs['observe_altitude']).lower()}), act_dim {meta['act_dim']}, "
           f"{meta['training']['updates']} updates, task from {meta['task_source']}")
     return 0
 

@@ -33,11 +33,13 @@ def reward_bounds(task_cfg, sim_cfg, n_step: int, gamma: float) -> tuple[np.ndar
 
     A k-step window holds at most one terminal event (arrival or collision, discounted by
     gamma^j <= 1), and every step pays step_reward plus shaping of at most `shaping` per m of
-    progress (the drone moves at most control_period times its top speed per step)."""
+    progress (the drone moves at most control_period times its top speed per step), less a
+    clearance penalty of at most clearance_penalty * clearance_margin (a range of 0)."""
     top_speed = math.hypot(sim_cfg.max_linear, sim_cfg.max_vertical)
     shaping = abs(task_cfg.shaping) * top_speed * sim_cfg.control_period
+    clearance = task_cfg.clearance_penalty * task_cfg.clearance_margin
     events = (task_cfg.arrival_reward, task_cfg.collision_reward, 0.0)
-    per_step_low = min(task_cfg.step_reward, 0.0) - shaping
+    per_step_low = min(task_cfg.step_reward, 0.0) - shaping - clearance
     per_step_high = max(task_cfg.step_reward, 0.0) + shaping
     discount_sum = np.concatenate([[0.0], np.cumsum(gamma ** np.arange(n_step))])  # [k]
     lows = min(events) + per_step_low * discount_sum

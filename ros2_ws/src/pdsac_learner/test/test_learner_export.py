@@ -65,6 +65,7 @@ def test_metadata_describes_the_observation_action_and_training(trained_like, tm
     assert obs["angle_increment"] == pytest.approx(2 * math.pi / 23)
     assert obs["angle_min"] == pytest.approx(-11 * 2 * math.pi / 23)
     assert obs["vertical_rangefinders"] is False and obs["include_prev_action"] is False
+    assert obs["observe_altitude"] is False
     assert [(b["name"], b["start"], b["size"]) for b in obs["layout"]] == [
         ("ranges", 0, 23), ("distance", 23, 1), ("yaw_error", 24, 1),
         ("elevation_error", 25, 1)]
@@ -88,16 +89,18 @@ def test_the_runs_sim_params_become_the_task_settings(tmp_path):
     it, and a policy whose inputs do not fit the settings is refused."""
     run = tmp_path / "run"
     (run / "checkpoints").mkdir(parents=True)
-    write_params_file(run / "sim_params.yaml", ["include_prev_action:=true", "shaping:=10.0"])
-    agent = Agent(load_config("sac", overrides={"actor_hidden": [16]}), 29, 3)
+    write_params_file(run / "sim_params.yaml", ["include_prev_action:=true", "shaping:=10.0",
+                                                "observe_altitude:=true"])
+    agent = Agent(load_config("sac", overrides={"actor_hidden": [16]}), 30, 3)
     ckpt = save_checkpoint(run / "checkpoints" / "ckpt_000000010.pt", agent)
     _, meta = export_policy(ckpt, tmp_path / "p.onnx")
     assert meta["task_source"] == str(run / "sim_params.yaml")
     assert meta["task_config"]["include_prev_action"] is True
     assert meta["task_config"]["shaping"] == 10.0
-    assert meta["observation"]["layout"][-1] == {
-        "name": "prev_action", "start": 26, "size": 3, "doc": "previous action in [-1, 1]"}
-    (run / "sim_params.yaml").unlink()  # defaults: 26 inputs, the policy takes 29
+    assert meta["observation"]["observe_altitude"] is True
+    assert [(b["name"], b["start"], b["size"]) for b in meta["observation"]["layout"][-2:]] == [
+        ("altitude", 26, 1), ("prev_action", 27, 3)]
+    (run / "sim_params.yaml").unlink()  # defaults: 26 inputs, the policy takes 30
     rc = main(["export", "--checkpoint", str(ckpt), "--out", str(tmp_path / "q.onnx")])
     assert rc == 2 and not (tmp_path / "q.onnx").exists()
 

@@ -48,6 +48,11 @@ def format_grid(levels: np.ndarray, q: np.ndarray) -> str:
     return "\n".join([head, *rows])
 
 
+# Inputs beyond the plain observation -> the task settings that add them (NavTask.observe).
+_OBSERVATION_EXTRAS = {1: {"observe_altitude": True}, 3: {"include_prev_action": True},
+                       4: {"observe_altitude": True, "include_prev_action": True}}
+
+
 def observation(task, traj, step: int) -> np.ndarray:
     prev = traj.actions[step - 1] if step > 0 else None
     return task.observe(traj.ranges[step], traj.positions[step], traj.quaternions[step],
@@ -60,8 +65,9 @@ def run(args) -> str:
     payload = load_checkpoint(args.checkpoint)  # read once: its obs_dim picks the task
     obs_dim = payload["architecture"]["obs_dim"]
     task = make_task(args.world)
-    if obs_dim == task.obs_dim + 3:  # trained with include_prev_action
-        task = make_task(args.world, {"include_prev_action": True})
+    extra = _OBSERVATION_EXTRAS.get(obs_dim - task.obs_dim)  # what the training's input had
+    if extra:
+        task = make_task(args.world, extra)
     if obs_dim != task.obs_dim:
         raise GridError(f"checkpoint observes {obs_dim} values, {args.world}'s task {task.obs_dim}")
     agent = agent_from_payload(payload, args.checkpoint, mirror=task.mirror())
