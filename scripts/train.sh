@@ -315,13 +315,13 @@ if $FINAL_EVAL; then
   final_ckpt=$(ls "$OUT"/checkpoints/ckpt_*.pt 2>/dev/null | LC_ALL=C sort | tail -n 1 || true)
   if [ -n "$final_ckpt" ]; then
     echo "train.sh: paper protocol on $final_ckpt"
-    # The run's physical settings (limits, sensors, noise) apply; its task settings (shaping,
-    # random starts, episode length) do not: the protocol is the paper's.
-    mapfile -t sim_fields < <(python -c 'from hydrone_sim.config import SIM_FIELDS; print("\n".join(k for k in SIM_FIELDS if k != "world"))')
+    # The run's physical settings (limits, sensors, noise) and what shapes the policy's input
+    # apply; its other task settings (shaping, random starts, episode length) do not: the
+    # protocol is the paper's.
     eval_params=()
-    for p in "${SIM_PARAMS[@]}"; do
-      printf '%s\n' "${sim_fields[@]}" | grep -qx -- "${p%%:=*}" && eval_params+=(--sim-param "$p")
-    done
+    while IFS= read -r p; do
+      [ -n "$p" ] && eval_params+=(--sim-param "$p")
+    done < <(python -m hydrone_sim.config eval-params "${SIM_PARAMS[@]}")
     python -m pdsac_learner.evaluate --checkpoint "$final_ckpt" --world "$EVAL_WORLD" \
       --label "$METHOD" --out "$OUT/eval" "${eval_params[@]}" \
       || echo "train.sh: final evaluation failed" >&2

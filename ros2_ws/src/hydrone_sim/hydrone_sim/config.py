@@ -192,6 +192,8 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
 # The task fields that shape the observation, so a policy's evaluation must repeat its
 # training's values (the others are the protocol's, which evaluation keeps fixed).
 OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude")
+# What an evaluation takes of a run's settings (the world is its own argument).
+EVALUATION_FIELDS = tuple(k for k in SIM_FIELDS if k != "world") + OBSERVATION_FIELDS
 
 
 def default_params_path() -> Path:
@@ -314,10 +316,22 @@ def write_params_file(path: str | Path, assignments: list[str]) -> Path:
     return path
 
 
+def evaluation_params(assignments: list[str]) -> list[str]:
+    """The KEY:=VALUE assignments of a run that its evaluation repeats (EVALUATION_FIELDS)."""
+    return [text for text in assignments if text.partition(":=")[0] in EVALUATION_FIELDS]
+
+
+_USAGE = ("usage: python -m hydrone_sim.config write PATH [KEY:=VALUE ...]\n"
+          "       python -m hydrone_sim.config eval-params [KEY:=VALUE ...]  (one per line)")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
+    if args[:1] == ["eval-params"]:
+        print("\n".join(evaluation_params(args[1:])))
+        return 0
     if len(args) < 2 or args[0] != "write":
-        print("usage: python -m hydrone_sim.config write PATH [KEY:=VALUE ...]", file=sys.stderr)
+        print(_USAGE, file=sys.stderr)
         return 2
     try:
         write_params_file(args[1], args[2:])

@@ -108,3 +108,15 @@ def test_write_params_file_applies_checks_and_reads_back(tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and done.stderr.count("\n") == 1
     assert "random_start must be in [0, 1]" in done.stderr
+
+
+def test_an_evaluation_repeats_the_sensors_and_the_input_but_not_the_rewards(capsys):
+    from hydrone_sim.config import main
+
+    run = ["lidar_noise:=0.02", "observe_altitude:=true", "shaping:=10", "start_radius:=0.0",
+           "include_prev_action:=true", "clearance_penalty:=1", "world:=env2",
+           "vertical_rangefinders:=true"]
+    assert main(["eval-params", *run]) == 0  # what train.sh's final evaluation passes on
+    assert capsys.readouterr().out.split() == [
+        "lidar_noise:=0.02", "observe_altitude:=true", "include_prev_action:=true",
+        "vertical_rangefinders:=true"]

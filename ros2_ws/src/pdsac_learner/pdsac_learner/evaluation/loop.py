@@ -124,17 +124,16 @@ class Evaluation:
 def world_configs(world_arg: str, sim_params: dict | None = None):
     """(World, SimConfig, TaskConfig with shaping off) for a world name or file, with
     sim_params ({SimConfig field: value}) over config/sim.yaml."""
-    from hydrone_sim.config import OBSERVATION_FIELDS, SIM_FIELDS, load_sim_params
+    from hydrone_sim.config import EVALUATION_FIELDS, load_sim_params
     from hydrone_sim.world import WorldError, load_world
 
     # The world is the world argument; of the task only what shapes the observation may change
     # (a policy trained with the previous action or the altitude in its input), never the
     # protocol's reward.
-    settable = [k for k in SIM_FIELDS if k != "world"] + list(OBSERVATION_FIELDS)
-    unknown = sorted(set(sim_params or {}) - set(settable))
+    unknown = sorted(set(sim_params or {}) - set(EVALUATION_FIELDS))
     if unknown:
         raise EvaluationError(f"unknown simulator setting {unknown[0]!r} (settings: "
-                              f"{', '.join(settable)})")
+                              f"{', '.join(EVALUATION_FIELDS)})")
     try:
         world = load_world(world_arg)
         overrides = {**(sim_params or {}), "world": str(world_arg), "shaping": 0.0,

@@ -43,7 +43,8 @@ class CheckpointPolicy:
             raise EvaluationError(
                 f"checkpoint {self.path} has a policy for obs_dim {self.policy.obs_dim}, "
                 f"act_dim {self.policy.act_dim}; this world's task needs obs_dim {obs_dim}, "
-                f"act_dim {act_dim}"
+                f"act_dim {act_dim} (pass the observation settings of its training, e.g. "
+                f"--sim-param observe_altitude:=true, as in its run's sim_params.yaml)"
             )
         try:
             self.policy.load_state_dict(payload["agent"]["policy"])
