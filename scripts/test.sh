@@ -15,4 +15,5 @@ if [ "${1:-}" = "--fast" ]; then
   exec python -m pytest -m "not ros and not slow" -n 2 -q "$@"
 fi
 echo "== pytest"
-exec python -m pytest "$@"
+# The 20 slowest tests close the log: the suite's budget is 15 minutes, and they are where it goes.
+exec python -m pytest --durations=20 "$@"
