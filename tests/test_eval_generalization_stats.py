@@ -114,6 +114,9 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
                     "  - title: Setting C\n"
                     "    better: {folder: c, world: env2, method: sac, name: SAC with C}\n"
                     "    worse: {folder: a, world: env2, method: sac, name: SAC}\n"
+                    "  - title: Generated rooms\n"
+                    "    better: {folder: b, world: random, method: pdsac-p, name: random}\n"
+                    "    worse: {folder: b, world: env2, method: pdsac-p, name: env2}\n"
                     "  - title: Not run\n"
                     "    better: {folder: c, world: env3, method: sac}\n"
                     "    worse: {folder: a, world: env2, method: sac}\n    strict: false\n")
@@ -135,6 +138,15 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert "| Not run: sac (c) >= sac (a) | paper | 0 vs 3 | - | - | - | no runs yet |" in md
     compared = json.loads((tmp_path / "results" / "comparisons.json").read_text())
     assert compared[0]["variants"]["navigation"]["verdict"] == "holds"
+    assert "heldout" not in compared[0]["variants"]  # no generalisation suite on either side
+    # On the held-out rooms: 92-96 % against 40-60 %, three seeds each.
+    held = compared[1]["variants"]["heldout"]
+    assert held["seeds"] == [[0, 1, 2], [0, 1, 2]] and held["verdict"] == "holds"
+    assert held["means"][0]["point"] == pytest.approx(0.94)
+    row = next(line for line in md.splitlines() if line.startswith("| Generated rooms:"))
+    assert row.startswith("| Generated rooms: random > env2 | held-out rooms | 3 vs 3 | 94.0 "
+                          "[92.0, 96.0] | 50.0 [40.0, ") and row.endswith("| holds |")
+    assert len(compared[1]["variants"]) == 1  # no paper or navigation runs on either side
     docs = [json.loads((tmp_path / "results" / n / "statistics.json").read_text())
             for n in ("a", "b")]
     text = readme.read_text()

@@ -17,7 +17,9 @@ The campaigns file (results/campaigns.yaml; YAML):
         worse: {folder: F, world: W, method: M, name: shown as}
         strict: true           ">" (default) or ">=" (false)
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
-      final evaluations; written to comparisons.json beside the file and into docs/results.md.
+      final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
+      runs have a generalization.json; written to comparisons.json beside the file and into
+      docs/results.md.
 Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
 runs (report.md citing the campaign's commands, statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
@@ -132,16 +134,27 @@ def load_comparisons(path: Path, data=None) -> list[Comparison]:
     return out
 
 
+HELDOUT = "heldout"  # the comparison's variant of the held-out rooms (issue 22)
+
+
+def _scores(side: Side, variant: str) -> dict[int, float]:
+    """{seed: success fraction} of one side's runs on a protocol, or on the held-out rooms."""
+    table = (report.heldout_scores(side.folder) if variant == HELDOUT
+             else report.final_scores(side.folder, variant))
+    return table.get(side.world, {}).get(side.method, {})
+
+
 def compare(c: Comparison, reps: int) -> dict:
-    """Per protocol: each side's seeds and mean [CI], P(better > worse) [CI] and the verdict
-    (a protocol where either side has no runs yet: the seeds only)."""
+    """Per protocol and HELDOUT that either side has runs on: each side's seeds and mean [CI],
+    P(better > worse) [CI] and the verdict (one side without runs: the seeds only)."""
     import numpy as np
 
     out = {"title": c.title, "relation": f"{c.better.name} {'>' if c.strict else '>='} "
            f"{c.worse.name}", "variants": {}}
-    for variant in report.TABLE_VARIANTS:
-        scores = [report.final_scores(s.folder, variant).get(s.world, {}).get(s.method, {})
-                  for s in (c.better, c.worse)]
+    for variant in (*report.TABLE_VARIANTS, HELDOUT):
+        scores = [_scores(s, variant) for s in (c.better, c.worse)]
+        if not any(scores):
+            continue  # neither side scored on it (e.g. no generalisation suite): no row
         entry: dict = {"seeds": [sorted(x) for x in scores]}
         if all(scores):
             a, b = (np.array([v for _, v in sorted(x.items())]) for x in scores)
@@ -163,7 +176,8 @@ def comparisons_markdown(results: list[dict]) -> list[str]:
           "| comparison | protocol | seeds | better: mean % [CI] | worse: mean % [CI] | "
           "P(better > worse) [CI] | verdict |", "|---|---|---|---:|---:|---:|---|"]
     for r in results:
-        for variant, e in r["variants"].items():
+        for key, e in r["variants"].items():
+            variant = "held-out rooms" if key == HELDOUT else key
             seeds = " vs ".join(str(len(s)) for s in e["seeds"])
             if "poi" not in e:
                 md.append(f"| {r['title']}: {r['relation']} | {variant} | {seeds} | - | - | - "
