@@ -21,8 +21,9 @@ def task_of(world="env1", **task):
 
 
 @pytest.mark.parametrize("prev_action", [False, True])
-def test_observation_bounds_are_the_documented_ranges(prev_action):
-    task = task_of(include_prev_action=prev_action)
+@pytest.mark.parametrize("altitude", [False, True])
+def test_observation_bounds_are_the_documented_ranges(prev_action, altitude):
+    task = task_of(include_prev_action=prev_action, observe_altitude=altitude)
     low, high = task.observation_bounds()
     n = task.n_ranges
     assert low.dtype == high.dtype == np.float32 and low.shape == (task.obs_dim,)
@@ -33,8 +34,11 @@ def test_observation_bounds_are_the_documented_ranges(prev_action):
     assert high[n] < 20.0  # a 10 x 10 x 5 m room: not some loose 1e3
     np.testing.assert_allclose(low[n + 1:n + 3], -math.pi, rtol=1e-6)
     np.testing.assert_allclose(high[n + 1:n + 3], math.pi, rtol=1e-6)
+    if altitude:
+        assert (low[n + 3], high[n + 3]) == (0, 1)
     if prev_action:
-        assert (low[n + 3:] == -1).all() and (high[n + 3:] == 1).all()
+        assert (low[n + 3 + altitude:] == -1).all() and (high[n + 3 + altitude:] == 1).all()
+    assert task.obs_dim == n + 3 + altitude + 3 * prev_action
 
 
 @pytest.mark.parametrize("world", ["env1", "env3"])
