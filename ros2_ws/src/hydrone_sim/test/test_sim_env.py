@@ -36,7 +36,8 @@ def test_registered_on_import_and_made_by_id():
 @pytest.mark.parametrize(
     "kwargs",
     [{"world": "env1"}, {"world": "env3", "eval_mode": True},
-     {"world": "env2", "task_config": {"include_prev_action": True},
+     {"world": "env2", "task_config": {"include_prev_action": True, "observe_altitude": True,
+                                       "clearance_penalty": 1.0},
       "sim_config": {"vertical_rangefinders": True, "lidar_noise": 0.02, "cmd_noise": 0.1}},
      {"world": "random", "sim_config": {"randomize_lidar_noise": 0.05, "lidar_dropout": 0.1,
                                         "randomize_drone_size": 0.2}}],
