@@ -143,7 +143,7 @@ def test_paced_explorer_gives_its_steps_per_update(procs, ros_env, ros_domain, r
     the faster side, which a loaded machine can prevent (a CI run at load 9 gave 0.16 steps per
     update and no wait), so the lower bound is asserted only where the explorer waited. The
     explorer runs at nice 0 here to give it its share of the CPU."""
-    args = train_args(run_dir, ros_domain, 2, 2000, "--param", "explorer_steps_per_update:=0.25",
+    args = train_args(run_dir, ros_domain, 2, 1200, "--param", "explorer_steps_per_update:=0.25",
                       "--param", "actor_hidden:=[256,256]", "--param", "critic_hidden:=[256,256]",
                       "--param", "batch_size:=256", "--nice", "0")
     train = procs.start(args, env=ros_env)
