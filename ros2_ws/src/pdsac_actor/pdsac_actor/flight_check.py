@@ -121,6 +121,19 @@ def fly_realtime(policy_path, world: str, targets, sim_params: dict, real_time_f
         return future.result()
 
     reset = node.create_client(ResetSim, "/hydrone/reset")
+
+    def call_reset(request):
+        """The reset, sent again (up to 3 times, 8 s each) when its answer is lost: right after
+        discovery the server can answer before its response writer has matched this client
+        (rmw: "failed to send response"). A seeded reset to a given goal is the same reset."""
+        for attempt in range(3):
+            future = reset.call_async(request)
+            try:
+                return wait(future, 8, "the sim's reset")
+            except FlightError:
+                reset.remove_pending_request(future)
+                if attempt == 2:
+                    raise
     client = GoalClient(node, "/hydrone/navigate_to_point")
     episode_wall = task_cfg.max_steps * sim_cfg.control_period / real_time_factor
     results = []
@@ -134,7 +147,7 @@ def fly_realtime(policy_path, world: str, targets, sim_params: dict, real_time_f
             request = ResetSim.Request(use_start=False, use_goal=True, use_seed=True,
                                        seed=trial_seed(seed, i))
             request.goal.x, request.goal.y, request.goal.z = (float(v) for v in target)
-            response = wait(reset.call_async(request), 20, "the sim's reset")
+            response = call_reset(request)
             if not response.success:
                 raise FlightError(f"the sim refused the reset: {response.message}")
             end = time.monotonic() + 0.25  # the reset's scan reaches the navigator first
