@@ -192,11 +192,10 @@ class NavTask:
         reward = 0.0
         if cfg.shaping != 0.0 and prev_distance is not None:
             reward = cfg.shaping * (prev_distance - distance)
-        if cfg.clearance_penalty != 0.0:
-            inside = cfg.clearance_margin - self._nearest(ranges)
-            if inside > 0.0:
-                reward -= cfg.clearance_penalty * inside
-        if self.collision_cause(ranges, position, in_contact) is not None:
+        nearest = self._nearest(ranges)  # once per step: the penalty and the collision rule
+        if cfg.clearance_penalty != 0.0 and nearest < cfg.clearance_margin:
+            reward -= cfg.clearance_penalty * (cfg.clearance_margin - nearest)
+        if self._cause(position, nearest, in_contact) is not None:
             return StepResult(reward + cfg.collision_reward, True, False, "collision")
         if distance < cfg.arrival_radius:
             return StepResult(reward + cfg.arrival_reward, True, False, "arrived")
@@ -208,10 +207,13 @@ class NavTask:
         """Why this step is a collision, or None: "altitude" (z outside [z_min, z_max]), else
         "scan" (an obstacle in the horizontal scan nearer than collision_range), else "contact"
         (touching a shape the scan does not see, e.g. a low block or an overhead bar)."""
+        return self._cause(position, self._nearest(ranges), in_contact)
+
+    def _cause(self, position, nearest: float, in_contact) -> str | None:
         z = float(position[2])
         if z < self.config.z_min or z > self.config.z_max:
             return "altitude"
-        if self._nearest(ranges) < self._collision_range:
+        if nearest < self._collision_range:
             return "scan"
         return "contact" if in_contact else None
 
