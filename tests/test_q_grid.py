@@ -79,3 +79,29 @@ def test_a_checkpoint_of_another_observation_size_is_refused(flown, tmp_path, ca
     assert main(["--checkpoint", str(tmp_path / "small.pt"), "--trajectories", traj,
                  "--world", "env1"]) == 2
     assert "checkpoint observes 7 values, env1's task 26" in capsys.readouterr().err
+
+
+def test_the_runs_observation_settings_come_from_its_sim_params_yaml(flown, tmp_path, capsys):
+    """A policy trained with the altitude input (obs_dim 27) is rebuilt with it from the
+    run's sim_params.yaml (<run>/sim_params.yaml next to checkpoints/), and refused without."""
+    from hydrone_sim.config import write_params_file
+
+    _, _, _, traj = flown
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    task = make_task("env1", {"observe_altitude": True})
+    assert task.obs_dim == 27
+    cfg = load_config("sac", overrides={"actor_hidden": [8], "critic_hidden": [8]})
+    ckpt = run / "checkpoints" / "ckpt_00000100.pt"
+    save_checkpoint(ckpt, Agent(cfg, task.obs_dim, 3))
+    argv = ["--checkpoint", str(ckpt), "--trajectories", traj, "--world", "env1", "--size", "3"]
+    assert main(argv) == 2
+    assert "checkpoint observes 27 values, env1's task 26 (pass its run's sim_params.yaml" in (
+        capsys.readouterr().err)
+    write_params_file(run / "sim_params.yaml", ["observe_altitude:=true", "clearance_penalty:=1.0"])
+    assert main(argv) == 0  # the training-only clearance penalty is not an evaluation setting
+    assert capsys.readouterr().out.splitlines()[2].split()[-3:] == ["-1.00", "0.00", "1.00"]
+    (tmp_path / "bad.yaml").write_text("a: [\n")
+    assert main([*argv, "--sim-config", str(tmp_path / "bad.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "bad.yaml is not valid YAML" in err and err.count("\n") == 1

@@ -1,10 +1,12 @@
 """The critic's Q over a grid of (linear, yaw) actions at one state of an evaluation episode.
 
     python -m pdsac_learner.evaluation.q_grid --checkpoint CKPT --trajectories runs/NAME/eval/trajectories_env2.npz
-        --world env2 [--trial 1] [--step 300] [--size 9]
+        --world env2 [--trial 1] [--step 300] [--size 9] [--sim-config runs/NAME/sim_params.yaml]
 
 The state is rebuilt from the trajectory (the scan, pose and goal of that step) with the same
-NavTask.observe the policy saw. Prints the policy's deterministic action and its Q, then the
+NavTask.observe the policy saw, under the run's observation settings: its sim_params.yaml
+(--sim-config; default <run>/sim_params.yaml next to checkpoints/, as the export finds it), else
+config/sim.yaml. Prints the policy's deterministic action and its Q, then the
 Q that the actor maximises (Agent.policy_q: the lower twin's expected Q) for linear (rows) x yaw
 (columns) actions in [-1, 1], the vertical action held at the policy's. A flat grid means the
 critic cannot tell the actions apart there (no gradient for the actor); a grid whose maximum is
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -23,6 +26,7 @@ from pdsac_learner.checkpoint import CheckpointError, agent_from_payload, load_c
 from pdsac_learner.evaluation.loop import make_task
 from pdsac_learner.evaluation.results import load_trajectories
 from pdsac_learner.evaluation.trials import EvaluationError
+from pdsac_learner.export import default_sim_config
 
 
 class GridError(Exception):
@@ -48,9 +52,19 @@ def format_grid(levels: np.ndarray, q: np.ndarray) -> str:
     return "\n".join([head, *rows])
 
 
-# Inputs beyond the plain observation -> the task settings that add them (NavTask.observe).
-_OBSERVATION_EXTRAS = {1: {"observe_altitude": True}, 3: {"include_prev_action": True},
-                       4: {"observe_altitude": True, "include_prev_action": True}}
+def training_settings(checkpoint: str, sim_config: str | None = None) -> dict:
+    """The settings of the checkpoint's run that an evaluation repeats (EVALUATION_FIELDS of its
+    sim_params.yaml); {} when the run has none (it trained on config/sim.yaml)."""
+    from hydrone_sim.config import EVALUATION_FIELDS, read_param_file
+
+    source = Path(sim_config).expanduser() if sim_config else default_sim_config(Path(checkpoint))
+    if source is None:
+        return {}
+    try:
+        params = read_param_file(source)
+    except (OSError, ValueError) as err:
+        raise GridError(" ".join(str(err).split())) from None
+    return {k: v for k, v in params.items() if k in EVALUATION_FIELDS}
 
 
 def observation(task, traj, step: int) -> np.ndarray:
@@ -62,14 +76,12 @@ def observation(task, traj, step: int) -> np.ndarray:
 def run(args) -> str:
     if args.size < 2:
         raise GridError(f"--size must be >= 2, got {args.size}")
-    payload = load_checkpoint(args.checkpoint)  # read once: its obs_dim picks the task
+    payload = load_checkpoint(args.checkpoint)
     obs_dim = payload["architecture"]["obs_dim"]
-    task = make_task(args.world)
-    extra = _OBSERVATION_EXTRAS.get(obs_dim - task.obs_dim)  # what the training's input had
-    if extra:
-        task = make_task(args.world, extra)
+    task = make_task(args.world, training_settings(args.checkpoint, args.sim_config))
     if obs_dim != task.obs_dim:
-        raise GridError(f"checkpoint observes {obs_dim} values, {args.world}'s task {task.obs_dim}")
+        raise GridError(f"checkpoint observes {obs_dim} values, {args.world}'s task {task.obs_dim} "
+                        f"(pass its run's sim_params.yaml with --sim-config)")
     agent = agent_from_payload(payload, args.checkpoint, mirror=task.mirror())
     try:
         trajectories = load_trajectories(args.trajectories)
@@ -99,6 +111,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trial", type=int, default=0)
     parser.add_argument("--step", type=int, default=0)
     parser.add_argument("--size", type=int, default=9, help="grid points per action axis")
+    parser.add_argument("--sim-config", default=None,
+                        help="the run's sim_params.yaml (default: <run>/sim_params.yaml when present)")
     args = parser.parse_args(argv)
     try:
         print(run(args))
