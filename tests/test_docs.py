@@ -213,9 +213,18 @@ def test_readme_headline_is_generated_from_the_committed_results():
     text = README.read_text()
     begin = text.index(report.HEADLINE_BEGIN) + len(report.HEADLINE_BEGIN) + 1
     block = text[begin:text.index(report.HEADLINE_END)]
-    folders = [c.folder for c in campaigns.load(CAMPAIGNS)]
+    listed = campaigns.load(CAMPAIGNS)
+    folders = [c.folder for c in listed]
     docs = [json.loads((f / "statistics.json").read_text()) for f in folders]
-    assert block == report.headline(docs)
+    compared_file = CAMPAIGNS.parent / "comparisons.json"
+    compared = json.loads(compared_file.read_text()) if compared_file.exists() else []
+    for c, r in zip(campaigns.load_comparisons(CAMPAIGNS), compared, strict=True):
+        assert r["title"] == c.title  # and its seeds are those committed on each side:
+        for variant, e in r["variants"].items():
+            assert e["seeds"] == [sorted(campaigns._scores(side, variant))
+                                  for side in (c.better, c.worse)], (c.title, variant)
+    assert block == report.headline(
+        [d for d, c in zip(docs, listed, strict=True) if c.headline], compared)
     for folder, doc in zip(folders, docs, strict=True):
         for variant, worlds in doc["variants"].items():
             committed = report.final_scores(folder, variant)

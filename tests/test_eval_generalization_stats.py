@@ -110,6 +110,7 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
                     "  - {folder: a, title: Campaign A, label: 30k, commands: [make a]}\n"
                     "  - folder: b\n    title: Campaign B\n    label: 100k\n"
                     "    commands: [make b1, make   b2]\n"
+                    "  - {folder: c, title: Setting C, headline: false}\n"
                     "comparisons:\n"
                     "  - title: Setting C\n"
                     "    better: {folder: c, world: env2, method: sac, name: SAC with C}\n"
@@ -152,7 +153,14 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     text = readme.read_text()
     block = text[text.index(headline.HEADLINE_BEGIN) + len(headline.HEADLINE_BEGIN) + 1:
                  text.index(headline.HEADLINE_END)]
-    assert block == headline.headline(docs) and text.endswith(f"{headline.HEADLINE_END}\nend\n")
+    # c (headline: false) is a section of results.md, not rows of the README's table; the
+    # comparisons are one verdict line each under it.
+    assert "## Setting C" in md and "| env2 | SAC | 30k | 0.00 | 100.0" not in block
+    assert block == headline.headline(docs, compared)
+    assert text.endswith(f"{headline.HEADLINE_END}\nend\n")
+    assert "- Setting C: SAC with C > SAC: paper holds, navigation holds" in block
+    assert "- Generated rooms: random > env2: held-out rooms holds." in block
+    assert "- Not run: sac (c) >= sac (a): paper no runs yet" in block
     assert "| env2 | SAC | 30k | 0.00 | 25.0 [0.0, 50.0] |" in block
     assert "Verdicts in" not in block  # one method: no relation
     assert "made by `make a`; `" in block and "made by `make b1` and `make b2`;" in block
@@ -168,6 +176,7 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     ("campaigns:\n  - {folder: a}\n", "campaigns[0]: `title` must be a non-empty string"),
     ("campaigns:\n  - {folder: nope, title: T}\n", "results folder"),
     ("campaigns:\n  - {folder: a, title: T, colour: red}\n", "unknown key 'colour'"),
+    ("campaigns:\n  - {folder: a, title: T, headline: 3}\n", "`headline` must be true or false"),
     ("campaigns: [\n", "not YAML"),
     ("campaigns:\n  - {folder: a, title: T}\ncomparisons:\n  - title: X\n"
      "    better: {folder: a, world: env2}\n    worse: {folder: a, world: env2, method: sac}\n",

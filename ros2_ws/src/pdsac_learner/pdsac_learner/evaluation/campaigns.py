@@ -11,6 +11,9 @@ The campaigns file (results/campaigns.yaml; YAML):
         label: 30k updates     (optional) names it in the README's verdict lines
         commands: [...]        the reproduce.sh command lines that made it (cited; a folder
                                may take several, e.g. other worlds and methods into one folder)
+        headline: false        (optional, default true) false: a setting's campaign, in
+                               docs/results.md and in comparisons but not a row of the README's
+                               table (whose rows are the default settings)
     comparisons:               (optional) a relation between runs of two campaigns, e.g. one
       - title: ...             setting against another (the vertical rangefinders)
         better: {folder: F, world: W, method: M, name: shown as}
@@ -18,8 +21,8 @@ The campaigns file (results/campaigns.yaml; YAML):
         strict: true           ">" (default) or ">=" (false)
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
-      runs have a generalization.json; written to comparisons.json beside the file and into
-      docs/results.md.
+      runs have a generalization.json; written to comparisons.json beside the file, into
+      docs/results.md, and as one verdict line each under the README's table.
 Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
 runs (report.md citing the campaign's commands, statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
@@ -49,6 +52,7 @@ class Campaign:
     title: str
     label: str
     commands: tuple[str, ...]
+    headline: bool = True
 
 
 def _read(path: Path):
@@ -72,7 +76,7 @@ def load(path: Path, data=None) -> list[Campaign]:
         where = f"{path}: campaigns[{i}]"
         if not isinstance(item, dict):
             raise ValueError(f"{where} is not a mapping")
-        unknown = set(item) - {"folder", "title", "label", "commands"}
+        unknown = set(item) - {"folder", "title", "label", "commands", "headline"}
         if unknown:
             raise ValueError(f"{where}: unknown key {sorted(unknown)[0]!r}")
         for key in ("folder", "title"):
@@ -81,11 +85,14 @@ def load(path: Path, data=None) -> list[Campaign]:
         commands = item.get("commands", [])
         if not isinstance(commands, list) or not all(isinstance(c, str) for c in commands):
             raise ValueError(f"{where}: `commands` must be a list of strings")
+        if not isinstance(item.get("headline", True), bool):
+            raise ValueError(f"{where}: `headline` must be true or false")
         folder = path.parent / item["folder"]
         if not folder.is_dir():
             raise ValueError(f"{where}: results folder {folder} does not exist")
         out.append(Campaign(folder, item["title"].strip(), str(item.get("label", "")).strip(),
-                            tuple(" ".join(c.split()) for c in commands)))
+                            tuple(" ".join(c.split()) for c in commands),
+                            item.get("headline", True)))
     return out
 
 
@@ -213,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.readme is not None:
             readme_text = args.readme.read_text()
             replace_headline(readme_text, "", str(args.readme))
-        docs, parts, written = [], [], []
+        docs, parts, written, in_headline = [], [], [], []
         for c in campaigns:
             doc = report.build(c.folder, args.reps)
             name = os.path.relpath(c.folder).replace(os.sep, "/")
@@ -222,6 +229,8 @@ def main(argv: list[str] | None = None) -> int:
             if c.label:
                 doc["label"] = c.label
             docs.append(doc)
+            if c.headline:
+                in_headline.append(doc)
             figures = ([] if args.no_figures
                        else report.write_figures(doc, c.folder / "figures", args.reps))
             # The folder's own report too, so that it never lags its statistics.json.
@@ -245,7 +254,7 @@ def main(argv: list[str] | None = None) -> int:
         written.append(write_text_atomic(args.out, "\n".join(md)))
         if readme_text is not None:
             written.append(write_text_atomic(args.readme, replace_headline(
-                readme_text, headline(docs), str(args.readme))))
+                readme_text, headline(in_headline, compared), str(args.readme))))
     except (OSError, ValueError, KeyError) as err:
         print(f"campaigns: {' '.join(str(err).split())}", file=sys.stderr)
         return 2

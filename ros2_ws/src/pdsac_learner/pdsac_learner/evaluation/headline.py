@@ -7,6 +7,8 @@
         column), the seeds; then each folder's verdicts on the navigation protocol and issue
         22's claims; doc["source"] names the folder and its command, doc["label"] (optional)
         tells folders apart in the verdict lines.
+    headline(docs, comparisons): also one line per comparison across campaigns
+        (campaigns.compare's results: a setting against the default), its verdict per protocol.
     replace_headline(text, block, name) -> text with the lines between HEADLINE_BEGIN and
         HEADLINE_END replaced by block (ValueError without the markers).
 """
@@ -46,7 +48,15 @@ def _rows(doc: dict, unseen_column: bool):
                    + f"{len(seeds)} ({', '.join(map(str, seeds))}) |")
 
 
-def headline(docs: dict | list[dict]) -> str:
+def comparison_line(result: dict) -> str:
+    """'title: relation: protocol verdict, ...' of one campaigns.compare result."""
+    names = {"heldout": "held-out rooms"}
+    verdicts = [f"{names.get(k, k)} {e.get('verdict', 'no runs yet')}"
+                for k, e in result["variants"].items()]
+    return f"{result['title']}: {result['relation']}: {', '.join(verdicts) or 'no runs yet'}."
+
+
+def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> str:
     """The table and its verdict lines (module docstring)."""
     docs = [docs] if isinstance(docs, dict) else list(docs)
     unseen = any(d.get("heldout") for d in docs)
@@ -71,6 +81,10 @@ def headline(docs: dict | list[dict]) -> str:
         if claims:
             md.append("Rooms never seen (issue 22): " + "; ".join(
                 f"{c['claim']}: {c['verdict']}" for c in claims) + ".")
+    if comparisons:
+        md += ["", "Settings against the default (comparisons across campaigns, "
+               "[docs/results.md](docs/results.md#comparisons-across-campaigns)):", ""]
+        md += [f"- {comparison_line(r)}" for r in comparisons]
     sources = "; ".join(d.get("source", "-") for d in docs)
     md += ["", f"Source: {sources}; tables, intervals and figures: "
            "[docs/results.md](docs/results.md)."]
