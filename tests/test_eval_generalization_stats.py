@@ -90,6 +90,8 @@ def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
     assert "| random | PDSAC-P | 100k | - | - | - | 94.0 [92.0, 96.0] | 3 (0, 1, 2) |" in lines
     assert any(line.startswith("Rooms never seen (issue 22): PDSAC-P trained on generated "
                                "rooms: held-out success >= 90%: holds;") for line in lines)
+    doc["label"] = "100k updates"  # tells campaigns apart, as in the verdict lines
+    assert "Rooms never seen (issue 22, 100k updates): PDSAC-P trained" in headline.headline(doc)
 
 
 def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed):

@@ -79,7 +79,7 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
                           + "; ".join(verdicts) + ".")
         claims = doc.get("generalization", {}).get("claims", [])
         if claims:
-            md.append("Rooms never seen (issue 22): " + "; ".join(
+            md.append(f"Rooms never seen (issue 22{label}): " + "; ".join(
                 f"{c['claim']}: {c['verdict']}" for c in claims) + ".")
     if comparisons:
         md += ["", "Settings against the default (comparisons across campaigns, "
