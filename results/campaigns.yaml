@@ -23,3 +23,16 @@ campaigns:
         scripts/reproduce.sh --updates 100000 --worlds env2 --methods pdsac-p,sac
         --seeds 0,1,2,3,4 --explorer-steps-per-update 2 --train-arg --param --train-arg
         keep_checkpoints:=50 --generalization --commit-results --out results/long-paced2
+  - folder: medium-paced2-vertical
+    title: "The vertical sensor: PDSAC-P in env 3 with the up/down rangefinders, 30k updates, paced (issue 20; docs/experiments.md E13)"
+    label: 30k updates, vertical rangefinders
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --budget medium --worlds env3 --methods pdsac-p --seeds 0,1,2,3,4
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --sim-param vertical_rangefinders:=true --commit-results --out results/medium-paced2-vertical
+comparisons:
+  - title: The vertical rangefinders in env 3 (issue 20)
+    better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P}
