@@ -32,7 +32,28 @@ campaigns:
         scripts/reproduce.sh --budget medium --worlds env3 --methods pdsac-p --seeds 0,1,2,3,4
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --sim-param vertical_rangefinders:=true --commit-results --out results/medium-paced2-vertical
+  - folder: random-30k
+    title: "Generated rooms, the default settings, 30k updates, paced: the baseline of the settings below (issue 22; docs/experiments.md E14)"
+    label: generated rooms, 30k updates
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0,1,2 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --out results/random-30k
+  - folder: random-altitude
+    title: "Generated rooms with the altitude in the observation, 30k updates, paced (issue 22; docs/experiments.md E12, E14)"
+    label: generated rooms + altitude input, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0,1,2 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --sim-param observe_altitude:=true --generalization --commit-results
+        --out results/random-altitude
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P}
+  - title: The altitude in the observation, generated rooms (issue 22)
+    better: {folder: random-altitude, world: random, method: pdsac-p, name: PDSAC-P + altitude input}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
