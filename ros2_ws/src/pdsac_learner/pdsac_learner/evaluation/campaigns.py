@@ -220,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.readme is not None:
             readme_text = args.readme.read_text()
             replace_headline(readme_text, "", str(args.readme))
-        docs, parts, written, in_headline = [], [], [], []
+        in_headline, parts, written = [], [], []  # in_headline: the README table's docs
         for c in campaigns:
             doc = report.build(c.folder, args.reps)
             name = os.path.relpath(c.folder).replace(os.sep, "/")
@@ -228,7 +228,6 @@ def main(argv: list[str] | None = None) -> int:
                                             if c.commands else "")
             if c.label:
                 doc["label"] = c.label
-            docs.append(doc)
             if c.headline:
                 in_headline.append(doc)
             figures = ([] if args.no_figures
