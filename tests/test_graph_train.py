@@ -118,10 +118,19 @@ def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domai
     """The issue's broken run: vertical rangefinders on, single-env actors (the evaluator and
     an explorer), a few hundred updates. Every actor builds the 25-range observation the gym
     env builds (range/up, range/down through ROS), so no batch is rejected and both train."""
-    train = procs.start(train_args(run_dir, ros_domain, 2, 300, "--sim-param",
+    # The run stops on Ctrl-C once both roles have shown up, not at a fixed update count: on a
+    # loaded machine the evaluator's first episode can come after 300 updates (CI saw it).
+    train = procs.start(train_args(run_dir, ros_domain, 2, 100000, "--sim-param",
                                    "vertical_rangefinders:=true", "--seed", "4"), env=ros_env)
-    output, _ = train.communicate(timeout=170)
-    assert train.returncode == 0, output[-3000:]
+
+    def roles() -> set:
+        return {r["role"] for r in read_csv(run_dir / "episodes.csv")}
+
+    wait_until(lambda: last_metric(run_dir, "updates") >= 300 and "evaluate" in roles(), 150,
+               "300 updates and an evaluator episode")
+    procs.signal_group(train, signal.SIGINT)
+    output, _ = train.communicate(timeout=60)
+    assert train.returncode == 130, output[-3000:]
     rows = metrics(run_dir)
     assert int(rows[-1]["updates"]) >= 300 and int(rows[-1]["accepted_batches"]) >= 2
     assert int(rows[-1]["rejected_batches"]) == 0
@@ -129,8 +138,8 @@ def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domai
     for i in (0, 1):
         log = (logs / f"actor{i}.log").read_text()
         assert "obs_dim 28" in log and "Traceback" not in log, log[-2000:]
-    # The explorer's batches were accepted (above); the evaluator finished episodes too.
-    assert "evaluate" in {r["role"] for r in read_csv(run_dir / "episodes.csv")}
+    # The explorer's batches were accepted (above); both roles finished episodes.
+    assert roles() == {"explore", "evaluate"}
     assert run_processes(run_dir) == []
 
 
