@@ -161,15 +161,21 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
     assert f"json: {out / 'generalization.json'}" in printed
 
 
-@pytest.mark.parametrize("case", ["missing", "rooms", "trials"])
+@pytest.mark.parametrize("case", ["missing", "rooms", "trials", "run-settings"])
 def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
+    from hydrone_sim.config import write_params_file
+
     ckpt = _climbing_checkpoint(tmp_path / "c.pt")
+    if case == "run-settings":  # the run's sim_params.yaml next to the checkpoint is read
+        write_params_file(tmp_path / "sim_params.yaml", ["observe_altitude:=true"])
     args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt")],
             "rooms": ["--checkpoint", ckpt, "--rooms", "21"],
-            "trials": ["--checkpoint", ckpt, "--trials-per-target", "0"]}[case]
+            "trials": ["--checkpoint", ckpt, "--trials-per-target", "0"],
+            "run-settings": ["--checkpoint", ckpt]}[case]  # 27 inputs: not this policy's 26
     assert gen.main([*args, "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("generalization: ")
+    assert err.count("\n") <= 2 and err.startswith(("generalization: ", "settings of the run"))
     assert {"missing": "does not exist", "rooms": "--rooms must be between 0 and 20, got 21",
-            "trials": "--trials-per-target must be >= 1, got 0"}[case] in err
+            "trials": "--trials-per-target must be >= 1, got 0",
+            "run-settings": "obs_dim 26"}[case] in err
     assert not (tmp_path / "out").exists()

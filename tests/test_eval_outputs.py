@@ -257,3 +257,41 @@ def test_videos_one_per_target_read_back(climbs, tmp_path):
     assert frames[0].shape == (120, 160, 3) and frames[0].std() > 5
     changed = np.abs(frames[-1].astype(int) - frames[0].astype(int)).max(axis=2) > 40
     assert changed.sum() > 20  # the drone moved and left a trail
+
+
+def test_evaluate_flies_the_drone_of_the_checkpoints_run(tmp_path, capsys):
+    """A run trained with the altitude input, faster turns and lidar noise (train.sh's
+    sim_params.yaml next to checkpoints/): evaluate repeats the drone and its observation
+    without being told, leaves the noise to the protocol, and --sim-param goes over the run."""
+    from hydrone_sim.config import write_params_file
+
+    run = tmp_path / "run"
+    run.mkdir()
+    write_params_file(run / "sim_params.yaml", ["observe_altitude:=true", "max_angular:=0.25",
+                                                "lidar_noise:=0.05", "clearance_penalty:=1.0"])
+    obs_dim = make_task("env1", {"observe_altitude": True}).obs_dim
+    ckpt = _checkpoint(run / "checkpoints" / "ckpt_000000100.pt", obs_dim)
+    out = tmp_path / "out"
+    assert main(["evaluate", "--checkpoint", ckpt, "--world", "env1", "--trials-per-target",
+                 "1", "--no-plot", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"settings of the run ({run / 'sim_params.yaml'}): " in err
+    assert "max_angular:=0.25" in err and "observe_altitude:=true" in err
+    assert "lidar_noise" not in err and "clearance_penalty" not in err
+    recorded = json.loads((out / "eval_env1.json").read_text())["extra"]["sim_params"]
+    assert recorded["max_angular"] == 0.25 and recorded["observe_altitude"] is True
+    assert "lidar_noise" not in recorded and "clearance_penalty" not in recorded
+    # --sim-param over the run's value; a settings file of another observation is refused.
+    assert main(["evaluate", "--checkpoint", ckpt, "--world", "env1", "--trials-per-target",
+                 "1", "--no-plot", "--out", str(out), "--sim-param", "max_angular:=0.1"]) == 0
+    assert json.loads((out / "eval_env1.json").read_text())["extra"]["sim_params"][
+        "max_angular"] == 0.1
+    plain = tmp_path / "plain.yaml"
+    write_params_file(plain, [])
+    assert main(["evaluate", "--checkpoint", ckpt, "--world", "env1", "--sim-config",
+                 str(plain), "--no-plot", "--out", str(tmp_path / "none")]) == 2
+    assert f"obs_dim {obs_dim}" in capsys.readouterr().err
+    assert main(["evaluate", "--checkpoint", ckpt, "--world", "env1", "--sim-config",
+                 str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "none")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "cannot read parameter file" in err

@@ -18,6 +18,8 @@ API:
         (sim_config), so a task setting such as shaping reaches every process of a run.
         CLI: python -m hydrone_sim.config write PATH KEY:=VALUE ... (one-line error, exit 2).
     SIM_FIELDS, TASK_FIELDS: field name -> (type, doc) for the node's parameter descriptors.
+    EVALUATION_FIELDS (what an evaluation may set), PROTOCOL_FIELDS (its noise and
+        randomisation, the protocol's), RUN_FIELDS (the rest: what it repeats of a run).
     episode_params(sim_config, rng=None) -> EpisodeParams(lidar_noise, lidar_dropout,
         cmd_noise, response_lag, drone_scale): one episode's domain randomisation.
 """
@@ -192,8 +194,15 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
 # The task fields that shape the observation, so a policy's evaluation must repeat its
 # training's values (the others are the protocol's, which evaluation keeps fixed).
 OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude")
-# What an evaluation takes of a run's settings (the world is its own argument).
+# What an evaluation may set (the world is its own argument).
 EVALUATION_FIELDS = tuple(k for k in SIM_FIELDS if k != "world") + OBSERVATION_FIELDS
+# The settings an evaluation protocol owns: the noise and the domain randomisation (clean by
+# default; the robustness variant adds lidar noise), and how often a generated room changes.
+PROTOCOL_FIELDS = ("world_every", "lidar_noise", "lidar_dropout", "cmd_noise", "response_lag",
+                   *(k for k in SIM_FIELDS if k.startswith("randomize_")))
+# What an evaluation repeats of a run's settings unless told otherwise: the drone, its sensors,
+# its control limits and its observation (pdsac_learner.run_dir.run_settings).
+RUN_FIELDS = tuple(k for k in EVALUATION_FIELDS if k not in PROTOCOL_FIELDS)
 
 
 def default_params_path() -> Path:

@@ -16,6 +16,7 @@
     ros_domain: -1              # ros back end: the sim's ROS_DOMAIN_ID; -1 picks a free one
     sim_timeout: 10.0           # s to wait for the sim node's reply to a reset or a command
     sim_params: ""              # simulator settings for both back ends: "lidar_noise:=0.02 ..."
+    sim_config: ""              # the run's settings; "": <run>/sim_params.yaml next to checkpoints/
     protocol: paper             # paper (the 4 targets above) | navigation (the world's 100 episodes)
     robustness: false           # true: lidar noise 0.02 m on every trial of the protocol
     episodes: ""                # navigation: episode file; "": the world's packaged one

@@ -3,7 +3,7 @@
     python -m pdsac_learner.evaluate --checkpoint runs/NAME/checkpoints/ckpt_000030000.pt \
         --world env2 [--backend inprocess|ros] [--trials-per-target 25] [--targets FILE] \
         [--seed S] [--out DIR] [--bag] [--video] [--no-plot] [--label NAME] [--ros-domain D] \
-        [--sim-param lidar_noise:=0.02 ...] [--config evaluate.yaml]
+        [--sim-param lidar_noise:=0.02 ...] [--sim-config FILE] [--config evaluate.yaml]
     ros2 run pdsac_learner evaluate --ros-args -p checkpoint:=runs/NAME/checkpoints/... \
         -p world:=env2 [-p backend:=ros] ...       (the parameters of config/evaluate.yaml)
 
@@ -11,7 +11,11 @@ Protocol (the paper's): the world's four fixed targets (or a targets file), tria
 trials each (25: 100 in all), the deterministic policy (tanh of the Gaussian mean), the task's
 reward with shaping forced off (200 arrival / -20 collision / 0), success = arrival. Every trial
 starts at the world's start pose; trial i gets its own seed derived from --seed (reseeding the
-sim's noise), so both back ends see the same noise and give the same results.
+sim's noise), so both back ends see the same noise and give the same results. The drone is the
+one the policy trained with: its run's sim_params.yaml (next to checkpoints/, or --sim-config)
+gives the drone, sensors, control limits and observation (hydrone_sim.config.RUN_FIELDS; noise
+and randomisation stay the protocol's), printed where they differ from config/sim.yaml;
+--sim-param goes over them.
 
 Back ends (one episode loop, `run_trial`, over the same hydrone_sim.task.NavTask code):
 - inprocess: a hydrone_sim.physics.DroneSim in this process (fast). It is the very object the
@@ -60,6 +64,7 @@ from pdsac_learner.evaluation.loop import (  # noqa: F401
     parse_sim_params,
     run_trial,
     summarize,
+    training_settings,
     world_configs,
 )
 from pdsac_learner.evaluation.navigation import world_key
@@ -92,6 +97,7 @@ PARAMS = {  # name -> (type, description); defaults come from config/evaluate.ya
     "ros_domain": (int, "ros back end: the sim's ROS_DOMAIN_ID (-1: a free one)"),
     "sim_timeout": (float, "s to wait for the sim node's reply"),
     "sim_params": (str, "simulator settings for both back ends, 'key:=value key:=value'"),
+    "sim_config": (str, "the run's settings file; empty: <run>/sim_params.yaml when present"),
     "protocol": (str, "paper (4 targets x trials_per_target) | navigation (100 episodes)"),
     "robustness": (bool, "lidar noise 0.02 m on the protocol's trials"),
     "episodes": (str, "navigation protocol: episode file; empty: the world's packaged one"),
@@ -158,6 +164,8 @@ def params_from_cli(argv: list[str]) -> dict:
     parser.add_argument("--sim-timeout", type=float)
     parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
                         help="simulator setting (repeatable), e.g. lidar_noise:=0.02")
+    parser.add_argument("--sim-config", help="the run's sim_params.yaml (default: the one of "
+                        "the checkpoint's run when present)")
     parser.add_argument("--protocol", choices=("paper", "navigation"))
     parser.add_argument("--robustness", action="store_true", default=None,
                         help="lidar noise 0.02 m")
@@ -191,7 +199,8 @@ def run(params: dict) -> int:
     if not params["checkpoint"]:
         raise EvaluationError("no checkpoint given (--checkpoint PATH or -p checkpoint:=PATH)")
     checkpoint = Path(params["checkpoint"]).expanduser()
-    sim_params = parse_sim_params(params["sim_params"])
+    sim_params = {**training_settings(checkpoint, params["sim_config"]),
+                  **parse_sim_params(params["sim_params"])}
     task = make_task(params["world"], sim_params)  # checks the world first: the cheaper mistake
     policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
     targets = load_targets(params["targets"]) if params["targets"] else None
@@ -209,7 +218,8 @@ def run(params: dict) -> int:
     paths = write_results(ev, out, {"checkpoint": str(checkpoint), "updates": policy.updates,
                                     "world_arg": params["world"], "wall_seconds": seconds,
                                     "steps": steps, "protocol": spec.variant,
-                                    "episodes": spec.episodes_file}, stem=spec.stem)
+                                    "episodes": spec.episodes_file,
+                                    "sim_params": spec.sim_params}, stem=spec.stem)
     if params["plot"]:
         from pdsac_learner.evaluation.figures import plot_trajectories
 

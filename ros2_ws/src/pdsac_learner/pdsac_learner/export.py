@@ -49,6 +49,8 @@ import math
 import sys
 from pathlib import Path
 
+from pdsac_learner.run_dir import default_sim_config
+
 METADATA_KEY = "hydrone_policy"
 FORMAT = "hydrone-policy"
 VERSION = 1
@@ -70,16 +72,6 @@ def _sha256(path: Path) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def default_sim_config(checkpoint: Path) -> Path | None:
-    """<run>/sim_params.yaml for runs/<run>/checkpoints/ckpt_*.pt (or a file next to the
-    checkpoint), when it exists."""
-    run = checkpoint.parent.parent if checkpoint.parent.name == "checkpoints" else checkpoint.parent
-    for candidate in (run / "sim_params.yaml", checkpoint.parent / "sim_params.yaml"):
-        if candidate.is_file():
-            return candidate
-    return None
 
 
 def lidar_fan(n_beams: int, fov: float) -> tuple[float, float]:

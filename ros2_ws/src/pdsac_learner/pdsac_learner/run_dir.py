@@ -7,6 +7,10 @@ learner's ingest files), for the chaos run (pdsac_learner.chaos) and the graph t
     actor_sessions(log)      per session of an actor's log: [(wall time, batches sent)]
     actor_accounting(run, actors, outages)
                              per explorer: batches sent, accepted, rejected, lost (by cause)
+    default_sim_config(checkpoint)  <run>/sim_params.yaml of a checkpoint's run, when present
+    run_settings(checkpoint, sim_config=None, fields=None) -> ({field: value}, source): what
+                             an evaluation repeats of the run (hydrone_sim.config.RUN_FIELDS)
+    changed_settings(settings) the entries that differ from config/sim.yaml
 """
 
 from __future__ import annotations
@@ -159,3 +163,37 @@ def actor_accounting(run: Run, actors: int, outages: list[tuple[float, float]]) 
             totals["lost"] += sent - len(got)
         report[f"actor{i}"] = totals
     return report
+
+
+def default_sim_config(checkpoint: Path) -> Path | None:
+    """<run>/sim_params.yaml for runs/<run>/checkpoints/ckpt_*.pt (or a file next to the
+    checkpoint), when it exists."""
+    run = checkpoint.parent.parent if checkpoint.parent.name == "checkpoints" else checkpoint.parent
+    for candidate in (run / "sim_params.yaml", checkpoint.parent / "sim_params.yaml"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def run_settings(checkpoint: str | Path, sim_config: str | Path | None = None,
+                 fields: tuple[str, ...] | None = None) -> tuple[dict, Path | None]:
+    """({field: value}, source): the settings of the checkpoint's run that an evaluation repeats
+    (hydrone_sim.config.RUN_FIELDS, or `fields`), from sim_config or else the run's
+    sim_params.yaml (default_sim_config); ({}, None) when the run has none (it trained on
+    config/sim.yaml). ValueError with one line when the file cannot be read."""
+    from hydrone_sim.config import RUN_FIELDS, read_param_file
+
+    source = Path(sim_config).expanduser() if sim_config else default_sim_config(Path(checkpoint))
+    if source is None:
+        return {}, None
+    params = read_param_file(source)
+    keep = RUN_FIELDS if fields is None else fields
+    return {k: v for k, v in params.items() if k in keep}, source
+
+
+def changed_settings(settings: dict) -> dict:
+    """The entries of settings that differ from config/sim.yaml's defaults."""
+    from hydrone_sim.config import default_params_path, read_param_file
+
+    defaults = read_param_file(default_params_path())
+    return {k: v for k, v in settings.items() if defaults.get(k) != v}

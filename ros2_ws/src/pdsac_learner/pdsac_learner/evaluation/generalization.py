@@ -3,8 +3,11 @@ in and rooms it has never seen.
 
     python -m pdsac_learner.evaluation.generalization --checkpoint CKPT [--out DIR]
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
-        [--sim-param KEY:=VALUE ...]   (the settings the policy was trained with, e.g. its
-                                        vertical_rangefinders; every evaluation gets them)
+        [--sim-config FILE] [--sim-param KEY:=VALUE ...]
+
+Every evaluation repeats the run's drone, sensors, limits and observation (its sim_params.yaml,
+--sim-config FILE, or none: config/sim.yaml; evaluation.loop.training_settings); --sim-param
+goes over them.
 
 The suite (SUITE_WORLDS; each entry one in-process evaluation through
 pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
@@ -306,14 +309,17 @@ def main(argv: list[str] | None = None) -> int:
                         help="the paper protocol's trials per target")
     parser.add_argument("--label", default="", help="method name in the JSON")
     parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
-                        help="simulator setting the policy was trained with (repeatable)")
+                        help="simulator setting (repeatable) over the run's own")
+    parser.add_argument("--sim-config", default="", help="the run's sim_params.yaml (default: "
+                        "the one of the checkpoint's run when present)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         from pdsac_learner.atomic import write_text_atomic
-        from pdsac_learner.evaluation.loop import make_task, parse_sim_params
+        from pdsac_learner.evaluation.loop import make_task, parse_sim_params, training_settings
         from pdsac_learner.evaluation.policies import CheckpointPolicy
 
-        sim_params = parse_sim_params(args.sim_param)
+        sim_params = {**training_settings(args.checkpoint, args.sim_config),
+                      **parse_sim_params(args.sim_param)}
 
         heldout_keys(args.rooms)  # bad --rooms before any work
         if args.trials_per_target < 1:

@@ -5,6 +5,8 @@ its accounting (the paper's row).
     evaluate(policy, world, backend="inprocess", ...) -> Evaluation
     summarize(results) -> dict, format_row(summary, label, world), ROW_HEADER
     make_task(world, sim_params), world_configs(world, sim_params) -> (World, SimConfig, TaskConfig)
+    training_settings(checkpoint, sim_config="", echo=None) -> dict: what an evaluation repeats
+        of the checkpoint's run (its sim_params.yaml), told to echo (stderr) where not default
 """
 
 from __future__ import annotations
@@ -159,6 +161,26 @@ def parse_sim_params(text: str | Sequence[str]) -> dict:
         except yaml.YAMLError:
             out[key] = value
     return out
+
+
+def training_settings(checkpoint: str | Path, sim_config: str | Path | None = "",
+                      echo=None) -> dict:
+    """What an evaluation repeats of the checkpoint's run (pdsac_learner.run_dir.run_settings:
+    its drone, sensors, control limits and observation, RUN_FIELDS), from sim_config or else the
+    run's sim_params.yaml; {} for a run without one. The values that differ from config/sim.yaml
+    are told to echo (default: stderr), so the reader sees what the policy is flown with."""
+    from pdsac_learner.run_dir import changed_settings, run_settings
+
+    try:
+        settings, source = run_settings(checkpoint, sim_config or None)
+    except ValueError as err:
+        raise EvaluationError(one_line(err)) from None
+    changed = changed_settings(settings)
+    if changed:
+        (echo or (lambda text: print(text, file=sys.stderr)))(
+            f"settings of the run ({source}): " + " ".join(
+                f"{k}:={str(v).lower() if isinstance(v, bool) else v}" for k, v in changed.items()))
+    return settings
 
 
 def make_task(world_arg: str, sim_params: dict | None = None):

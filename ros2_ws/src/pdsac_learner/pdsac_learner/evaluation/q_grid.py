@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
 import torch
@@ -26,7 +25,7 @@ from pdsac_learner.checkpoint import CheckpointError, agent_from_payload, load_c
 from pdsac_learner.evaluation.loop import make_task
 from pdsac_learner.evaluation.results import load_trajectories
 from pdsac_learner.evaluation.trials import EvaluationError
-from pdsac_learner.export import default_sim_config
+from pdsac_learner.run_dir import run_settings
 
 
 class GridError(Exception):
@@ -53,18 +52,14 @@ def format_grid(levels: np.ndarray, q: np.ndarray) -> str:
 
 
 def training_settings(checkpoint: str, sim_config: str | None = None) -> dict:
-    """The settings of the checkpoint's run that an evaluation repeats (EVALUATION_FIELDS of its
-    sim_params.yaml); {} when the run has none (it trained on config/sim.yaml)."""
-    from hydrone_sim.config import EVALUATION_FIELDS, read_param_file
+    """The settings of the checkpoint's run that an evaluation may take (EVALUATION_FIELDS of
+    its sim_params.yaml: noise does not change the observation's layout); {} when it has none."""
+    from hydrone_sim.config import EVALUATION_FIELDS
 
-    source = Path(sim_config).expanduser() if sim_config else default_sim_config(Path(checkpoint))
-    if source is None:
-        return {}
     try:
-        params = read_param_file(source)
-    except (OSError, ValueError) as err:
+        return run_settings(checkpoint, sim_config, EVALUATION_FIELDS)[0]
+    except ValueError as err:
         raise GridError(" ".join(str(err).split())) from None
-    return {k: v for k, v in params.items() if k in EVALUATION_FIELDS}
 
 
 def observation(task, traj, step: int) -> np.ndarray:

@@ -5,11 +5,13 @@ the navigation protocol and its lidar-noise variant): success against updates an
     python -m pdsac_learner.evaluation.sweep runs/NAME --world env2 [--checkpoints DIR]
                                      [--trials-per-target 25] [--seed 0] [--no-plot]
                                      [--protocols paper,navigation,navigation-noise]
+                                     [--sim-param KEY:=VALUE ...]
 
 The learner keeps only its newest `keep_checkpoints` files: train with e.g.
 `--param checkpoint_every:=10000 --param keep_checkpoints:=50` to keep them all. Each
 checkpoint goes through pdsac_learner.evaluate (in-process back end, deterministic policy,
-shaping off). The training time of a checkpoint is read from the run's metrics.csv: the wall
+shaping off), with the run's drone, sensors, limits and observation (RUN/sim_params.yaml;
+--sim-param goes over them). The training time of a checkpoint is read from the run's metrics.csv: the wall
 time of the first row at or past its update count, minus the learner's start (the mtime of
 config.json, which the learner writes first). Writes RUN/eval/checkpoints_<world>.csv (the
 paper's protocol) and RUN/eval/checkpoints_<variant>_<world>.csv (the others, e.g.
@@ -28,7 +30,13 @@ import sys
 from pathlib import Path
 
 from pdsac_learner.csv_log import read_rows
-from pdsac_learner.evaluation.loop import Evaluation, evaluate, make_task, parse_sim_params
+from pdsac_learner.evaluation.loop import (
+    Evaluation,
+    evaluate,
+    make_task,
+    parse_sim_params,
+    training_settings,
+)
 from pdsac_learner.evaluation.navigation import world_key
 from pdsac_learner.evaluation.paper import paper_name
 from pdsac_learner.evaluation.policies import CheckpointPolicy
@@ -168,12 +176,14 @@ def main(argv: list[str] | None = None) -> int:
                         f"paper, navigation, paper-noise, navigation-noise (all of the sweep: "
                         f"{','.join(SWEEP_VARIANTS)}; default paper)")
     parser.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE",
-                        help="simulator setting the run was trained with, e.g. "
-                        "vertical_rangefinders:=true (repeatable)")
+                        help="simulator setting (repeatable) over the run's own "
+                        "(RUN/sim_params.yaml: its drone, sensors, limits and observation)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     variants = tuple(v for v in args.protocols.split(",") if v)
     try:
-        sim_params = parse_sim_params(args.sim_param)
+        run_file = args.run_dir / "sim_params.yaml"  # the run's settings, --sim-param over them
+        sim_params = {**(training_settings(run_file, run_file) if run_file.is_file() else {}),
+                      **parse_sim_params(args.sim_param)}
         several = variants != ("paper",)  # one protocol: the table as it always was
         print(f"{'protocol':<17} {HEADER}" if several else HEADER)
         rows, method = evaluate_run(
