@@ -221,7 +221,7 @@ def test_readme_headline_is_generated_from_the_committed_results():
     for c, r in zip(campaigns.load_comparisons(CAMPAIGNS), compared, strict=True):
         assert r["title"] == c.title  # and its seeds are those committed on each side:
         for variant, e in r["variants"].items():
-            assert e["seeds"] == [sorted(campaigns._scores(side, variant))
+            assert e["seeds"] == [sorted(campaigns.side_scores(side, variant))
                                   for side in (c.better, c.worse)], (c.title, variant)
     assert block == report.headline(
         [d for d, c in zip(docs, listed, strict=True) if c.headline], compared)

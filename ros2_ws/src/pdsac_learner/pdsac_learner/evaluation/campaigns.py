@@ -28,6 +28,9 @@ runs (report.md citing the campaign's commands, statistics.json, the figures), t
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
 (headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
 README) is found before anything is written: one line, exit 2.
+
+API: load(path) -> [Campaign], load_comparisons(path) -> [Comparison], side_scores(side,
+variant) -> {seed: success} (what a comparison judges), compare(comparison, reps) -> dict.
 """
 
 from __future__ import annotations
@@ -144,7 +147,7 @@ def load_comparisons(path: Path, data=None) -> list[Comparison]:
 HELDOUT = "heldout"  # the comparison's variant of the held-out rooms (issue 22)
 
 
-def _scores(side: Side, variant: str) -> dict[int, float]:
+def side_scores(side: Side, variant: str) -> dict[int, float]:
     """{seed: success fraction} of one side's runs on a protocol, or on the held-out rooms."""
     table = (report.heldout_scores(side.folder) if variant == HELDOUT
              else report.final_scores(side.folder, variant))
@@ -159,7 +162,7 @@ def compare(c: Comparison, reps: int) -> dict:
     out = {"title": c.title, "relation": f"{c.better.name} {'>' if c.strict else '>='} "
            f"{c.worse.name}", "variants": {}}
     for variant in (*report.TABLE_VARIANTS, HELDOUT):
-        scores = [_scores(s, variant) for s in (c.better, c.worse)]
+        scores = [side_scores(s, variant) for s in (c.better, c.worse)]
         if not any(scores):
             continue  # neither side scored on it (e.g. no generalisation suite): no row
         entry: dict = {"seeds": [sorted(x) for x in scores]}
