@@ -58,7 +58,10 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
                        --train-arg --param --train-arg replay_ratio:=0.5
   --sim-param K:=V     simulator setting of training and of every evaluation (repeatable),
                        e.g. vertical_rangefinders:=true (the policy's sensors: its evaluations
-                       must see them too); recorded in train_args.txt like --train-arg
+                       must see them too); recorded in train_args.txt like --train-arg.
+                       Evaluations repeat a run's drone, sensors, limits and observation from
+                       its sim_params.yaml anyway, so only noise and randomisation given with
+                       --train-arg --sim-param stay training-only
   -h, --help           this text
 
 Layout of the results folder: runs/<world>/<method>/seed<N>/ (train.sh run directories:
