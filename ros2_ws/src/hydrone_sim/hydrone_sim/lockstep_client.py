@@ -47,7 +47,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from sensor_msgs.msg import LaserScan, Range
 
 from hydrone_sim.frames import BatchState, Frame
-from hydrone_sim.ros_util import FastSpinner, spin_until
+from hydrone_sim.ros_util import FastSpinner, call_resent, spin_until
 
 SIM_NAMESPACE = "/hydrone"  # the sim node's default namespace (its topics: /hydrone/scan, ...)
 
@@ -185,14 +185,19 @@ class LockstepClient:
         return found[0]
 
     def call_reset(self, request: ResetSim.Request | None = None) -> ResetSim.Response:
-        """Calls reset once the sim is matched; the response as it came (success or not)."""
+        """Calls reset once the sim is matched, sending it again while unanswered (ros_util.
+        call_resent); the response as it came (success or not)."""
         self.wait_connected()
         self.pending.clear()  # whatever came before belongs to an old episode (or old sim)
-        future = self.reset_client.call_async(request or ResetSim.Request())
-        if not self.spin_until(future.done, self.reset_timeout):
-            self.reset_client.remove_pending_request(future)
+        response = call_resent(self.reset_client, request or ResetSim.Request(),
+                               self.spin_until, self.reset_timeout, on_resend=self._resent)
+        if response is None:
             raise SimUnavailable(f"reset not answered within {self.reset_timeout:.1f} s")
-        return future.result()
+        return response
+
+    def _resent(self, attempt: int, waited: float) -> None:
+        self.node.get_logger().warning(
+            f"reset not answered within {waited:g} s: sent again (try {attempt})")
 
     def reset_messages(self, request: ResetSim.Request | None = None):
         """(response, step-0 messages), or (response, None) when the sim refused the reset."""

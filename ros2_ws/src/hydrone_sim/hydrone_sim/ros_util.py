@@ -3,6 +3,7 @@ start / stop, and the one free-domain finder.
 
     FastSpinner(node, executor, hot).spin_once(timeout_sec)
     spin_until(spinner, done, timeout) -> bool
+    call_resent(client, request, wait, timeout) -> response | None   sent again while unanswered
     start_group(args, env, log) -> Popen         in a session (process group) of its own
     stop_group(proc, sig=SIGINT, timeout=10.0) -> rc   sig to the group, then SIGKILL what is left
     process_cpu_seconds(pid) -> float            user + system CPU time of a process
@@ -125,6 +126,33 @@ def spin_until(spinner, done, timeout: float, slice_s: float = 0.1) -> bool:
             return False
         spinner.spin_once(timeout_sec=min(left, slice_s))
     return True
+
+
+def call_resent(client, request, wait, timeout: float, first_wait: float = 1.0,
+                on_resend=None):
+    """The response to `request` on the rclpy `client`, sending it again while it is
+    unanswered (after first_wait s, then twice as long each time), or None once timeout s have
+    passed. wait(done, seconds) -> bool spins until done() or the seconds are over.
+
+    Why: right after discovery a Fast DDS server can answer before its response writer has
+    matched this client's reader (rmw: "failed to send response"), and that answer is lost for
+    good; under load the window is seconds wide. Only for requests that mean the same when
+    repeated (a reset: seeded or to a given pose the same reset, else a fresh draw). Only the
+    newest request's answer is taken: an older one was for an episode the newer one replaced.
+    on_resend(attempt, waited_s) is called before each resend (attempt 2, 3, ...)."""
+    deadline = time.monotonic() + timeout
+    waited, attempt = first_wait, 1
+    while True:
+        future = client.call_async(request)
+        if wait(future.done, max(0.0, min(waited, deadline - time.monotonic()))):
+            return future.result()
+        client.remove_pending_request(future)  # its answer, if it comes late, is dropped
+        if time.monotonic() >= deadline:
+            return None
+        attempt += 1
+        if on_resend is not None:
+            on_resend(attempt, waited)
+        waited *= 2
 
 
 # --- processes --------------------------------------------------------------------------------

@@ -206,6 +206,58 @@ def test_reset_puts_drone_back_and_sets_goal(procs, ros_env, client):
     stop_cleanly(procs, proc, signal.SIGTERM)
 
 
+def test_a_lost_reset_answer_is_asked_again(ros_domain_env):
+    """call_resent (what LockstepClient.call_reset and the flight check use): the server's
+    first answer never goes out, as when its response writer had not matched the client yet;
+    the request is sent again after first_wait and the newest request's answer is returned.
+    When nothing answers, it gives up (None) once the timeout has passed."""
+    from hydrone_sim.ros_util import call_resent
+    from rclpy.callback_groups import ReentrantCallbackGroup
+    from rclpy.task import Future
+
+    conn = SimConnection(ros_domain_env, "resent_test", "/resent")
+    never = Future()  # never done: a request awaiting it is never answered
+    served = []
+
+    async def on_reset(request, response):
+        served.append(request.seed)
+        response.episode = len(served)
+        if len(served) == 1 or request.seed == 99:
+            await never
+        response.success = True
+        return response
+
+    try:
+        # Reentrant: an awaiting (unanswered) call must not hold the node's callback group.
+        conn.node.create_service(ResetSim, "reset", on_reset,
+                                 callback_group=ReentrantCallbackGroup())
+        reset = conn.node.create_client(ResetSim, "reset")
+
+        def wait(done, seconds):
+            deadline = time.monotonic() + seconds
+            while not done() and time.monotonic() < deadline:
+                conn.executor.spin_once(timeout_sec=0.02)
+            return done()
+
+        assert wait(reset.service_is_ready, 10)
+        resends = []
+        started = time.monotonic()
+        response = call_resent(reset, ResetSim.Request(use_seed=True, seed=5), wait, 10.0,
+                               first_wait=0.3, on_resend=lambda *a: resends.append(a))
+        assert response is not None and response.success and response.episode == 2
+        assert served == [5, 5] and resends == [(2, 0.3)]
+        assert time.monotonic() - started < 5.0
+        # Nothing answers: sent at 0, 0.2 and 0.6 s (waits double), then None at the 1 s timeout.
+        resends.clear()
+        started = time.monotonic()
+        assert call_resent(reset, ResetSim.Request(use_seed=True, seed=99), wait, 1.0,
+                           first_wait=0.2, on_resend=lambda *a: resends.append(a)) is None
+        assert 1.0 <= time.monotonic() - started < 3.0
+        assert resends == [(2, 0.2), (3, 0.4)] and served[2:] == [99, 99, 99]
+    finally:
+        conn.close()
+
+
 def test_ros_path_equals_in_process_env(procs, ros_env, client):
     """Seeded reset and random actions: the node's messages carry exactly the env's numbers,
     so NavTask on the ROS side computes the env's observation and reward bit for bit."""

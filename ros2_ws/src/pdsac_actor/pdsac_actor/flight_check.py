@@ -77,6 +77,7 @@ def fly_realtime(policy_path, world: str, targets, sim_params: dict, real_time_f
     import rclpy
     from hydrone_msgs.srv import ResetSim
     from hydrone_sim.config import load_sim_params
+    from hydrone_sim.ros_util import call_resent
     from pdsac_learner.evaluate import trial_seed
     from rclpy.executors import SingleThreadedExecutor
 
@@ -112,37 +113,29 @@ def fly_realtime(policy_path, world: str, targets, sim_params: dict, real_time_f
                                   f"{_tail(logs[name])}")
         executor.spin_once(timeout_sec=timeout_s)
 
-    def wait(future, seconds: float, what: str):
+    def wait(done, seconds: float) -> bool:
         deadline = time.monotonic() + seconds
-        while not future.done():
+        while not done():
             if time.monotonic() > deadline:
-                raise FlightError(f"timed out after {seconds:g} s waiting for {what}")
+                return False
             spin(0.05)
-        return future.result()
+        return True
 
     reset = node.create_client(ResetSim, "/hydrone/reset")
 
     def call_reset(request):
-        """The reset, sent again (up to 3 times, 8 s each) when its answer is lost: right after
-        discovery the server can answer before its response writer has matched this client
-        (rmw: "failed to send response"). A seeded reset to a given goal is the same reset."""
-        for attempt in range(3):
-            future = reset.call_async(request)
-            try:
-                return wait(future, 8, "the sim's reset")
-            except FlightError:
-                reset.remove_pending_request(future)
-                if attempt == 2:
-                    raise
+        """The reset, sent again while its answer is lost (ros_util.call_resent)."""
+        response = call_resent(reset, request, wait, 30.0)
+        if response is None:
+            raise FlightError("timed out after 30 s waiting for the sim's reset")
+        return response
+
     client = GoalClient(node, "/hydrone/navigate_to_point")
     episode_wall = task_cfg.max_steps * sim_cfg.control_period / real_time_factor
     results = []
     try:
-        deadline = time.monotonic() + 60
-        while not reset.service_is_ready():
-            if time.monotonic() > deadline:
-                raise FlightError("the sim's /hydrone/reset did not appear within 60 s")
-            spin(0.05)
+        if not wait(reset.service_is_ready, 60):
+            raise FlightError("the sim's /hydrone/reset did not appear within 60 s")
         for i, target in enumerate(targets):
             request = ResetSim.Request(use_start=False, use_goal=True, use_seed=True,
                                        seed=trial_seed(seed, i))
