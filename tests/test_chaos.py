@@ -13,13 +13,14 @@ from test_graph_common import kill_run, run_processes
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
+@pytest.mark.timeout(600)  # 1-3 min alone; CI beside a training run saw more than 180 s
 def test_short_chaos_schedule(ros_domain, tmp_path):
     out = tmp_path / "chaos"
     try:
         done = subprocess.run(
             [sys.executable, "-m", "pdsac_learner.chaos", "--short", "--seed", "1", "--out",
              str(out), "--learner-domain", str(ros_domain)],
-            capture_output=True, text=True, timeout=900)
+            capture_output=True, text=True, timeout=540)
     finally:
         kill_run(out)  # only acts when the run was cut short
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
@@ -38,10 +39,14 @@ def test_short_chaos_schedule(ros_domain, tmp_path):
         expected = sum(f["target"] == name and f["t"] < report["wall_s"] - 20 for f in kills)
         assert report["restarts"][name] >= expected, name
     assert report["learner_runs"] == 3  # three learner processes, three run nonces
-    # Each fault recovered, except one cut short by the end of the run.
+    # Each fault recovered, except one cut short by the end of the run or by the next fault of
+    # the same actor or its sim (superseded_by: on a loaded machine a restart can take longer
+    # than the gap between two kills).
     late = max(f["t"] for f in kills)
     for fault in kills + [f for f in faults if f["action"] == "cont"]:
-        assert fault["recover_s"] is not None or fault["t"] >= late - 30, fault
+        assert (fault["recover_s"] is not None or fault["t"] >= late - 30
+                or "superseded_by" in fault), fault
+    assert sum(f["recover_s"] is not None for f in kills) >= len(kills) // 2, kills
 
     floods = [f for f in faults if f["action"] == "flood"]
     assert len(floods) == 2 and all(f["messages"] == 140 for f in floods)

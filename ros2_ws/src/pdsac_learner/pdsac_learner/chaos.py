@@ -16,7 +16,8 @@ for 10 s (5 s with --short) at 45 %. The run goes on to --updates, then train.sh
 evaluation and the paper's protocol on the final checkpoint (not with --short).
 
 Report: restarts per process; each fault with its time to recover (s; null when it did not
-within --recover-timeout): learner = training again past its checkpoint, explorer = batches of
+within --recover-timeout; superseded_by instead when the same actor or its sim was hit again
+before it recovered): learner = training again past its checkpoint, explorer = batches of
 its new session accepted, sim = its actor's data (explorer: accepted batches, evaluator:
 episodes) flowing again, evaluator = its next episode; per actor the batches sent (its log and
 the learner's sequences), accepted, rejected (authentic but invalid) and lost (sent, neither
@@ -133,6 +134,21 @@ def signal_target(run: Run, name: str, sig: int) -> int | None:
         return None
 
 
+def supersede(pending: list, target: str, t: float) -> None:
+    """A new fault on an actor or its sim (one unit: the actor's data needs both) ends the wait
+    for the unit's earlier unrecovered faults: their recovery can no longer be seen (a loaded
+    machine can take longer to restart than the gap between two kills). They get
+    superseded_by, the new fault's time, in place of a recover_s."""
+    unit = re.match(r"(?:actor|sim)(\d+)$", target)
+    if unit is None:
+        return
+    for item in list(pending):
+        recovery, event = item
+        if recovery.kind in ("actor", "sim") and recovery.index == int(unit.group(1)):
+            event["superseded_by"] = t
+            pending.remove(item)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pdsac_learner.chaos",
                                      description=__doc__.split("\n\n")[0])
@@ -198,6 +214,8 @@ def main(argv: list[str] | None = None) -> int:
             for action, target in due:
                 event = {"t": round(now, 1), "progress": round(progress, 3), "action": action,
                          "target": target, "wall": time.time()}
+                if action in ("kill", "stop"):
+                    supersede(pending, target, event["t"])
                 if action == "flood":
                     event["messages"] = flood(a.learner_domain, rogue_messages, timeout=10.0)
                 else:
