@@ -50,10 +50,36 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --sim-param observe_altitude:=true --generalization --commit-results
         --out results/random-altitude
+  - folder: random-angular
+    title: "Generated rooms with a yaw rate of 0.25 rad/s (the paper: 0.1), 30k updates, paced (issue 22; docs/experiments.md E15)"
+    label: generated rooms + yaw rate 0.25 rad/s, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --sim-param max_angular:=0.25
+        --out results/random-angular
+  - folder: random-clearance
+    title: "Generated rooms with a clearance penalty in training (1.0 per m inside 1 m), 30k updates, paced (issue 22; docs/experiments.md E15)"
+    label: generated rooms + clearance penalty, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --train-arg --sim-param --train-arg
+        clearance_penalty:=1.0 --out results/random-clearance
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P}
   - title: The altitude in the observation, generated rooms (issue 22)
     better: {folder: random-altitude, world: random, method: pdsac-p, name: PDSAC-P + altitude input}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A yaw rate of 0.25 rad/s, generated rooms (issue 22)
+    better: {folder: random-angular, world: random, method: pdsac-p, name: PDSAC-P + yaw rate 0.25}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A clearance penalty in training, generated rooms (issue 22)
+    better: {folder: random-clearance, world: random, method: pdsac-p, name: PDSAC-P + clearance penalty}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
