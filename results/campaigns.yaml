@@ -70,6 +70,16 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --generalization --commit-results --train-arg --sim-param --train-arg
         clearance_penalty:=1.0 --out results/random-clearance
+  - folder: random-collision
+    title: "Generated rooms with a collision reward of -100 in training (the paper: -20), 30k updates, paced (issue 22; docs/experiments.md E15)"
+    label: generated rooms + collision reward -100, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --train-arg --sim-param --train-arg
+        collision_reward:=-100.0 --out results/random-collision
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -82,4 +92,7 @@ comparisons:
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: A clearance penalty in training, generated rooms (issue 22)
     better: {folder: random-clearance, world: random, method: pdsac-p, name: PDSAC-P + clearance penalty}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A collision reward of -100 in training, generated rooms (issue 22)
+    better: {folder: random-collision, world: random, method: pdsac-p, name: PDSAC-P + collision reward -100}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
