@@ -181,8 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     variants = tuple(v for v in args.protocols.split(",") if v)
     try:
-        run_file = args.run_dir / "sim_params.yaml"  # the run's settings, --sim-param over them
-        sim_params = {**(training_settings(run_file, run_file) if run_file.is_file() else {}),
+        # The run's settings (RUN/sim_params.yaml, {} without one), --sim-param over them.
+        sim_params = {**training_settings(args.run_dir / "sim_params.yaml"),
                       **parse_sim_params(args.sim_param)}
         several = variants != ("paper",)  # one protocol: the table as it always was
         print(f"{'protocol':<17} {HEADER}" if several else HEADER)
