@@ -96,3 +96,11 @@ comparisons:
   - title: A collision reward of -100 in training, generated rooms (issue 22)
     better: {folder: random-collision, world: random, method: pdsac-p, name: PDSAC-P + collision reward -100}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: Generated rooms against the room itself, env 2 (issue 22)
+    better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: Generated rooms against the room itself, env 3 (issue 22)
+    better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env3, name: PDSAC-P trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5

@@ -230,7 +230,7 @@ def test_readme_headline_is_generated_from_the_committed_results():
             committed = report.final_scores(folder, variant)
             assert {w: {m: sorted(s) for m, s in ms.items()} for w, ms in committed.items()} == {
                 w: e["seeds"] for w, e in worlds.items() if e.get("seeds")}, (folder, variant)
-        held = report.heldout_scores(folder)
+        held = report.suite_scores(folder)
         assert {w: {m: sorted(s) for m, s in ms.items()} for w, ms in held.items()} == {
             w: e["seeds"] for w, e in doc["heldout"].items()}, folder
     results_md = (ROOT / "docs" / "results.md").read_text()

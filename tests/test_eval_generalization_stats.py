@@ -94,9 +94,9 @@ def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
     assert "Rooms never seen (issue 22, 100k updates): PDSAC-P trained" in headline.headline(doc)
 
 
-def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed):
+def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed, method="sac"):
     for seed in world_seeds:
-        folder = root / "eval" / "env2" / "sac" / f"seed{seed}"
+        folder = root / "eval" / "env2" / method / f"seed{seed}"
         folder.mkdir(parents=True)
         for stem in ("eval_env2", "navigation_env2"):
             (folder / f"{stem}.json").write_text(json.dumps(
@@ -173,6 +173,44 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert report.markdown(docs[1], "make b1` and `make b2", [], tmp_path / "results" / "b") == own
 
 
+def test_a_comparison_in_one_room_of_runs_trained_elsewhere_with_a_loss_bound(tmp_path):
+    # Trained in env 2 (its final evaluations: 30 / 35 / 40 % on both protocols) against
+    # trained on generated rooms and scored in env 2 by the suite (paper 100 %, navigation
+    # 10 / 12 / 14 %): on the paper's protocol generated rooms lose nothing (-65 points), on
+    # the navigation protocol 23 points, more than the 5 allowed.
+    _campaign_folder(tmp_path / "own", [0, 1, 2], lambda seed: 30.0 + 5 * seed, "pdsac-p")
+    _fake_suite(tmp_path / "gen")
+    spec = tmp_path / "campaigns.yaml"
+    spec.write_text("campaigns:\n  - {folder: own, title: Own}\n"
+                    "comparisons:\n  - title: Generated rooms in env 2\n"
+                    "    better: {folder: gen, world: random, method: pdsac-p, scored_in: env2,"
+                    " name: generated}\n"
+                    "    worse: {folder: own, world: env2, method: pdsac-p, name: env2}\n"
+                    "    max_loss: 5\n")
+    (c,) = campaigns.load_comparisons(spec)
+    assert c.relation == "generated loses at most 5 points to env2"
+    assert campaigns.side_scores(c.better, "navigation") == pytest.approx(
+        {0: 0.10, 1: 0.12, 2: 0.14})
+    assert campaigns.side_scores(c.better, "heldout") == pytest.approx(
+        {0: 0.92, 1: 0.94, 2: 0.96})  # the suite's held-out mean, not asked for in a room
+    r = campaigns.compare(c, REPS)
+    assert set(r["variants"]) == {"paper", "navigation"}  # in env 2 alone: no held-out rooms
+    nav, paper = r["variants"]["navigation"], r["variants"]["paper"]
+    assert nav["loss"]["point"] == pytest.approx(0.23) and nav["verdict"] == "refuted"
+    assert paper["loss"]["point"] == pytest.approx(-0.65) and paper["verdict"] == "holds"
+    assert "poi" not in nav and r["max_loss"] == 5.0
+    md = "\n".join(campaigns.comparisons_markdown([r]))
+    assert "| Generated rooms in env 2: generated loses at most 5 points to env2 | navigation " \
+           "| 3 vs 3 | 12.0 [10.0, 14.0] | 35.0 [30.0, " in md and "| loss 23.0 [" in md
+    assert headline.comparison_line(r) == ("Generated rooms in env 2: generated loses at most 5 "
+                                           "points to env2: paper holds, navigation refuted.")
+
+
+_SIDES = ("campaigns:\n  - {folder: a, title: T}\ncomparisons:\n  - title: X\n"
+          "    better: {folder: a, world: random, method: sac, scored_in: %s}\n"
+          "    worse: {folder: a, world: %s, method: sac}\n")
+
+
 @pytest.mark.parametrize("text, message", [
     ("campaigns: []\n", "needs a non-empty list `campaigns:`"),
     ("campaigns:\n  - {folder: a}\n", "campaigns[0]: `title` must be a non-empty string"),
@@ -183,6 +221,13 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     ("campaigns:\n  - {folder: a, title: T}\ncomparisons:\n  - title: X\n"
      "    better: {folder: a, world: env2}\n    worse: {folder: a, world: env2, method: sac}\n",
      "comparisons[0]: `better` needs folder, world and method"),
+    (_SIDES % ("env9", "env2"), "`better`'s scored_in must be one of env1, env2, env3"),
+    (_SIDES % ("env2", "env3"), "both sides must be scored in the same room, got env2 and env3"),
+    (_SIDES % ("env2", "env2") + "    max_loss: -1\n", "`max_loss` must be a number of points"),
+    (_SIDES % ("env2", "env2") + "    max_loss: 5\n    strict: false\n",
+     "`max_loss` and `strict` exclude each other"),
+    ((_SIDES % ("env2", "env2")).replace("method: sac}", "method: sac, colour: red}"),
+     "`worse` has an unknown key 'colour'"),
 ])
 def test_campaigns_bad_file_is_one_line(tmp_path, text, message):
     (tmp_path / "a").mkdir()

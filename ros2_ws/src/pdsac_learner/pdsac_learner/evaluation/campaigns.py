@@ -19,10 +19,17 @@ The campaigns file (results/campaigns.yaml; YAML):
         better: {folder: F, world: W, method: M, name: shown as}
         worse: {folder: F, world: W, method: M, name: shown as}
         strict: true           ">" (default) or ">=" (false)
+        max_loss: 5            (optional, points) instead: "better loses at most 5 points to
+                               worse", judged from the CI of mean(worse) - mean(better)
+                               (stats.mean_difference, stats.bound_verdict)
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
       runs have a generalization.json; written to comparisons.json beside the file, into
       docs/results.md, and as one verdict line each under the README's table.
+      A side may add `scored_in: R` (a paper room): its runs, trained in W, are scored by
+      their generalisation suite's entries for R (generalization.json; paper and navigation
+      protocols), and the comparison is made in R alone (e.g. runs trained on generated rooms
+      against runs trained in env 2, both in env 2: issue 22's "loses at most 5 points").
 Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes beside the folder's
 runs (report.md citing the campaign's commands, statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
@@ -43,7 +50,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import report, stats
+from pdsac_learner.evaluation import generalization, report, stats
 from pdsac_learner.evaluation.headline import headline, replace_headline
 
 TITLE = "# Results: the paper's question, with confidence intervals"
@@ -105,6 +112,7 @@ class Side:
     world: str
     method: str
     name: str
+    scored_in: str = ""  # a paper room the runs are scored in by their generalisation suite
 
 
 @dataclass(frozen=True)
@@ -113,6 +121,22 @@ class Comparison:
     better: Side
     worse: Side
     strict: bool
+    max_loss: float | None = None  # points: "better loses at most max_loss points to worse"
+
+    @property
+    def relation(self) -> str:
+        if self.max_loss is not None:
+            return (f"{self.better.name} loses at most {self.max_loss:g} points to "
+                    f"{self.worse.name}")
+        return f"{self.better.name} {'>' if self.strict else '>='} {self.worse.name}"
+
+    @property
+    def variants(self) -> tuple[str, ...]:
+        """What it is judged on: every protocol and the held-out rooms, or, with a side
+        scored_in a room, the protocols of the generalisation suite."""
+        if self.better.scored_in or self.worse.scored_in:
+            return generalization.PROTOCOLS
+        return (*report.TABLE_VARIANTS, HELDOUT)
 
 
 def load_comparisons(path: Path, data=None) -> list[Comparison]:
@@ -135,12 +159,32 @@ def load_comparisons(path: Path, data=None) -> list[Comparison]:
             folder = path.parent / side["folder"]
             if not folder.is_dir():
                 raise ValueError(f"{where}: results folder {folder} does not exist")
+            unknown = set(side) - {"folder", "world", "method", "name", "scored_in"}
+            if unknown:
+                raise ValueError(f"{where}: `{key}` has an unknown key {sorted(unknown)[0]!r}")
+            scored_in = side.get("scored_in", "")
+            if scored_in and scored_in not in generalization.PAPER_WORLDS:
+                raise ValueError(f"{where}: `{key}`'s scored_in must be one of "
+                                 f"{', '.join(generalization.PAPER_WORLDS)}, got {scored_in!r}")
             sides.append(Side(folder, side["world"], side["method"],
-                              str(side.get("name") or f"{side['method']} ({side['folder']})")))
+                              str(side.get("name") or f"{side['method']} ({side['folder']})"),
+                              scored_in))
         strict = item.get("strict", True)
         if not isinstance(strict, bool):
             raise ValueError(f"{where}: `strict` must be true or false")
-        out.append(Comparison(item["title"], *sides, strict))
+        max_loss = item.get("max_loss")
+        if max_loss is not None and (isinstance(max_loss, bool) or not isinstance(
+                max_loss, int | float) or not 0 <= max_loss <= 100):
+            raise ValueError(f"{where}: `max_loss` must be a number of points in [0, 100], "
+                             f"got {max_loss!r}")
+        if max_loss is not None and "strict" in item:
+            raise ValueError(f"{where}: `max_loss` and `strict` exclude each other")
+        rooms = {s.scored_in or s.world for s in sides}
+        if any(s.scored_in for s in sides) and len(rooms) != 1:
+            raise ValueError(f"{where}: both sides must be scored in the same room, got "
+                             f"{' and '.join(sorted(rooms))}")
+        out.append(Comparison(item["title"], *sides, strict,
+                              None if max_loss is None else float(max_loss)))
     return out
 
 
@@ -148,20 +192,27 @@ HELDOUT = "heldout"  # the comparison's variant of the held-out rooms (issue 22)
 
 
 def side_scores(side: Side, variant: str) -> dict[int, float]:
-    """{seed: success fraction} of one side's runs on a protocol, or on the held-out rooms."""
-    table = (report.heldout_scores(side.folder) if variant == HELDOUT
-             else report.final_scores(side.folder, variant))
+    """{seed: success fraction} of one side's runs on a protocol (in its scored_in room: the
+    generalisation suite's entry), or on the held-out rooms."""
+    if variant == HELDOUT:
+        table = report.suite_scores(side.folder)
+    elif side.scored_in:
+        table = report.suite_scores(side.folder, f"{side.scored_in}/{variant}")
+    else:
+        table = report.final_scores(side.folder, variant)
     return table.get(side.world, {}).get(side.method, {})
 
 
 def compare(c: Comparison, reps: int) -> dict:
-    """Per protocol and HELDOUT that either side has runs on: each side's seeds and mean [CI],
-    P(better > worse) [CI] and the verdict (one side without runs: the seeds only)."""
+    """Per protocol and HELDOUT that either side has runs on (c.variants): each side's seeds
+    and mean [CI], P(better > worse) [CI] and the verdict, or with max_loss the loss
+    (mean(worse) - mean(better)) [CI] and its verdict (one side without runs: the seeds only)."""
     import numpy as np
 
-    out = {"title": c.title, "relation": f"{c.better.name} {'>' if c.strict else '>='} "
-           f"{c.worse.name}", "variants": {}}
-    for variant in (*report.TABLE_VARIANTS, HELDOUT):
+    out = {"title": c.title, "relation": c.relation, "variants": {}}
+    if c.max_loss is not None:
+        out["max_loss"] = c.max_loss
+    for variant in c.variants:
         scores = [side_scores(s, variant) for s in (c.better, c.worse)]
         if not any(scores):
             continue  # neither side scored on it (e.g. no generalisation suite): no row
@@ -169,10 +220,15 @@ def compare(c: Comparison, reps: int) -> dict:
         if all(scores):
             a, b = (np.array([v for _, v in sorted(x.items())]) for x in scores)
             means = stats.aggregates({"better": a, "worse": b}, reps)
-            poi = stats.improvement(a, b, reps)
-            entry.update({"means": [means[k]["mean"]._asdict() for k in ("better", "worse")],
-                          "poi": poi._asdict(),
-                          "verdict": stats.verdict(poi, c.strict, (len(a), len(b)))})
+            entry["means"] = [means[k]["mean"]._asdict() for k in ("better", "worse")]
+            if c.max_loss is None:
+                poi = stats.improvement(a, b, reps)
+                entry.update(poi=poi._asdict(),
+                             verdict=stats.verdict(poi, c.strict, (len(a), len(b))))
+            else:
+                loss = stats.mean_difference(b, a, reps)
+                entry.update(loss=loss._asdict(), verdict=stats.bound_verdict(
+                    loss, c.max_loss / 100, True, (len(a), len(b))))
         out["variants"][variant] = entry
     return out
 
@@ -184,20 +240,27 @@ def comparisons_markdown(results: list[dict]) -> list[str]:
           "Final evaluations of two sets of runs, judged like the paper's relations "
           "(docs/statistics.md).", "",
           "| comparison | protocol | seeds | better: mean % [CI] | worse: mean % [CI] | "
-          "P(better > worse) [CI] | verdict |", "|---|---|---|---:|---:|---:|---|"]
+          "P(better > worse) [CI], or the loss (points) [CI] | verdict |",
+          "|---|---|---|---:|---:|---:|---|"]
     for r in results:
         for key, e in r["variants"].items():
             variant = "held-out rooms" if key == HELDOUT else key
             seeds = " vs ".join(str(len(s)) for s in e["seeds"])
-            if "poi" not in e:
+            if "verdict" not in e:
                 md.append(f"| {r['title']}: {r['relation']} | {variant} | {seeds} | - | - | - "
                           "| no runs yet |")
                 continue
-            p = e["poi"]
+            if "loss" in e:
+                x = e["loss"]
+                judged = (f"loss {100 * x['point']:.1f} [{100 * x['low']:.1f}, "
+                          f"{100 * x['high']:.1f}]")
+            else:
+                x = e["poi"]
+                judged = f"{x['point']:.2f} [{x['low']:.2f}, {x['high']:.2f}]"
             md.append(f"| {r['title']}: {r['relation']} | {variant} | {seeds} | "
                       f"{stats.percent(e['means'][0], len(e['seeds'][0]))} | "
                       f"{stats.percent(e['means'][1], len(e['seeds'][1]))} | "
-                      f"{p['point']:.2f} [{p['low']:.2f}, {p['high']:.2f}] | {e['verdict']} |")
+                      f"{judged} | {e['verdict']} |")
     return md + [""]
 
 

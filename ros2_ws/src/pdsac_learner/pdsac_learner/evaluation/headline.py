@@ -82,7 +82,8 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
             md.append(f"Rooms never seen (issue 22{label}): " + "; ".join(
                 f"{c['claim']}: {c['verdict']}" for c in claims) + ".")
     if comparisons:
-        md += ["", "Settings against the default (comparisons across campaigns, "
+        md += ["", "Comparisons across campaigns (a setting against the default, or one way of "
+               "training against another; "
                "[docs/results.md](docs/results.md#comparisons-across-campaigns)):", ""]
         md += [f"- {comparison_line(r)}" for r in comparisons]
     sources = "; ".join(d.get("source", "-") for d in docs)

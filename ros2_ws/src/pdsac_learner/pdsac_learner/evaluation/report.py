@@ -69,17 +69,20 @@ def final_scores(root: Path, variant: str) -> dict[str, dict[str, dict[int, floa
     return out
 
 
-def heldout_scores(root: Path) -> dict[str, dict[str, dict[int, float]]]:
-    """{world: {method: {seed: fraction}}}: each run's mean success over the held-out rooms
-    (eval/<world>/<method>/seed<N>/generalization.json, pdsac_learner.evaluation.generalization;
-    reproduce.sh --generalization), where a run has one."""
+def suite_scores(root: Path, item: str = generalization.HELDOUT
+                 ) -> dict[str, dict[str, dict[int, float]]]:
+    """{trained on: {method: {seed: fraction}}}: each run's success on one item of the
+    generalisation suite (generalization.ITEMS: "env2/navigation", ...; by default the mean over
+    the held-out rooms), from eval/<world>/<method>/seed<N>/generalization.json
+    (pdsac_learner.evaluation.generalization; reproduce.sh --generalization), where a run has
+    one and it has the item."""
     out: dict = {}
     for world, by_method in generalization.collect(root).items():
         for method, by_seed in by_method.items():
             for seed, run in by_seed.items():
-                mean = generalization.item_score(run, generalization.HELDOUT)
-                if mean is not None:
-                    out.setdefault(world, {}).setdefault(method, {})[seed] = mean
+                value = generalization.item_score(run, item)
+                if value is not None:
+                    out.setdefault(world, {}).setdefault(method, {})[seed] = value
     return out
 
 
@@ -155,7 +158,7 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
             worlds[world] = entry
         doc["variants"][variant] = worlds
     heldout = {}
-    for world, by_method in heldout_scores(root).items():
+    for world, by_method in suite_scores(root).items():
         scores = _arrays(by_method)
         heldout[world] = {"seeds": {m: sorted(by_method[m]) for m in scores},
                           "scores": {m: v.tolist() for m, v in scores.items()},
