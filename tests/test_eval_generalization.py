@@ -145,6 +145,14 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
     pooled = [sum(b["episodes"] for b in bins) for bins in
               zip(*(e["by_distance"] for e in held["per_room"]), strict=True)]
     assert [b["episodes"] for b in held["by_distance"]] == pooled and sum(pooled) == 200
+    for key, edges in (("by_distance", outcomes.DISTANCE_EDGES),
+                       ("by_passage", outcomes.PASSAGE_EDGES)):  # each episode in one bin
+        for e in held["per_room"]:
+            assert [b["from_m"] for b in e[key]] == list(edges)
+            assert sum(b["episodes"] for b in e[key]) == 100
+        assert sum(b["episodes"] for b in held[key]) == 200
+    # The first two held-out rooms' ways are not all wide open: some need a passage under 1.5 m.
+    assert 0 < sum(b["episodes"] for b in held["by_passage"][:-1]) < 200
     assert held["rooms"] == 2 and held["success_rate_mean"] == 0.0
     assert held["collision_rate_mean"] == 100.0
     assert held["per_room"] == doc["results"][-2:]

@@ -276,6 +276,12 @@ def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
         doc = json.loads(path.read_text())
         doc["heldout"]["by_distance"] = bins
         doc["heldout"]["collision_causes"] = {"altitude": 1, "scan": 2 + seed, "contact": 0}
+        if seed == 0:  # by passage: one run scored with it, one from before it existed
+            doc["heldout"]["by_passage"] = [
+                {"from_m": lo, "to_m": hi, "episodes": n, "arrived": a, "collisions": n - a,
+                 "timeouts": 0, "success_rate": 100.0 * a / n if n else None}
+                for lo, hi, n, a in ((0.7, 0.9, 4, 1), (0.9, 1.1, 0, 0), (1.1, 1.5, 2, 2),
+                                     (1.5, None, 10, 9))]
         path.write_text(json.dumps(doc))
     stats_doc = generalization.statistics(tmp_path, REPS)
     pooled = stats_doc["table"]["random"]["pdsac-p"]["heldout_by_distance"]
@@ -288,4 +294,10 @@ def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
             "altitude | collisions: scan | collisions: contact |") in md
     assert ("| random | PDSAC-P | 66.7 (6) | 100.0 (2) | - | 0.0 (2) | 0.0 (2) | 29 (2) | "
             "71 (5) | 0 (0) |") in md
+    assert [b["episodes"] for b in stats_doc["table"]["random"]["pdsac-p"]
+            ["heldout_by_passage"]] == [4, 0, 2, 10]
+    assert stats_doc["table"]["env2"]["pdsac-p"]["heldout_by_passage"] == []
+    assert "| trained on | method | 0.7-0.9 m | 0.9-1.1 m | 1.1-1.5 m | >= 1.5 m |" in md
+    assert "| random | PDSAC-P | 25.0 (4) | - | 100.0 (2) | 90.0 (10) |" in md
+    assert "| env2 | PDSAC-P | 25.0" not in md  # no run of env2 has the bins: no row
     assert "| env2 | PDSAC-P | 66.7" not in md

@@ -112,6 +112,44 @@ def test_a_goal_in_a_sealed_chamber_fails_the_flood_fill(tmp_path):
         assert not (1.0 < e.goal[0] < 4.0 and 1.0 < e.goal[1] < 4.0)
 
 
+def test_widest_passage_is_the_gap_an_episode_must_fly_through(tmp_path):
+    """A room split by a full-height wall with a 2.1 m gap (clearance 1.05 m at its middle):
+    across it the way is 0.9 m wide (connected at 0.9, not at 1.1); on one side 1.5 m; a point
+    inside the wall connects at no level. passage_bins counts each episode in its bin."""
+    from types import SimpleNamespace
+
+    from pdsac_learner.evaluation import outcomes
+
+    wall = "{center: [%s], size: [%s]}"
+    room = [wall % (c, s) for c, s in (("0, 5.1, 2", "10.4, 0.2, 4"), ("0, -5.1, 2", "10.4, 0.2, 4"),
+                                       ("5.1, 0, 2", "0.2, 10.4, 4"), ("-5.1, 0, 2", "0.2, 10.4, 4"))]
+    split = [wall % ("0, 3.025, 2", "0.2, 3.95, 4"), wall % ("0, -3.025, 2", "0.2, 3.95, 4")]
+    path = tmp_path / "split.yaml"
+    path.write_text("start: {position: [-2.5, 0, 2]}\n"
+                    "goal_region: {x: [-4, 4], y: [-4, 4], z: [0.5, 3.5]}\n"
+                    "eval_targets: [[2.5, 0, 2]]\n"
+                    f"walls: [{', '.join(room)}]\nboxes: [{', '.join(split)}]\n")
+    west, east, north_west = (-2.5, 0.0, 2.0), (2.5, 0.0, 2.0), (-2.5, 2.5, 2.0)
+    assert nav.widest_passage(str(path), west, east) == 0.9
+    assert nav.widest_passage(str(path), west, north_west) == 1.5
+    assert nav.widest_passage(str(path), west, (0.0, 3.0, 2.0)) == 0.0  # inside the wall
+    assert nav.widest_passage(str(path), west, east, levels=(0.7, 1.0)) == 1.0
+    assert nav.reach_labels(str(path), 1.1).count == 2  # the two halves, apart
+
+    import numpy as np
+
+    ev = SimpleNamespace(
+        results=[SimpleNamespace(outcome=o) for o in ("collision", "arrived", "arrived")],
+        trajectories=[SimpleNamespace(positions=np.array([west]), goal=np.array(g))
+                      for g in (east, north_west, east)])
+    bins = outcomes.passage_bins(ev, str(path))
+    assert [(b["from_m"], b["to_m"]) for b in bins] == [(0.7, 0.9), (0.9, 1.1), (1.1, 1.5),
+                                                        (1.5, None)]
+    assert [b["episodes"] for b in bins] == [0, 2, 0, 1]
+    assert bins[1]["collisions"] == 1 and bins[1]["success_rate"] == 50.0
+    assert outcomes.format_bins(bins) == "0.9-1.1 m 50 % (2), >= 1.5 m 100 % (1)"
+
+
 def test_episode_files_bad_input_is_one_line(tmp_path):
     (tmp_path / "a.yaml").write_text("episodes:\n  - {start: [0, 0], yaw_deg: 0, goal: [1, 1, 1]}\n")
     with pytest.raises(nav.NavigationError, match=r"episodes\[0\]\.start: expected \[x, y, z\]"):

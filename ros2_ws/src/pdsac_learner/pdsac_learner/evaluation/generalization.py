@@ -23,12 +23,13 @@ Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomical
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
                steps, seconds}, ...]  (rates in %, one entry per world and protocol)
     heldout: {rooms: N, success_rate_mean, collision_rate_mean, timeout_rate_mean,
-              success_rate_min, by_distance, collision_causes,
+              success_rate_min, by_distance, by_passage, collision_causes,
               per_room: [the held-out entries of results]}
     (each navigation entry and heldout also has by_distance: [{from_m, to_m, episodes,
     arrived, collisions, timeouts, success_rate}] per bin of DISTANCE_EDGES of the episodes'
-    straight start-goal distance, pooled over the rooms in heldout; every entry and heldout
-    has collision_causes: {altitude, scan, contact} counts, CAUSES)
+    straight start-goal distance, and by_passage, the same per bin of PASSAGE_EDGES of their
+    widest passage (outcomes.passage_bins), both pooled over the rooms in heldout; every entry
+    and heldout has collision_causes: {altitude, scan, contact} counts, CAUSES)
 (heldout.success_rate_mean is the "rooms never seen" figure: the mean over rooms, each 100
 episodes, so also the rate over all of them), and prints a table. Bad input: one line, exit 2.
 
@@ -67,6 +68,7 @@ from pdsac_learner.evaluation.outcomes import (
     format_bins,
     merge_bins,
     merge_causes,
+    passage_bins,
 )
 from pdsac_learner.evaluation.trials import EvaluationError, one_line
 
@@ -108,6 +110,7 @@ def _entry(world: str, protocol: str, ev, seconds: float) -> dict:
     entry["collision_causes"] = collision_causes(ev.results)
     if protocol == "navigation":
         entry["by_distance"] = distance_bins(ev)
+        entry["by_passage"] = passage_bins(ev, world)
     return entry
 
 
@@ -118,7 +121,8 @@ def heldout_summary(entries: list[dict]) -> dict:
     mean = lambda k: (sum(e[k] for e in rooms) / len(rooms)) if rooms else math.nan  # noqa: E731
     return {"rooms": len(rooms), **{f"{k}_mean": mean(k) for k in RATES},
             "success_rate_min": min((e["success_rate"] for e in rooms), default=math.nan),
-            "by_distance": merge_bins([e["by_distance"] for e in rooms if "by_distance" in e]),
+            **{key: merge_bins([e[key] for e in rooms if key in e])
+               for key in ("by_distance", "by_passage")},
             "collision_causes": merge_causes([e.get("collision_causes", {}) for e in rooms]),
             "per_room": rooms}
 
@@ -201,14 +205,15 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
             scores = {item: v for item, v in scores.items() if v}
             means = {item: stats.aggregates({"x": np.array(list(v.values()))}, reps)["x"]
                      ["mean"]._asdict() for item, v in scores.items()}
-            bins = [d["heldout"]["by_distance"] for d in by_seed.values()
-                    if d.get("heldout", {}).get("by_distance")]
+            bins = {key: [d["heldout"][key] for d in by_seed.values()
+                          if d.get("heldout", {}).get(key)]
+                    for key in ("by_distance", "by_passage")}
             causes = [d["heldout"]["collision_causes"] for d in by_seed.values()
                       if d.get("heldout", {}).get("collision_causes")]
             table.setdefault(world, {})[method] = {
                 "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
                                                      scores.items()}, "means": means,
-                "heldout_by_distance": merge_bins(bins) if bins else [],
+                **{f"heldout_{key}": merge_bins(b) if b else [] for key, b in bins.items()},
                 "heldout_collision_causes": merge_causes(causes) if causes else {}}
     claims = []
     for method, entry in table.get(GENERATED, {}).items():
@@ -236,6 +241,10 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
                                "verdict": stats.bound_verdict(loss, MAX_LOSS, True,
                                                               (len(a), len(b)))})
     return {"table": table, "claims": claims}
+
+
+def _bin_cells(bins: list[dict]) -> list[str]:
+    return [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-" for b in bins]
 
 
 def markdown(statistics: dict, heading: str = "##") -> list[str]:
@@ -279,13 +288,26 @@ def markdown(statistics: dict, heading: str = "##") -> list[str]:
                + " | ".join(f"collisions: {c}" for c in CAUSES) + " |",
                "|---|---|" + "---:|" * (len(names) + len(CAUSES))]
         for world, method, e in binned:
-            cells = [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-"
-                     for b in e["heldout_by_distance"]]
+            cells = _bin_cells(e["heldout_by_distance"])
             causes = e.get("heldout_collision_causes") or {}
             total = sum(causes.values())
             cells += [f"{100.0 * causes[c] / total:.0f} ({causes[c]})" if total else "-"
                       for c in CAUSES]
             md.append(f"| {world} | {NAMES.get(method, method)} | " + " | ".join(cells) + " |")
+    narrow = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
+              for m in sorted(table[w], key=by_method) if table[w][m].get("heldout_by_passage")]
+    if narrow:
+        names = [bin_name(b) for b in narrow[0][2]["heldout_by_passage"]]
+        md += ["", "Held-out success by the widest passage of the episode's way, success % "
+               "(episodes): the largest clearance (m) at which start and goal connect through "
+               "cells that far from every obstacle (navigation.widest_passage; a drone nearer "
+               "than 0.65 m to an obstacle has collided, so 0.7-0.9 m is a gap of 1.4-1.8 m); "
+               "pooled over the 20 rooms and the seeds that were scored with it.", "",
+               "| trained on | method | " + " | ".join(names) + " |",
+               "|---|---|" + "---:|" * len(names)]
+        md += [f"| {world} | {NAMES.get(method, method)} | "
+               + " | ".join(_bin_cells(e["heldout_by_passage"])) + " |"
+               for world, method, e in narrow]
     if statistics.get("claims"):
         md += ["", "Issue 22's claims (holds: the whole 95 % CI meets the bound; refuted: none "
                "of it; docs/statistics.md):", "",
@@ -353,6 +375,7 @@ def main(argv: list[str] | None = None) -> int:
               f"(min {held['success_rate_min']:.1f}), collision "
               f"{held['collision_rate_mean']:.1f} %, timeout {held['timeout_rate_mean']:.1f} %")
         print(f"held-out rooms by start-goal distance: {format_bins(held['by_distance'])}")
+        print(f"held-out rooms by widest passage: {format_bins(held['by_passage'])}")
         causes = held["collision_causes"]
         print("held-out collisions by cause: " + ", ".join(f"{c} {causes[c]}" for c in CAUSES)
               + f" of {sum(causes.values())}")

@@ -20,11 +20,16 @@ obstacle between REACH_Z, the criterion the tests apply to the paper's targets).
 the flood fill are drawn again. Each episode is one trial of the deterministic policy.
 
 API:
-    NAV_SEED, N_EPISODES, MIN_GOAL_DISTANCE, REACH_CLEARANCE, REACH_Z, REACH_CELL
+    NAV_SEED, N_EPISODES, MIN_GOAL_DISTANCE, REACH_CLEARANCE, REACH_Z, REACH_CELL,
+    PASSAGE_LEVELS
     Episode(start float64[3], yaw (rad), goal float64[3])
     NavigationError(ValueError): one-line message.
     navigation_task(world) -> NavTask drawing the protocol's pairs (config/sim.yaml's settings).
-    reach_labels(world) -> Reach: connected free cells; .same_component(a, b) -> bool.
+    reach_labels(world, clearance=REACH_CLEARANCE) -> Reach: connected free cells (cells at
+        least `clearance` m from every obstacle); .same_component(a, b) -> bool.
+    widest_passage(world, start, goal, levels=PASSAGE_LEVELS) -> float: the largest level (m)
+        at which start and goal connect, 0.0 at none: how narrow the way an episode needs is
+        (the generalisation suite's outcomes by_passage).
     generate(world, seed=NAV_SEED, n=N_EPISODES) -> list[Episode] (deterministic in seed).
     validate(world, episodes) -> list[str]: every problem (empty: valid).
     world_key(world) -> str: the name load_world finds a bundled world by (env2,
@@ -43,6 +48,7 @@ import sys
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import yaml
@@ -53,6 +59,9 @@ MIN_GOAL_DISTANCE = 3.0  # m
 REACH_CLEARANCE = 0.7  # m: neither the 0.65 m range rule nor the 0.25 m body ends the path
 REACH_Z = (0.5, 3.5)  # m
 REACH_CELL = 0.1  # m
+# m: clearances at which widest_passage tests whether start and goal connect; an episode's
+# passage is the largest that does (REACH_CLEARANCE, the first, always does for a valid one).
+PASSAGE_LEVELS = (REACH_CLEARANCE, 0.9, 1.1, 1.5)
 EPISODES_DIR = Path(__file__).resolve().parent / "episodes"
 _DECIMALS = 3  # mm in the file; validity is checked on the rounded values
 
@@ -92,20 +101,32 @@ def navigation_task(world):
     return NavTask(world, task_cfg, sim_cfg)
 
 
-class Reach:
-    """Connected components of the free cells (clearance >= REACH_CLEARANCE, z in REACH_Z)."""
+class _Grid(NamedTuple):
+    origin: np.ndarray  # m, the cell (0, 0, 0)
+    clearance: np.ndarray  # m, float64[nx, ny, nz]: distance of each cell to the obstacles
 
-    def __init__(self, world) -> None:
+
+def _grid(world) -> _Grid:
+    """The REACH_CELL grid over the goal region (+ 1 m each side in x and y, z in REACH_Z)."""
+    low = np.array([*(world.goal_low[:2] - 1.0), REACH_Z[0]])
+    high = np.array([*(world.goal_high[:2] + 1.0), REACH_Z[1]])
+    shape = tuple(int(round(n)) + 1 for n in (high - low) / REACH_CELL)
+    axes = [low[i] + REACH_CELL * np.arange(shape[i]) for i in range(3)]
+    return _Grid(low, world.clearance(np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)))
+
+
+class Reach:
+    """Connected components of the free cells (clearance >= `clearance`, default
+    REACH_CLEARANCE; z in REACH_Z)."""
+
+    def __init__(self, world, clearance: float = REACH_CLEARANCE, grid: _Grid | None = None):
         from scipy import ndimage  # connected-component labelling (a flood fill of every cell)
 
-        low = np.array([*(world.goal_low[:2] - 1.0), REACH_Z[0]])
-        high = np.array([*(world.goal_high[:2] + 1.0), REACH_Z[1]])
-        self.origin = low
-        self.shape = tuple(int(round(n)) + 1 for n in (high - low) / REACH_CELL)
-        axes = [low[i] + REACH_CELL * np.arange(self.shape[i]) for i in range(3)]
-        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-        free = world.clearance(grid) >= REACH_CLEARANCE
-        self.labels, self.count = ndimage.label(free)  # default structure: 6 neighbours in 3-D
+        grid = grid or _grid(world)
+        self.origin = grid.origin
+        self.shape = grid.clearance.shape
+        # default structure: 6 neighbours in 3-D
+        self.labels, self.count = ndimage.label(grid.clearance >= clearance)
 
     def label(self, point) -> int:
         """Component of the cell nearest to point (0: blocked or outside the grid)."""
@@ -120,14 +141,27 @@ class Reach:
         return la != 0 and la == self.label(b)
 
 
+@lru_cache(maxsize=2)
+def _grid_cached(name: str, path: str) -> _Grid:
+    return _grid(_world(path))
+
+
 @lru_cache(maxsize=8)
-def _reach_cached(name: str, path: str) -> Reach:
-    return Reach(_world(path))
+def _reach_cached(name: str, path: str, clearance: float = REACH_CLEARANCE) -> Reach:
+    return Reach(None, clearance, _grid_cached(name, path))
 
 
-def reach_labels(world) -> Reach:
+def reach_labels(world, clearance: float = REACH_CLEARANCE) -> Reach:
     world = _world(world)
-    return _reach_cached(world.name, str(world.path))
+    return _reach_cached(world.name, str(world.path), clearance)
+
+
+def widest_passage(world, start, goal, levels=PASSAGE_LEVELS) -> float:
+    """The largest of `levels` (m) at which start and goal connect through cells at least that
+    far from every obstacle (0.0: at none of them): how wide the way an episode needs is; the
+    drone ends an episode nearer than collision_range (0.65 m) to an obstacle."""
+    return max((c for c in levels if reach_labels(world, c).same_component(start, goal)),
+               default=0.0)
 
 
 def _rounded(start, yaw: float, goal) -> Episode:

@@ -1,40 +1,61 @@
 """How a set of evaluation episodes went, broken down: success by the straight start-goal
-distance and collisions by cause (the generalisation suite's by_distance and collision_causes,
+distance, success by the widest passage the episode's way allows, and collisions by cause (the
+generalisation suite's by_distance, by_passage and collision_causes,
 pdsac_learner.evaluation.generalization).
 
     distance_bins(ev) -> [{from_m, to_m, episodes, arrived, collisions, timeouts, success_rate}]
+    passage_bins(ev, world) -> the same per bin of PASSAGE_EDGES of each episode's widest
+        passage (navigation.widest_passage: the largest clearance, m, at which its start and
+        goal connect through cells that far from every obstacle)
     merge_bins([bins, ...]) -> the bins summed;  format_bins(bins) -> '3-4 m 70 % (154), ...'
     collision_causes(results) -> {altitude, scan, contact: collisions}; merge_causes([...])
 """
 
 from __future__ import annotations
 
+from pdsac_learner.evaluation.navigation import PASSAGE_LEVELS, widest_passage
+
 # m: the bins [3, 4), [4, 5), ... [7, inf) of the straight start-goal distance of navigation
 # episodes (their goals lie >= 3 m from the start), where a policy's failures are counted.
 DISTANCE_EDGES = (3.0, 4.0, 5.0, 6.0, 7.0)
+# m: the bins [0.7, 0.9), ... [1.5, inf) of an episode's widest passage (clearance), the levels
+# navigation.widest_passage tests: a way through cells 0.7-0.9 m from the obstacles is a gap of
+# 1.4-1.8 m for a drone whose episode ends nearer than 0.65 m to one.
+PASSAGE_EDGES = PASSAGE_LEVELS
 _OUTCOME_KEYS = {"arrived": "arrived", "collision": "collisions", "timeout": "timeouts"}
 # Why an episode collided: its altitude left [z_min, z_max]; an obstacle in the horizontal scan
 # came nearer than collision_range; or it touched a shape the scan does not see.
 CAUSES = ("altitude", "scan", "contact")
 
 
-def distance_bins(ev) -> list[dict]:
-    """Episodes and outcomes per bin of DISTANCE_EDGES (from_m, to_m: None = no upper end) of
-    an Evaluation's start-goal distances (a distance below the first edge counts in the first
-    bin); success_rate in %, None for an empty bin."""
+def _bins(values, results, edges) -> list[dict]:
+    """Episodes and outcomes per bin of edges (from_m, to_m: None = no upper end); a value
+    below the first edge counts in the first bin; success_rate in %, None for an empty bin."""
     import bisect
 
-    import numpy as np
-
-    uppers = (*DISTANCE_EDGES[1:], None)
+    uppers = (*edges[1:], None)
     bins = [{"from_m": lo, "to_m": hi, "episodes": 0, "arrived": 0, "collisions": 0,
-             "timeouts": 0} for lo, hi in zip(DISTANCE_EDGES, uppers, strict=True)]
-    for result, trajectory in zip(ev.results, ev.trajectories, strict=True):
-        distance = float(np.linalg.norm(trajectory.goal - trajectory.positions[0]))
-        b = bins[max(0, bisect.bisect_right(DISTANCE_EDGES, distance) - 1)]
+             "timeouts": 0} for lo, hi in zip(edges, uppers, strict=True)]
+    for value, result in zip(values, results, strict=True):
+        b = bins[max(0, bisect.bisect_right(edges, value) - 1)]
         b["episodes"] += 1
         b[_OUTCOME_KEYS[result.outcome]] += 1
     return merge_bins([bins])
+
+
+def distance_bins(ev) -> list[dict]:
+    """_bins of an Evaluation's start-goal distances over DISTANCE_EDGES."""
+    import numpy as np
+
+    return _bins([float(np.linalg.norm(t.goal - t.positions[0])) for t in ev.trajectories],
+                 ev.results, DISTANCE_EDGES)
+
+
+def passage_bins(ev, world) -> list[dict]:
+    """_bins of the widest passage of each episode of an Evaluation in world (its start: the
+    trajectory's first position) over PASSAGE_EDGES."""
+    return _bins([widest_passage(world, t.positions[0], t.goal, PASSAGE_EDGES)
+                  for t in ev.trajectories], ev.results, PASSAGE_EDGES)
 
 
 def merge_bins(lists: list[list[dict]]) -> list[dict]:
