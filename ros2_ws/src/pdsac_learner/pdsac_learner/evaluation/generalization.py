@@ -243,10 +243,6 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
     return {"table": table, "claims": claims}
 
 
-def _bin_cells(bins: list[dict]) -> list[str]:
-    return [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-" for b in bins]
-
-
 def markdown(statistics: dict, heading: str = "##") -> list[str]:
     """The "rooms never seen" section (a markdown heading of level `heading`): every suite
     item per training world and method, then the claims."""
@@ -276,38 +272,33 @@ def markdown(statistics: dict, heading: str = "##") -> list[str]:
             cells = [_cell(e["means"].get(i), len(e["scores"].get(i, []))) for i in items]
             md.append(f"| {world} | {NAMES.get(method, method)} | "
                       f"{', '.join(map(str, e['seeds']))} | " + " | ".join(cells) + " |")
-    binned = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
-              for m in sorted(table[w], key=by_method) if table[w][m].get("heldout_by_distance")]
-    if binned:
-        names = [bin_name(b) for b in binned[0][2]["heldout_by_distance"]]
-        md += ["", "Held-out success by the straight start-goal distance, success % (episodes), "
-               "and the held-out collisions by cause, % of the collisions (altitude: outside "
-               "[z_min, z_max]; scan: an obstacle in the horizontal scan; contact: a shape the "
-               "scan does not see); pooled over the 20 rooms and the seeds.", "",
-               "| trained on | method | " + " | ".join(names) + " | "
-               + " | ".join(f"collisions: {c}" for c in CAUSES) + " |",
-               "|---|---|" + "---:|" * (len(names) + len(CAUSES))]
-        for world, method, e in binned:
-            cells = _bin_cells(e["heldout_by_distance"])
+    tables = (
+        ("heldout_by_distance", CAUSES, "Held-out success by the straight start-goal distance, "
+         "success % (episodes), and the held-out collisions by cause, % of the collisions "
+         "(altitude: outside [z_min, z_max]; scan: an obstacle in the horizontal scan; contact: "
+         "a shape the scan does not see); pooled over the 20 rooms and the seeds."),
+        ("heldout_by_passage", (), "Held-out success by the widest passage of the episode's "
+         "way, success % (episodes): the largest clearance (m) at which start and goal connect "
+         "through cells that far from every obstacle (navigation.widest_passage; a drone nearer "
+         "than 0.65 m to an obstacle has collided, so 0.7-0.9 m is a gap of 1.4-1.8 m); pooled "
+         "over the 20 rooms and the seeds that were scored with it."))
+    for key, causes_too, text in tables:
+        rows = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
+                for m in sorted(table[w], key=by_method) if table[w][m].get(key)]
+        if not rows:
+            continue
+        names = ([bin_name(b) for b in rows[0][2][key]]
+                 + [f"collisions: {c}" for c in causes_too])
+        md += ["", text, "", "| trained on | method | " + " | ".join(names) + " |",
+               "|---|---|" + "---:|" * len(names)]
+        for world, method, e in rows:
+            cells = [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-"
+                     for b in e[key]]
             causes = e.get("heldout_collision_causes") or {}
             total = sum(causes.values())
             cells += [f"{100.0 * causes[c] / total:.0f} ({causes[c]})" if total else "-"
-                      for c in CAUSES]
+                      for c in causes_too]
             md.append(f"| {world} | {NAMES.get(method, method)} | " + " | ".join(cells) + " |")
-    narrow = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
-              for m in sorted(table[w], key=by_method) if table[w][m].get("heldout_by_passage")]
-    if narrow:
-        names = [bin_name(b) for b in narrow[0][2]["heldout_by_passage"]]
-        md += ["", "Held-out success by the widest passage of the episode's way, success % "
-               "(episodes): the largest clearance (m) at which start and goal connect through "
-               "cells that far from every obstacle (navigation.widest_passage; a drone nearer "
-               "than 0.65 m to an obstacle has collided, so 0.7-0.9 m is a gap of 1.4-1.8 m); "
-               "pooled over the 20 rooms and the seeds that were scored with it.", "",
-               "| trained on | method | " + " | ".join(names) + " |",
-               "|---|---|" + "---:|" * len(names)]
-        md += [f"| {world} | {NAMES.get(method, method)} | "
-               + " | ".join(_bin_cells(e["heldout_by_passage"])) + " |"
-               for world, method, e in narrow]
     if statistics.get("claims"):
         md += ["", "Issue 22's claims (holds: the whole 95 % CI meets the bound; refuted: none "
                "of it; docs/statistics.md):", "",
