@@ -80,6 +80,17 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --generalization --commit-results --train-arg --sim-param --train-arg
         collision_reward:=-100.0 --out results/random-collision
+  - folder: random-beams
+    title: "Generated rooms with a finer scan, 45 beams (the paper: 23), 30k updates, paced (issue 22; docs/experiments.md E16)"
+    label: generated rooms + 45 beams, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --sim-param n_beams:=45 --generalization --commit-results --train-arg
+        --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
+        --out results/random-beams
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -95,6 +106,9 @@ comparisons:
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: A collision reward of -100 in training, generated rooms (issue 22)
     better: {folder: random-collision, world: random, method: pdsac-p, name: PDSAC-P + collision reward -100}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A finer scan of 45 beams, generated rooms (issue 22)
+    better: {folder: random-beams, world: random, method: pdsac-p, name: PDSAC-P + 45 beams}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: Generated rooms against the room itself, env 2 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}
