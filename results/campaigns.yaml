@@ -91,6 +91,18 @@ campaigns:
         --sim-param n_beams:=45 --generalization --commit-results --train-arg
         --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
         --out results/random-beams
+  - folder: random-deeper
+    title: "Generated rooms with the paper's deeper networks, 3 x 256 (the tuned profile: 2 x 256), 30k updates, paced (issue 22; docs/experiments.md E16)"
+    label: generated rooms + 3 x 256 networks, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --train-arg --param --train-arg "actor_hidden:=[256,256,256]" --train-arg --param
+        --train-arg "critic_hidden:=[256,256,256]" --generalization --commit-results
+        --train-arg --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
+        --out results/random-deeper
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -109,6 +121,9 @@ comparisons:
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: A finer scan of 45 beams, generated rooms (issue 22)
     better: {folder: random-beams, world: random, method: pdsac-p, name: PDSAC-P + 45 beams}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: The paper's deeper networks (3 x 256), generated rooms (issue 22)
+    better: {folder: random-deeper, world: random, method: pdsac-p, name: PDSAC-P + 3 x 256 networks}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: Generated rooms against the room itself, env 2 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}
