@@ -23,6 +23,14 @@ campaigns:
         scripts/reproduce.sh --updates 100000 --worlds env2 --methods pdsac-p,sac
         --seeds 0,1,2,3,4 --explorer-steps-per-update 2 --train-arg --param --train-arg
         keep_checkpoints:=50 --generalization --commit-results --out results/long-paced2
+  - folder: medium-unpaced
+    title: "Unpaced explorers, what a user gets on two cores at equal updates: 30k updates, env 2 (issue 20; docs/experiments.md E17)"
+    label: 30k updates, unpaced
+    commands:
+      - >-
+        scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p --seeds 0
+        --train-arg --param --train-arg keep_checkpoints:=50 --commit-results
+        --out results/medium-unpaced
   - folder: medium-paced2-vertical
     title: "The vertical sensor: PDSAC-P in env 3 with the up/down rangefinders, 30k updates, paced (issue 20; docs/experiments.md E13)"
     label: 30k updates, vertical rangefinders
