@@ -26,6 +26,7 @@ campaigns:
   - folder: medium-unpaced
     title: "Unpaced explorers, what a user gets on two cores at equal updates: 30k updates, env 2 (issue 20; docs/experiments.md E17)"
     label: 30k updates, unpaced
+    headline: false
     commands:
       - >-
         scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p --seeds 0
