@@ -29,7 +29,8 @@ API:
         least `clearance` m from every obstacle); .same_component(a, b) -> bool.
     widest_passage(world, start, goal, levels=PASSAGE_LEVELS) -> float: the largest level (m)
         at which start and goal connect, 0.0 at none: how narrow the way an episode needs is
-        (the generalisation suite's outcomes by_passage).
+        (the generalisation suite's outcomes by_passage); widest_passages(world, pairs,
+        levels) -> [float]: the same for many (start, goal) pairs.
     generate(world, seed=NAV_SEED, n=N_EPISODES) -> list[Episode] (deterministic in seed).
     validate(world, episodes) -> list[str]: every problem (empty: valid).
     world_key(world) -> str: the name load_world finds a bundled world by (env2,
@@ -160,8 +161,15 @@ def widest_passage(world, start, goal, levels=PASSAGE_LEVELS) -> float:
     """The largest of `levels` (m) at which start and goal connect through cells at least that
     far from every obstacle (0.0: at none of them): how wide the way an episode needs is; the
     drone ends an episode nearer than collision_range (0.65 m) to an obstacle."""
-    return max((c for c in levels if reach_labels(world, c).same_component(start, goal)),
-               default=0.0)
+    return widest_passages(world, [(start, goal)], levels)[0]
+
+
+def widest_passages(world, pairs, levels=PASSAGE_LEVELS) -> list[float]:
+    """widest_passage of each (start, goal) pair, the world read and labelled once."""
+    world = _world(world)
+    reaches = [(c, reach_labels(world, c)) for c in levels]
+    return [max((c for c, r in reaches if r.same_component(a, b)), default=0.0)
+            for a, b in pairs]
 
 
 def _rounded(start, yaw: float, goal) -> Episode:

@@ -13,7 +13,7 @@ pdsac_learner.evaluation.generalization).
 
 from __future__ import annotations
 
-from pdsac_learner.evaluation.navigation import PASSAGE_LEVELS, widest_passage
+from pdsac_learner.evaluation.navigation import PASSAGE_LEVELS, widest_passages
 
 # m: the bins [3, 4), [4, 5), ... [7, inf) of the straight start-goal distance of navigation
 # episodes (their goals lie >= 3 m from the start), where a policy's failures are counted.
@@ -54,8 +54,8 @@ def distance_bins(ev) -> list[dict]:
 def passage_bins(ev, world) -> list[dict]:
     """_bins of the widest passage of each episode of an Evaluation in world (its start: the
     trajectory's first position) over PASSAGE_EDGES."""
-    return _bins([widest_passage(world, t.positions[0], t.goal, PASSAGE_EDGES)
-                  for t in ev.trajectories], ev.results, PASSAGE_EDGES)
+    pairs = [(t.positions[0], t.goal) for t in ev.trajectories]
+    return _bins(widest_passages(world, pairs, PASSAGE_EDGES), ev.results, PASSAGE_EDGES)
 
 
 def merge_bins(lists: list[list[dict]]) -> list[dict]:
