@@ -9,6 +9,8 @@ at least --spin-time seconds and then until the graph stops changing.
 from __future__ import annotations
 
 import os
+import signal
+import sys
 import time
 
 import rclpy
@@ -22,6 +24,11 @@ from ros2lite.cli import DEFAULT_SPIN_TIME, CliError
 NODE_NAME = f"_ros2cli_{os.getpid()}"
 SETTLE_TIME = 0.3  # the graph must stay unchanged this long to count as discovered
 MAX_EXTRA_WAIT = 3.0  # beyond --spin-time, however slow discovery is
+# A process (python -m ros2lite) sets this: once its node is done, it has this many seconds to
+# tear down and exit, or SIGALRM's default action ends it (no GIL needed). Fast DDS can hang in
+# participant destruction (eProsima/Fast-DDS#235 and kin); a CLI must not hang after its
+# output. None (ros2lite used as a library, e.g. in a test process): no alarm.
+TEARDOWN_LIMIT_S: int | None = None
 
 
 class GraphNode:
@@ -47,6 +54,10 @@ class GraphNode:
         return self.node
 
     def __exit__(self, exc_type, exc, tb):
+        if TEARDOWN_LIMIT_S and signal.getsignal(signal.SIGALRM) is signal.SIG_DFL:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            signal.alarm(TEARDOWN_LIMIT_S)
         if self.node is not None:
             self.node.destroy_node()
         rclpy.try_shutdown()

@@ -158,3 +158,24 @@ def test_other_domains_are_not_seen(procs, ros_env, ros_domain):
         nodes = pool.submit(ros2, "node", "list", "--spin-time", "1.5", env=ros_env)
         assert "/hydrone/scan" not in topics.result().stdout
         assert nodes.result().stdout == ""
+
+
+def test_a_teardown_that_hangs_ends_by_alarm_after_the_output(procs, ros_env):
+    """`python -m ros2lite` gives its node 10 s to shut down (graph.TEARDOWN_LIMIT_S): here
+    rclpy's shutdown never returns, as Fast DDS's participant destruction once did in CI."""
+    import subprocess
+    import sys
+
+    start_node(procs, "scan_pub", "--node", "ros2lite_scanner", env=ros_env)
+    info = f"Type: {SCAN_TYPE}\nPublisher count: 1\nSubscription count: 0\n"
+    ros2_until("topic", "info", "/hydrone/scan", env=ros_env, until=lambda r: r.stdout == info)
+    hang = ("import runpy, time, rclpy\n"
+            "rclpy.try_shutdown = lambda *a, **k: time.sleep(3600)\n"
+            "runpy.run_module('ros2lite', run_name='__main__')\n")
+    started = time.monotonic()
+    result = subprocess.run([sys.executable, "-c", hang, "topic", "info", "/hydrone/scan"],
+                            env=tool_env(ros_env), capture_output=True, text=True, timeout=60)
+    elapsed = time.monotonic() - started
+    assert result.returncode == -signal.SIGALRM, (result.returncode, result.stderr)
+    assert 10.0 <= elapsed < 30.0, elapsed
+    assert result.stdout == info  # all of it, flushed before the teardown began
