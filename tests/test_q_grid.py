@@ -105,3 +105,25 @@ def test_the_runs_observation_settings_come_from_its_sim_params_yaml(flown, tmp_
     assert main([*argv, "--sim-config", str(tmp_path / "bad.yaml")]) == 2
     err = capsys.readouterr().err
     assert "bad.yaml is not valid YAML" in err and err.count("\n") == 1
+
+
+def test_a_state_with_earlier_scans_is_rebuilt_as_the_policy_saw_it():
+    """scan_history 3: q_grid's observation of each step of a flown trajectory is, value for
+    value, the one the evaluation loop fed the policy."""
+    from pdsac_learner.evaluation.q_grid import observation
+
+    seen = []
+
+    def recording(obs):
+        seen.append(np.array(obs))
+        return np.array([1.0, 1.0, 0.2], dtype=np.float32)  # forward and turning: scans change
+
+    ev = evaluate(recording, "env1", trials_per_target=1, sim_params={"scan_history": 3},
+                  targets=np.array([[3.0, 0.0, 2.5]]))
+    traj = ev.trajectories[0]
+    task = make_task("env1", {"scan_history": 3})
+    assert len(seen) == len(traj.actions) >= 5
+    for step, obs in enumerate(seen):
+        np.testing.assert_array_equal(observation(task, traj, step), obs)
+    n = task.n_ranges
+    assert not np.array_equal(seen[4][n + 3:2 * n + 3], seen[4][:n])  # the scans did differ

@@ -41,6 +41,7 @@
     shaping: 0.0               # off in every reported number
     include_prev_action: false
     observe_altitude: false    # not in the paper: (z - z_min) / (z_max - z_min) joins the input
+    scan_history: 1            # scans in the input, newest first; 1: the paper's (not in it: > 1)
     clearance_penalty: 0.0     # per step and m inside clearance_margin; off in every reported number
     clearance_margin: 1.0      # m, nearest horizontal return below this costs clearance_penalty
     goal_clearance: 0.8        # m

@@ -100,6 +100,10 @@ class TaskConfig:
     observe_altitude: bool = _f(
         False, "append the altitude, (z - z_min) / (z_max - z_min) in [0, 1], to the observation"
     )
+    scan_history: int = _f(
+        1, "scans in the observation: this step's and the scan_history - 1 before it, newest "
+        "first (at a reset the first scan repeated); 1: the paper's, a reactive policy"
+    )
     clearance_penalty: float = _f(
         0.0, "reward per step and per m the nearest horizontal return lies inside "
         "clearance_margin (training shaping; 0: off)"
@@ -188,12 +192,13 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "random_start": ("in [0, 1]", 0.0, 1.0, False),
     "start_radius": _NON_NEGATIVE,
     "clearance_penalty": _NON_NEGATIVE,
+    "scan_history": _AT_LEAST_ONE,
     "clearance_margin": _NON_NEGATIVE,
 }
 
 # The task fields that shape the observation, so a policy's evaluation must repeat its
 # training's values (the others are the protocol's, which evaluation keeps fixed).
-OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude")
+OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude", "scan_history")
 # What an evaluation may set (the world is its own argument).
 EVALUATION_FIELDS = tuple(k for k in SIM_FIELDS if k != "world") + OBSERVATION_FIELDS
 # The settings an evaluation protocol owns: the noise and the domain randomisation (clean by

@@ -108,6 +108,7 @@ class HydroneNavEnv(gym.Env):
         ranges = self.sim.ranges()
         self._distance = self.task.distance(position, self.goal)
         obs = self.task.observe(ranges, position, quaternion, self.goal, None)
+        self._obs = obs  # the earlier scans of the next observation (scan_history > 1)
         return obs, self._info("running", position)
 
     def step(self, action):
@@ -121,7 +122,8 @@ class HydroneNavEnv(gym.Env):
             prev_distance=self._distance,
         )  # fmt: skip
         self._distance = self.task.distance(position, self.goal)
-        obs = self.task.observe(ranges, position, quaternion, self.goal, action)
+        obs = self.task.observe(ranges, position, quaternion, self.goal, action, self._obs)
+        self._obs = obs
         info = self._info(result.outcome, position)
         return obs, result.reward, result.terminated, result.truncated, info
 

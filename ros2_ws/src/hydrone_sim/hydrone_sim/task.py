@@ -7,12 +7,15 @@ API:
           to the sim's room whenever a generated room replaces it). None: mapless (a robot's
           navigator): observe / outcome / action_to_cmd / check_state work, goal sampling and
           eval targets do not, and positions and goals are only checked to be finite.
-      obs_dim = n_ranges + 3 (+ 1 with observe_altitude, + 3 with include_prev_action);
-          act_dim = 3; n_ranges = n_beams (+ 2 with vertical_rangefinders)
+      obs_dim = n_ranges + 3 (+ 1 with observe_altitude, + 3 with include_prev_action,
+          + (scan_history - 1) * n_ranges); act_dim = 3; n_ranges = n_beams (+ 2 with
+          vertical_rangefinders)
       eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
       action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,
           linear_z] (clipped), scaled by the limits to (m/s, rad/s, m/s).
-      observe(ranges, position, quaternion, goal, prev_action=None) -> float32[obs_dim]
+      observe(ranges, position, quaternion, goal, prev_action=None, prev_obs=None)
+          -> float32[obs_dim]; prev_obs: the observation of the step before (None at a reset),
+          which the earlier scans come from when scan_history > 1 (ignored otherwise)
       outcome(ranges, position, quaternion, goal, in_contact, step, prev_distance=None)
           -> StepResult(reward, terminated, truncated, outcome)
       distance(position, goal) -> float: 3-D distance (m).
@@ -45,6 +48,11 @@ Observation (float32), in this order:
     altitude                                only with observe_altitude: (z - z_min) /
                                             (z_max - z_min), clipped to [0, 1]
     previous action (3)                     only with include_prev_action (zeros at step 0)
+    earlier scans ((scan_history - 1) x n)  only with scan_history > 1: the scans of the steps
+                                            before, newest first, as the first block (at a
+                                            reset, without prev_obs, this scan repeated): a
+                                            short memory for a policy that is otherwise
+                                            reactive (not in the paper)
 
 Outcome of a step (`step` = control steps since the reset, this one included):
     collision  min horizontal range < collision_range (NaN counts as range_min), z < z_min,
@@ -135,7 +143,9 @@ class NavTask:
         # Index of the altitude (None without it), then where the previous action starts.
         self._altitude = self.n_ranges + 3 if cfg.observe_altitude else None
         self._prev = self.n_ranges + 3 + (1 if cfg.observe_altitude else 0)
-        self.obs_dim = self._prev + (3 if cfg.include_prev_action else 0)
+        # Where the earlier scans start (scan_history - 1 blocks of n_ranges; none at 1).
+        self._history = self._prev + (3 if cfg.include_prev_action else 0)
+        self.obs_dim = self._history + (cfg.scan_history - 1) * self.n_ranges
         self._band = (cfg.z_min, 1.0 / (cfg.z_max - cfg.z_min))
         self._limits = np.array([sim.max_linear, sim.max_angular, sim.max_vertical])
         self._range_min, self._range_max = sim.range_min, sim.range_max
@@ -159,7 +169,8 @@ class NavTask:
         dx, dy, dz = np.subtract(goal, position, dtype=np.float64).tolist()
         return math.sqrt(dx * dx + dy * dy + dz * dz)
 
-    def observe(self, ranges, position, quaternion, goal, prev_action=None) -> np.ndarray:
+    def observe(self, ranges, position, quaternion, goal, prev_action=None,
+                prev_obs=None) -> np.ndarray:
         ranges = np.asarray(ranges, dtype=np.float32)
         if ranges.shape != (self.n_ranges,):
             raise ValueError(f"expected {self.n_ranges} ranges, got shape {ranges.shape}")
@@ -179,9 +190,19 @@ class NavTask:
             z_min, scale = self._band
             obs[self._altitude] = min(max((float(position[2]) - z_min) * scale, 0.0), 1.0)
         if self.config.include_prev_action:
-            obs[self._prev :] = (
+            obs[self._prev : self._history] = (
                 0.0 if prev_action is None else np.minimum(np.maximum(prev_action, -1), 1)
             )
+        if self.obs_dim > self._history:
+            h = self._history
+            if prev_obs is None:  # a reset: no earlier scan, as if it had hovered
+                obs[h:] = np.tile(obs[:n], self.config.scan_history - 1)
+            else:
+                if np.shape(prev_obs) != (self.obs_dim,):
+                    raise ValueError(f"expected a previous observation of {self.obs_dim} "
+                                     f"values, got shape {np.shape(prev_obs)}")
+                obs[h : h + n] = prev_obs[:n]  # its scan, then all but its oldest
+                obs[h + n :] = prev_obs[h : self.obs_dim - n]
         return obs
 
     def outcome(
@@ -289,7 +310,9 @@ class NavTask:
         obs_sign[n + 1] = -1.0  # yaw error (the altitude keeps its sign)
         act_sign = np.array([1.0, -1.0, 1.0], dtype=np.float32)  # [linear, angular, vertical]
         if self.config.include_prev_action:
-            obs_sign[self._prev :] = act_sign
+            obs_sign[self._prev : self._history] = act_sign
+        for start in range(self._history, self.obs_dim, n):  # each earlier scan, as the first
+            index[start : start + b] = index[start : start + b][::-1]
         return Mirror(index, obs_sign, act_sign)
 
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -300,8 +323,8 @@ class NavTask:
         high[n] = self.world.extent_diagonal() if self.world is not None else np.inf
         low[n + 1 : n + 3], high[n + 1 : n + 3] = -math.pi, math.pi
         if self.config.include_prev_action:
-            low[self._prev :] = -1.0
-        return low, high
+            low[self._prev : self._history] = -1.0
+        return low, high  # the earlier scans: [0, 1], as the first
 
     # --- bounds of what the sim sends and takes (one place: the task) -----------------------
     def check_state(self, ranges, position, quaternion, goal) -> None:

@@ -110,15 +110,41 @@ def test_clearance_penalty_costs_each_m_inside_the_margin_and_is_off_by_default(
 
 
 def test_observation_bounds_hold_the_observations():
-    task = make_task("env3", include_prev_action=True, observe_altitude=True)
+    task = make_task("env3", include_prev_action=True, observe_altitude=True, scan_history=2)
     low, high = task.observation_bounds()
     rng = np.random.default_rng(0)
+    obs = None
     for _ in range(200):
         position = rng.uniform([-4.9, -4.9, 0], [4.9, 4.9, 4.5])
         goal = task.sample_goal(rng)
         q = quaternion_from_rpy(0, 0, rng.uniform(-4, 4))
-        obs = task.observe(FAR, position, q, goal, rng.uniform(-1, 1, 3))
+        ranges = rng.uniform(0.0, 12.0, task.n_ranges).astype(np.float32)
+        obs = task.observe(ranges, position, q, goal, rng.uniform(-1, 1, 3), obs)
         assert np.all(obs >= low) and np.all(obs <= high)
+
+
+def test_scan_history_appends_the_earlier_scans_newest_first():
+    task = make_task(include_prev_action=True, scan_history=3)
+    n = task.n_ranges
+    assert task.obs_dim == n + 3 + 3 + 2 * n
+    scans = [np.full(n, r, np.float32) for r in (1.0, 2.0, 3.0, 4.0)]  # / range_max 10 m
+    goal, act = [1.0, 0, 0], np.array([0.5, 0.0, 0.0], np.float32)
+    obs = task.observe(scans[0], np.zeros(3), IDENTITY, goal)  # a reset: this scan repeated
+    np.testing.assert_allclose(obs[n + 6:], np.full(2 * n, 0.1), rtol=1e-6)
+    for k in (1, 2, 3):
+        obs = task.observe(scans[k], np.zeros(3), IDENTITY, goal, act, obs)
+    # step 3: its own scan first, then those of steps 2 and 1; step 0's has dropped out
+    np.testing.assert_allclose(obs[:n], 0.4, rtol=1e-6)
+    np.testing.assert_allclose(obs[n + 6:n + 6 + n], 0.3, rtol=1e-6)
+    np.testing.assert_allclose(obs[n + 6 + n:], 0.2, rtol=1e-6)
+    np.testing.assert_array_equal(obs[n + 3:n + 6], act)  # the blocks before stay in place
+    plain = make_task(include_prev_action=True).observe(scans[3], np.zeros(3), IDENTITY, goal,
+                                                        act)
+    np.testing.assert_array_equal(obs[:n + 6], plain)
+    with pytest.raises(ValueError, match="expected a previous observation of 75 values"):
+        task.observe(scans[0], np.zeros(3), IDENTITY, goal, act, plain)
+    with pytest.raises(ValueError, match="scan_history must be an integer >= 1"):
+        make_configs(task={"scan_history": 0})
 
 
 def test_action_to_cmd_scales_in_the_pinned_order():
@@ -314,6 +340,7 @@ def test_start_radius_puts_random_starts_near_the_goal():
     ({}, {}),
     ({"vertical_rangefinders": True, "n_beams": 16, "fov": 3.0}, {"include_prev_action": True}),
     ({}, {"observe_altitude": True, "include_prev_action": True}),
+    ({"vertical_rangefinders": True}, {"include_prev_action": True, "scan_history": 3}),
 ])
 def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, task_kw):
     """env2 is symmetric under y -> -y: the mirrored observation of a pose must be what the
@@ -327,9 +354,9 @@ def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, ta
     sims = [DroneSim(world, sim_cfg, seed=0) for _ in range(2)]
     rng = np.random.default_rng(8)
 
-    def observe(sim, goal, prev):
+    def observe(sim, goal, prev, prev_obs):
         position, quaternion = sim.pose
-        return task.observe(sim.ranges(), position, quaternion, goal, prev)
+        return task.observe(sim.ranges(), position, quaternion, goal, prev, prev_obs)
 
     checked = 0
     for _ in range(6):
@@ -339,10 +366,10 @@ def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, ta
         flip = np.array([1.0, -1.0, 1.0])
         sims[0].reset((position, quaternion_from_rpy(0, 0, yaw)))
         sims[1].reset((position * flip, quaternion_from_rpy(0, 0, -yaw)))
-        prev = np.zeros(3, np.float32)
+        prev, obs, mirrored = np.zeros(3, np.float32), None, None
         for _ in range(15):
-            obs, mirrored = observe(sims[0], goal, prev), observe(sims[1], goal * flip,
-                                                                   prev * m.act_sign)
+            obs, mirrored = (observe(sims[0], goal, prev, obs),
+                             observe(sims[1], goal * flip, prev * m.act_sign, mirrored))
             np.testing.assert_allclose(obs[m.obs_index] * m.obs_sign, mirrored, atol=2e-4)
             action = rng.uniform(-1, 1, 3).astype(np.float32)
             sims[0].step(task.action_to_cmd(action))

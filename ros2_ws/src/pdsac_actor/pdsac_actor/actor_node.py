@@ -419,7 +419,7 @@ class Actor:
             steps += 1
             self.pacer.add_steps(1)
             next_obs = self.task.observe(frame.ranges, frame.position, frame.quaternion, goal,
-                                         action)
+                                         action, obs)
             result = self.task.outcome(frame.ranges, frame.position, frame.quaternion, goal,
                                        frame.in_contact, frame.step, distance)
             distance = self.task.distance(frame.position, goal)

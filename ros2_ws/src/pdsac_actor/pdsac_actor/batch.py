@@ -80,7 +80,7 @@ class BatchEpisodes:
             if not self._running[i]:
                 raise ValueError(f"env {i} stepped without a running episode (reset it first)")
             action = actions[i]
-            next_obs = task.observe(ranges, position, quaternion, goal, action)
+            next_obs = task.observe(ranges, position, quaternion, goal, action, self._obs[i])
             result = task.outcome(ranges, position, quaternion, goal, bool(state.in_contact[i]),
                                   int(state.steps[i]), float(self._distance[i]))
             self._distance[i] = task.distance(position, goal)

@@ -87,6 +87,7 @@ class _Goal:
     steps: int = 0
     first_stamp: float | None = None
     time_flown: float = 0.0
+    prev_obs: np.ndarray | None = None  # the earlier scans of the next input (scan_history)
 
 
 class NavigationCore:
@@ -251,7 +252,9 @@ class NavigationCore:
         result = self.task.outcome(ranges, position, quaternion, goal.target, False, goal.steps)
         if result.terminated or result.truncated:
             return self._end_active(result.outcome, _MESSAGES[result.outcome], now)
-        obs = self.task.observe(ranges, position, quaternion, goal.target, goal.prev_action)
+        obs = self.task.observe(ranges, position, quaternion, goal.target, goal.prev_action,
+                                goal.prev_obs)
+        goal.prev_obs = obs
         action = np.asarray(self.policy(obs), dtype=np.float32).reshape(self.task.act_dim)
         if not np.isfinite(action).all():
             return self._end_active("aborted", f"the policy returned {action.tolist()}", now)

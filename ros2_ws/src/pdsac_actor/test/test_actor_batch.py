@@ -18,9 +18,11 @@ def with_stamp(state, k: int):
     return state._replace(stamp_ns=k * PERIOD_NS)  # what the sim node's reply carries
 
 
-def test_batch_episodes_equal_single_env_loops():
+@pytest.mark.parametrize("scan_history", [1, 3])
+def test_batch_episodes_equal_single_env_loops(scan_history):
     n, seed, n_step, gamma = 3, 4, 5, 0.99
-    sim_cfg, task_cfg = make_configs({"world": "env2"}, {"max_steps": 25, "shaping": 0.5})
+    sim_cfg, task_cfg = make_configs({"world": "env2"}, {"max_steps": 25, "shaping": 0.5,
+                                                         "scan_history": scan_history})
     vec = VectorSim(load_world("env2"), sim_cfg, task_cfg, n, seed)
     envs = [HydroneNavEnv(world="env2", sim_config=sim_cfg, task_config=task_cfg)
             for _ in range(n)]

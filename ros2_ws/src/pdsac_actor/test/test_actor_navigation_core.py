@@ -71,6 +71,23 @@ def test_one_control_step_per_scan_and_odometry_pair_with_the_tasks_observation(
     assert out.feedback.time_flown == pytest.approx(0.4)  # sensor stamps since the first step
 
 
+def test_scan_history_feeds_the_earlier_scans_of_this_goal_only():
+    policy = Recorder()
+    core, task = make_core(policy, {"scan_history": 2})
+    near = np.full(23, 2.0, dtype=np.float32)
+    core.set_goal(np.array([3.0, 3.0, 1.5]), 0.0)
+    frame(core, 0.1)
+    frame(core, 0.3, ranges=near)
+    n = task.n_ranges
+    assert len(policy.seen) == 2 and policy.seen[0].shape == (2 * n + 3,)
+    np.testing.assert_array_equal(policy.seen[1][:n], near / 10.0)  # this scan (range_max 10)
+    np.testing.assert_array_equal(policy.seen[1][n + 3:], policy.seen[0][:n])  # the one before
+    # A new goal starts afresh: its first input repeats its own scan, not the last goal's.
+    core.set_goal(np.array([-3.0, 3.0, 1.5]), 0.4)
+    frame(core, 0.5)
+    np.testing.assert_array_equal(policy.seen[2][n + 3:], np.ones(n, np.float32))
+
+
 def test_a_scan_newer_than_the_odometry_waits_and_time_flown_uses_stamps():
     core, _ = make_core()
     core.set_goal([3.0, 3.0, 1.5], 0.0)

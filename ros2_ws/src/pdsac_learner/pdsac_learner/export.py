@@ -94,6 +94,10 @@ def observation_layout(task) -> list[dict]:
         blocks.append(("altitude", 1, "(z - z_min) / (z_max - z_min), clipped to [0, 1]"))
     if task.config.include_prev_action:
         blocks.append(("prev_action", 3, "previous action in [-1, 1]"))
+    if task.config.scan_history > 1:
+        blocks.append(("earlier_scans", (task.config.scan_history - 1) * task.n_ranges,
+                       "the ranges (and vertical) of the steps before, newest first; at the "
+                       "first step this step's repeated"))
     out, start = [], 0
     for name, size, doc in blocks:
         out.append({"name": name, "start": start, "size": size, "doc": doc})
@@ -140,6 +144,7 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
             "vertical_rangefinders": sim_cfg.vertical_rangefinders,
             "include_prev_action": task_cfg.include_prev_action,
             "observe_altitude": task_cfg.observe_altitude,
+            "scan_history": task_cfg.scan_history,
             "layout": observation_layout(task),
         },
         "action": {
@@ -258,7 +263,8 @@ def run(params: dict) -> int:
     print(f"{path}: obs_dim {meta['obs_dim']} ({obs['n_beams']} beams, fov {obs['fov']:.4f} "
           f"rad, vertical {str(obs['vertical_rangefinders']).lower()}, prev action "
           f"{str(obs['include_prev_action']).lower()}, altitude "
-          f"{str(obs['observe_altitude']).lower()}), act_dim {meta['act_dim']}, "
+          f"{str(obs['observe_altitude']).lower()}, scans {obs['scan_history']}), act_dim "
+          f"{meta['act_dim']}, "
           f"{meta['training']['updates']} updates, task from {meta['task_source']}")
     return 0
 

@@ -69,10 +69,10 @@ def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Tra
     frames = [sim.reset(trial)]
     prev_action = np.zeros(task.act_dim, dtype=np.float32)
     actions, cmds, total = [], [], 0.0
-    step, result = 0, None
+    step, result, obs = 0, None, None
     while True:
         f = frames[-1]
-        obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev_action)
+        obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev_action, obs)
         action = np.clip(np.asarray(policy(obs), dtype=np.float32).reshape(task.act_dim), -1, 1)
         if not np.isfinite(action).all():
             raise EvaluationError(f"the policy returned a non-finite action in trial "

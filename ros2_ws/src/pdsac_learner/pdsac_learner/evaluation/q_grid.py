@@ -63,9 +63,14 @@ def training_settings(checkpoint: str, sim_config: str | None = None) -> dict:
 
 
 def observation(task, traj, step: int) -> np.ndarray:
-    prev = traj.actions[step - 1] if step > 0 else None
-    return task.observe(traj.ranges[step], traj.positions[step], traj.quaternions[step],
-                        traj.goal, prev_action=prev)
+    """What the policy saw at step: with scan_history > 1 rebuilt from the scan_history - 1
+    steps before (starting there, its earlier scans are all replaced by step)."""
+    obs = None
+    for s in range(max(0, step - task.config.scan_history + 1), step + 1):
+        prev = traj.actions[s - 1] if s > 0 else None
+        obs = task.observe(traj.ranges[s], traj.positions[s], traj.quaternions[s],
+                           traj.goal, prev_action=prev, prev_obs=obs)
+    return obs
 
 
 def run(args) -> str:
