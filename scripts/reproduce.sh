@@ -74,7 +74,7 @@ trajectories_<world>: PNG + PDF), results.md (the table over seeds, and the pape
 PDSAC-P >= PDSAC > SAC-P >= SAC checked on the means at each update count), results.csv (one
 row per world, method and update count), results_by_seed.csv, timing.csv (wall-clock seconds
 of every training and evaluation), train_args.txt (the --train-arg and pacing arguments of its
-runs: a rerun with other ones is refused), report.md and statistics.json (the statistics over
+runs, less the ROS domains: a rerun with other ones is refused), report.md and statistics.json (the statistics over
 seeds; docs/statistics.md), figures/profiles_<world>.png and curves_ci_<world>.png.
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
@@ -181,9 +181,13 @@ if [ -f "$OUT/timing.csv" ] && [ "$(head -n 1 "$OUT/timing.csv")" != "world,meth
 fi
 # The train.sh arguments of the folder's runs: a rerun with others would mix two settings in one
 # table (a folder from before this record, or none yet, was trained with none).
+# The ROS domains of a run (--learner-domain N, --sim-domain-base N: where its graph lives, so
+# that two runs can share the machine) are no setting of its learning: neither recorded nor
+# compared (folders recorded before this may hold them; they are dropped when read too).
+settings_only() { awk 'skip { skip = 0; next } /^--(learner-domain|sim-domain-base)$/ { skip = 1; next } NF'; }
 ARGS_FILE="$OUT/train_args.txt"
-wanted=$(printf '%s\n' "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}" | sed '/^$/d')
-if [ -f "$ARGS_FILE" ]; then had=$(cat "$ARGS_FILE"); else had=""; fi
+wanted=$(printf '%s\n' "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}" | settings_only)
+if [ -f "$ARGS_FILE" ]; then had=$(settings_only <"$ARGS_FILE"); else had=""; fi
 if [ "$had" != "$wanted" ] && { [ -f "$ARGS_FILE" ] || [ -d "$OUT/runs" ]; }; then
   die "$OUT was trained with other train.sh arguments ('$(echo $had)', now '$(echo $wanted)'; $ARGS_FILE); give the same ones or another --out"
 fi

@@ -190,13 +190,18 @@ def test_reproduce_records_its_train_args_and_refuses_others(tmp_path):
     assert "trained already" in proc.stdout
     assert "--seeds 0 --trials-per-target 1 --eval-seed 0 --backend inprocess " \
         "--explorer-steps-per-update 2" in (tmp_path / "results.md").read_text()
+    # The ROS domains are where a run's graph lives, not a setting: another pair is the same.
+    proc = reproduce("--explorer-steps-per-update", "2", "--train-arg", "--learner-domain",
+                     "--train-arg", "40", "--train-arg", "--sim-domain-base", "--train-arg", "41")
+    assert proc.returncode == 0 and "trained already" in proc.stdout, proc.stderr[-2000:]
     proc = reproduce("--train-arg", "--param", "--train-arg", "n_step:=5")
     assert proc.returncode == 2 and "('--param explorer_steps_per_update:=2', now '--param " \
         "n_step:=5'" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     # A new folder records what it was given.
     fresh = tmp_path / "fresh"
     subprocess.run(["bash", str(SCRIPT), "--out", str(fresh), "--worlds", "env1", "--methods",
-                    "sac", "--explorer-steps-per-update", "1.5", "--train-arg", "--bogus"],
+                    "sac", "--explorer-steps-per-update", "1.5", "--train-arg", "--bogus",
+                    "--train-arg", "--sim-domain-base", "--train-arg", "61"],
                    capture_output=True, text=True, timeout=60, cwd=ROOT)
     assert (fresh / "train_args.txt").read_text() == (
         "--bogus\n--param\nexplorer_steps_per_update:=1.5\n")
