@@ -26,7 +26,6 @@ campaigns:
   - folder: medium-unpaced
     title: "Unpaced explorers, what a user gets on two cores at equal updates: 30k updates, env 2 (issue 20; docs/experiments.md E17)"
     label: 30k updates, unpaced
-    headline: false
     commands:
       - >-
         scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p --seeds 0
@@ -112,6 +111,17 @@ campaigns:
         --train-arg "critic_hidden:=[256,256,256]" --generalization --commit-results
         --train-arg --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
         --out results/random-deeper
+  - folder: random-scans3
+    title: "Generated rooms with a memory of scans, scan_history 3 (this step's scan and the two before), 30k updates, paced (issue 22; docs/experiments.md E18)"
+    label: generated rooms + 3 scans, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --sim-param scan_history:=3 --generalization --commit-results --train-arg
+        --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
+        --out results/random-scans3
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -133,6 +143,9 @@ comparisons:
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: The paper's deeper networks (3 x 256), generated rooms (issue 22)
     better: {folder: random-deeper, world: random, method: pdsac-p, name: PDSAC-P + 3 x 256 networks}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A memory of three scans, generated rooms (issue 22)
+    better: {folder: random-scans3, world: random, method: pdsac-p, name: PDSAC-P + 3 scans}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: Generated rooms against the room itself, env 2 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}

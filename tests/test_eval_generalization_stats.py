@@ -157,7 +157,11 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
                  text.index(headline.HEADLINE_END)]
     # c (headline: false) is a section of results.md, not rows of the README's table; the
     # comparisons are one verdict line each under it.
-    assert "## Setting C" in md and "| env2 | SAC | 30k | 0.00 | 100.0" not in block
+    assert "## Setting C" in md and "| `c` |" not in block
+    # Each row names its campaign (the folder in campaigns.yaml) in a first column.
+    assert block.startswith("| campaign | world | method | updates |")
+    assert "\n| `a` | env2 | SAC | 30k | 0.00 | 25.0 [0.0, " in block
+    assert "\n| `b` | random | PDSAC-P |" in block
     assert block == headline.headline(docs, compared)
     assert text.endswith(f"{headline.HEADLINE_END}\nend\n")
     assert "- Setting C: SAC with C > SAC: paper holds, navigation holds" in block

@@ -294,6 +294,8 @@ def main(argv: list[str] | None = None) -> int:
                                             if c.commands else "")
             if c.label:
                 doc["label"] = c.label
+            # The table's first column: rows of two campaigns can otherwise read the same.
+            doc["campaign"] = os.path.relpath(c.folder, args.campaigns.parent).replace(os.sep, "/")
             if c.headline:
                 in_headline.append(doc)
             figures = ([] if args.no_figures
