@@ -74,8 +74,9 @@ trajectories_<world>: PNG + PDF), results.md (the table over seeds, and the pape
 PDSAC-P >= PDSAC > SAC-P >= SAC checked on the means at each update count), results.csv (one
 row per world, method and update count), results_by_seed.csv, timing.csv (wall-clock seconds
 of every training and evaluation), train_args.txt (the --train-arg and pacing arguments of its
-runs, less the ROS domains: a rerun with other ones is refused), report.md and statistics.json (the statistics over
-seeds; docs/statistics.md), figures/profiles_<world>.png and curves_ci_<world>.png.
+runs, less the ROS domains: a rerun with other ones is refused), report.md and
+statistics.json (the statistics over seeds; docs/statistics.md), figures/profiles_<world>.png
+and curves_ci_<world>.png.
 
 Time on the 2-core development machine (measured: 10,000 updates in env1 took 254-291 s of
 training and 6-15 s of evaluation per method; 30,000 updates in env2 / env3 took 12-15 min of
