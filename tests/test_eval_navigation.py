@@ -243,3 +243,48 @@ def test_evaluate_cli_runs_the_navigation_protocol_with_noise(tmp_path, capsys):
     assert 0.0 < diff.max() < 0.2  # noise of 0.02 m std on the same pose
     assert main([*common, "--protocol", "navigation", "--targets", "x.yaml"]) == 2
     assert "evaluate:" in capsys.readouterr().err
+
+
+def test_narrow_fraction_draws_the_episodes_widest_passage_calls_narrow():
+    """The curriculum (TaskConfig.narrow_fraction) draws its starts on a 0.2 m grid; the
+    evaluation's widest_passage measures on a 0.1 m one. Every narrow episode must be narrow
+    by that measure (connected at 0.7 m, not at 1.1 m) and keep the sampling rules; without the
+    curriculum a good part of env 2's episodes is not. A room without such a start gives None,
+    and sample_episode falls back to an ordinary random start."""
+    from hydrone_sim.config import make_configs
+    from hydrone_sim.task import NavTask
+    from hydrone_sim.world import load_world
+
+    world = load_world("env2")
+
+    def task(**kw):
+        sim_cfg, task_cfg = make_configs(task={"random_start": 1.0, **kw})
+        return NavTask(world, task_cfg, sim_cfg)
+
+    rng = np.random.default_rng(5)
+    narrow, plain = task(narrow_fraction=1.0), task()
+    drawn = [narrow.sample_episode(rng) for _ in range(60)]
+    for (start, quaternion), goal in drawn:
+        assert narrow.goal_is_valid(start) and narrow.goal_is_valid(goal, start=start)
+        assert np.linalg.norm(start - goal) <= narrow.config.start_radius
+        assert quaternion[0] == 0.0 and quaternion[1] == 0.0
+    widths = nav.widest_passages(world, [(s[0], g) for s, g in drawn])
+    assert all(0.7 <= w < 1.1 for w in widths), widths
+    assert {0.7, 0.9} <= set(widths)  # both bins of the narrow ways, not one kind of pocket
+    others = nav.widest_passages(world, [(s[0], g) for s, g in
+                                         (plain.sample_episode(rng) for _ in range(30))])
+    assert sum(w >= 1.1 for w in others) >= 5, others  # the ordinary draw has wide ways too
+    # Wider than 1.1 m counts too with narrow_width 1.5: ways of 1.1 m are drawn then.
+    wider = task(narrow_fraction=1.0, narrow_width=1.5)
+    widths = nav.widest_passages(world, [(s[0], g) for s, g in
+                                         (wider.sample_narrow(rng) for _ in range(30))])
+    assert max(widths) == 1.1 and all(w < 1.5 for w in widths)
+    # No start within 1 m of the goal keeps min_goal_distance 1.2 m: no narrow episode.
+    cramped = task(narrow_fraction=1.0, start_radius=1.0, min_goal_distance=1.2)
+    assert cramped.sample_narrow(rng) is None
+    (start, _), goal = cramped.sample_episode(rng)
+    assert cramped.goal_is_valid(goal, start=start)
+    for bad, message in (({"narrow_width": 0.7}, "narrow_width must be > 0.7"),
+                         ({"narrow_fraction": 1.5}, "narrow_fraction must be in")):
+        with pytest.raises(ValueError, match=message):
+            make_configs(task=bad)

@@ -54,3 +54,8 @@
     # a reverse curriculum (0: anywhere in the goal region). With it PDSAC-P reached one of
     # env2's corner targets (25 %) and env3's goals more often; without it, none.
     start_radius: 3.0
+    # Not in the paper: with this probability a random-start episode's start reaches its goal
+    # only through a way narrower than narrow_width (m; 0.7 m at least everywhere): a curriculum
+    # of the narrow ways the generated rooms' held-out episodes fail on (0: off).
+    narrow_fraction: 0.0
+    narrow_width: 1.1

@@ -117,6 +117,14 @@ class TaskConfig:
     start_radius: float = _f(
         3.0, "m, random starts lie within this distance of the episode's goal (0: anywhere)"
     )
+    narrow_fraction: float = _f(
+        0.0, "probability that a random-start training episode needs a narrow way: its start "
+        "reaches the goal only through ways narrower than narrow_width (a curriculum; 0: off)"
+    )
+    narrow_width: float = _f(
+        1.1, "m, a narrow episode's way keeps less than this clearance somewhere (and at least "
+        "REACH_CLEARANCE, 0.7 m, everywhere)"
+    )
 
 
 class EpisodeParams(NamedTuple):
@@ -191,6 +199,8 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "min_goal_distance": _NON_NEGATIVE,
     "random_start": ("in [0, 1]", 0.0, 1.0, False),
     "start_radius": _NON_NEGATIVE,
+    "narrow_fraction": ("in [0, 1]", 0.0, 1.0, False),
+    "narrow_width": ("> 0.7 (REACH_CLEARANCE)", 0.7, math.inf, True),
     "clearance_penalty": _NON_NEGATIVE,
     "scan_history": _AT_LEAST_ONE,
     "clearance_margin": _NON_NEGATIVE,

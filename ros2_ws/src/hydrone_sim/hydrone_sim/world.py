@@ -17,6 +17,8 @@ API:
         the start by 6-neighbour steps through cells at least `clearance` from every obstacle
         (flood fill); what env 3's targets and the generator's rooms are checked with.
     flood_fill(free bool[nx, ny, nz], index) -> bool[...]: the cells connected to index.
+    REACH_CLEARANCE (0.7 m): the clearance a way must keep to count as flyable (the navigation
+        protocol's episodes and the narrow-way curriculum of NavTask use it).
     world_to_dict(world) -> dict of the schema below; write_world(world, path) -> Path: the
         world file, written atomically; load_world(write_world(w, p)) equals w exactly (angles
         are written as the rpy_deg / yaw_deg they were read or generated from).
@@ -228,6 +230,9 @@ class World:
 def available_worlds() -> list[str]:
     """Names of the bundled worlds."""
     return sorted(p.stem for p in WORLDS_DIR.glob("*.yaml"))
+
+
+REACH_CLEARANCE = 0.7  # m: neither the 0.65 m range rule nor the 0.25 m body ends such a way
 
 
 def reachable(

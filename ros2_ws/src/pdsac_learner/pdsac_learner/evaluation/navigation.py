@@ -53,11 +53,11 @@ from typing import NamedTuple
 
 import numpy as np
 import yaml
+from hydrone_sim.world import REACH_CLEARANCE  # 0.7 m: the one definition of a flyable way
 
 NAV_SEED = 20261216  # drawn once; training seeds are small integers (0-4)
 N_EPISODES = 100
 MIN_GOAL_DISTANCE = 3.0  # m
-REACH_CLEARANCE = 0.7  # m: neither the 0.65 m range rule nor the 0.25 m body ends the path
 REACH_Z = (0.5, 3.5)  # m
 REACH_CELL = 0.1  # m
 # m: clearances at which widest_passage tests whether start and goal connect; an episode's
