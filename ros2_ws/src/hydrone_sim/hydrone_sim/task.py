@@ -90,14 +90,13 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
-from hydrone_sim.world import REACH_CLEARANCE, World, flood_fill, quaternion_from_rpy
+from hydrone_sim.narrow import NarrowGrid, sample_narrow
+from hydrone_sim.world import World, quaternion_from_rpy
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
 
 _GOAL_BATCH = 16  # candidates per try: most are valid, so keep the batch small
 _GOAL_MAX_BATCHES = 2000
-_NARROW_CELL = 0.2  # m: sample_narrow's flood-fill grid (0.1 m costs 8x: ~0.7 s a room)
-_NARROW_TRIES = 20  # goals sample_narrow draws before it gives up on a room
 
 
 class OutOfBounds(ValueError):
@@ -162,7 +161,7 @@ class NavTask:
         # Where a drone or goal of this world can be; None (no world: a robot's navigator,
         # mapless): positions and goals need only be finite.
         self._extent = world.extent() if world is not None else None
-        self._narrow_cache = None  # (world, its grid): sample_narrow's, built on first use
+        self._narrow = None  # sample_narrow's NarrowGrid of self.world, built on first use
 
     @property
     def eval_targets(self) -> np.ndarray:
@@ -293,50 +292,12 @@ class NavTask:
         return start, self.sample_goal(rng, start=start[0])
 
     def sample_narrow(self, rng: np.random.Generator):
-        """((position, quaternion), goal) of an episode whose start reaches its goal through
-        ways of at least REACH_CLEARANCE but none of narrow_width (the curriculum of
-        narrow_fraction), the start a valid cell of the _NARROW_CELL grid within start_radius of
-        the goal (anywhere when 0) and min_goal_distance from it; None when _NARROW_TRIES goals
-        in a row have no such start (a room without narrow ways)."""
-        cfg = self.config
-        points, clearance, valid = self._narrow_grid()
-        origin, shape = points[0, 0, 0], np.array(clearance.shape)
-        flyable = clearance >= REACH_CLEARANCE
-        # A coarse grid misses some ways of narrow_width (they look narrow): half a cell less
-        # counts them wide, so what it draws is narrow on the 0.1 m grid of widest_passage too.
-        wide_free = clearance >= cfg.narrow_width - 0.5 * _NARROW_CELL
-        for _ in range(_NARROW_TRIES):
-            goal = self.sample_goal(rng)
-            index = tuple(np.clip(np.round((goal - origin) / _NARROW_CELL).astype(int), 0,
-                                  shape - 1))  # fmt: skip
-            far = np.linalg.norm(points - goal, axis=-1)
-            ok = valid & (far >= cfg.min_goal_distance)
-            if cfg.start_radius > 0.0:
-                ok &= far <= cfg.start_radius
-            if not ok.any():
-                continue
-            ok &= flood_fill(flyable, index) & ~flood_fill(wide_free, index)
-            hits = np.flatnonzero(ok)
-            if hits.size:
-                start = points.reshape(-1, 3)[hits[int(rng.integers(hits.size))]].copy()
-                return self._random_pose(rng, start), goal
-        return None
-
-    def _narrow_grid(self):
-        """(cell centres [nx, ny, nz, 3], their clearance, valid starts: inside the goal region
-        and goal_clearance from the obstacles) over the goal region, 1 m wider in x and y;
-        computed once per world (~0.1 s for a generated room)."""
-        if self._narrow_cache is None or self._narrow_cache[0] is not self.world:
-            low, high = self.world.goal_low.copy(), self.world.goal_high.copy()
-            low[:2] -= 1.0
-            high[:2] += 1.0
-            axes = [np.arange(low[i], high[i] + 1e-9, _NARROW_CELL) for i in range(3)]
-            points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-            clearance = self.world.clearance(points)
-            inside = np.all((points >= self.world.goal_low) & (points <= self.world.goal_high), -1)
-            valid = inside & (clearance >= self.config.goal_clearance)
-            self._narrow_cache = (self.world, (points, clearance, valid))
-        return self._narrow_cache[1]
+        """A random-start episode that needs a way narrower than narrow_width, or None
+        (hydrone_sim.narrow.sample_narrow; the flood-fill grid is cached per world)."""
+        if self._narrow is None or self._narrow.world is not self.world:
+            self._narrow = NarrowGrid(self.world, self.config.goal_clearance)
+        pair = sample_narrow(self, self._narrow, rng)
+        return None if pair is None else (self._random_pose(rng, pair[0]), pair[1])
 
     @staticmethod
     def _random_pose(rng: np.random.Generator, position: np.ndarray):
