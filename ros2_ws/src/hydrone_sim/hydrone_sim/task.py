@@ -22,6 +22,8 @@ API:
       sample_goal(rng: np.random.Generator, start=None) -> float64[3]
       sample_episode(rng) -> (start, goal): a training episode; start is None (the world's
           start) or (position float64[3], quaternion float64[4]) when random_start draws one.
+      sample_narrow(rng) -> ((position, quaternion), goal) | None: a random-start episode
+          that needs a way narrower than narrow_width (what narrow_fraction draws).
       observation_bounds() -> (low float32[obs_dim], high float32[obs_dim]); the distance's
           bound is the diagonal of the world's bounding box (World.extent_diagonal). What
           observe() can produce; the learner rejects experience outside them.
@@ -74,7 +76,10 @@ world's start): with that probability a pose drawn like a goal (same region and 
 a uniform yaw, so that many training goals lie behind an obstacle. With start_radius > 0 the goal
 is drawn first and the random start within start_radius of it (at least min_goal_distance away):
 a reverse curriculum, so that goals in tight pockets are reached early in training and their
-value spreads to longer ways in. Evaluation never uses either.
+value spreads to longer ways in. With narrow_fraction > 0, that fraction of the random starts
+is drawn (sample_narrow) among the cells from which every way to the goal narrows below
+narrow_width somewhere while one keeps REACH_CLEARANCE (0.7 m): a curriculum of the narrow ways
+(widest passage under 1.1 m) on which generated-room policies fail. Evaluation never uses any.
 """
 
 from __future__ import annotations
@@ -85,6 +90,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
+from hydrone_sim.narrow import NarrowGrid, sample_narrow
 from hydrone_sim.world import World, quaternion_from_rpy
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
@@ -155,6 +161,7 @@ class NavTask:
         # Where a drone or goal of this world can be; None (no world: a robot's navigator,
         # mapless): positions and goals need only be finite.
         self._extent = world.extent() if world is not None else None
+        self._narrow = None  # sample_narrow's NarrowGrid of self.world, built on first use
 
     @property
     def eval_targets(self) -> np.ndarray:
@@ -273,11 +280,24 @@ class NavTask:
         p = self.config.random_start
         if p <= 0.0 or (p < 1.0 and rng.random() >= p):
             return None, self.sample_goal(rng, start=self.world.start_position)
+        q = self.config.narrow_fraction
+        if q > 0.0 and rng.random() < q:
+            episode = self.sample_narrow(rng)
+            if episode is not None:
+                return episode
         if self.config.start_radius > 0.0:
             goal = self.sample_goal(rng)
             return self._random_pose(rng, self._sample_near(rng, goal)), goal
         start = self._random_pose(rng, self.sample_goal(rng))
         return start, self.sample_goal(rng, start=start[0])
+
+    def sample_narrow(self, rng: np.random.Generator):
+        """A random-start episode that needs a way narrower than narrow_width, or None
+        (hydrone_sim.narrow.sample_narrow; the flood-fill grid is cached per world)."""
+        if self._narrow is None or self._narrow.world is not self.world:
+            self._narrow = NarrowGrid(self.world, self.config.goal_clearance)
+        pair = sample_narrow(self, self._narrow, rng)
+        return None if pair is None else (self._random_pose(rng, pair[0]), pair[1])
 
     @staticmethod
     def _random_pose(rng: np.random.Generator, position: np.ndarray):
