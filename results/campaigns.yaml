@@ -122,6 +122,17 @@ campaigns:
         --sim-param scan_history:=3 --generalization --commit-results --train-arg
         --learner-domain --train-arg 40 --train-arg --sim-domain-base --train-arg 41
         --out results/random-scans3
+  - folder: random-narrow
+    title: "Generated rooms with a curriculum of narrow ways, narrow_fraction 1 (every random start needs a way under 1.1 m), 30k updates, paced (issue 22; docs/experiments.md E19)"
+    label: generated rooms + narrow-way curriculum, 30k updates
+    headline: false
+    commands:
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --train-arg --sim-param --train-arg narrow_fraction:=1.0 --generalization
+        --commit-results --train-arg --learner-domain --train-arg 40 --train-arg
+        --sim-domain-base --train-arg 41 --out results/random-narrow
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -146,6 +157,9 @@ comparisons:
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: A memory of three scans, generated rooms (issue 22)
     better: {folder: random-scans3, world: random, method: pdsac-p, name: PDSAC-P + 3 scans}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: A curriculum of narrow ways, generated rooms (issue 22)
+    better: {folder: random-narrow, world: random, method: pdsac-p, name: PDSAC-P + narrow-way curriculum}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
   - title: Generated rooms against the room itself, env 2 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}
