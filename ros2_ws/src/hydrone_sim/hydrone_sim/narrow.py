@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrone_sim.world import REACH_CLEARANCE, World, flood_fill
+from hydrone_sim.world import REACH_CLEARANCE, World, flood_fill, region_grid
 
 CELL = 0.2  # m, the flood-fill grid (0.1 m, the suite's, costs 8 times as much)
 TRIES = 20  # goals drawn before giving up on a room
@@ -30,12 +30,8 @@ TRIES = 20  # goals drawn before giving up on a room
 class NarrowGrid:
     def __init__(self, world: World, goal_clearance: float) -> None:
         self.world = world
-        low, high = world.goal_low.copy(), world.goal_high.copy()
-        low[:2] -= 1.0
-        high[:2] += 1.0
-        axes = [np.arange(low[i], high[i] + 1e-9, CELL) for i in range(3)]
-        self.points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-        self.clearance = world.clearance(self.points)
+        z_range = (world.goal_low[2], world.goal_high[2])
+        self.points, self.clearance = region_grid(world, CELL, z_range)
         inside = np.all((self.points >= world.goal_low) & (self.points <= world.goal_high), -1)
         self.valid = inside & (self.clearance >= goal_clearance)
 

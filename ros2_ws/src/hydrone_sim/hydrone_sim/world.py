@@ -17,6 +17,8 @@ API:
         the start by 6-neighbour steps through cells at least `clearance` from every obstacle
         (flood fill); what env 3's targets and the generator's rooms are checked with.
     flood_fill(free bool[nx, ny, nz], index) -> bool[...]: the cells connected to index.
+    region_grid(world, cell, z_range) -> (points [nx, ny, nz, 3], clearance): the goal region,
+        1 m wider in x and y (the navigation protocol's and the narrow-way curriculum's grid).
     REACH_CLEARANCE (0.7 m): the clearance a way must keep to count as flyable (the navigation
         protocol's episodes and the narrow-way curriculum of NavTask use it).
     world_to_dict(world) -> dict of the schema below; write_world(world, path) -> Path: the
@@ -233,6 +235,17 @@ def available_worlds() -> list[str]:
 
 
 REACH_CLEARANCE = 0.7  # m: neither the 0.65 m range rule nor the 0.25 m body ends such a way
+
+
+def region_grid(world: World, cell: float, z_range) -> tuple[np.ndarray, np.ndarray]:
+    """(cell centres float64[nx, ny, nz, 3], their clearance): the grid of spacing `cell` over
+    the goal region, 1 m wider in x and y, z in z_range; its first cell is the low corner."""
+    low = np.array([*(world.goal_low[:2] - 1.0), z_range[0]])
+    high = np.array([*(world.goal_high[:2] + 1.0), z_range[1]])
+    shape = tuple(int(round(n)) + 1 for n in (high - low) / cell)
+    axes = [low[i] + cell * np.arange(shape[i]) for i in range(3)]
+    points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    return points, world.clearance(points)
 
 
 def reachable(

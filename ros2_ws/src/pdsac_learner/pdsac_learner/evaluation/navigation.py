@@ -53,7 +53,7 @@ from typing import NamedTuple
 
 import numpy as np
 import yaml
-from hydrone_sim.world import REACH_CLEARANCE  # 0.7 m: the one definition of a flyable way
+from hydrone_sim.world import REACH_CLEARANCE, region_grid  # 0.7 m: one flyable-way rule
 
 NAV_SEED = 20261216  # drawn once; training seeds are small integers (0-4)
 N_EPISODES = 100
@@ -109,11 +109,8 @@ class _Grid(NamedTuple):
 
 def _grid(world) -> _Grid:
     """The REACH_CELL grid over the goal region (+ 1 m each side in x and y, z in REACH_Z)."""
-    low = np.array([*(world.goal_low[:2] - 1.0), REACH_Z[0]])
-    high = np.array([*(world.goal_high[:2] + 1.0), REACH_Z[1]])
-    shape = tuple(int(round(n)) + 1 for n in (high - low) / REACH_CELL)
-    axes = [low[i] + REACH_CELL * np.arange(shape[i]) for i in range(3)]
-    return _Grid(low, world.clearance(np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)))
+    points, clearance = region_grid(world, REACH_CELL, REACH_Z)
+    return _Grid(points[0, 0, 0], clearance)
 
 
 class Reach:
