@@ -177,6 +177,46 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert report.markdown(docs[1], "make b1` and `make b2", [], tmp_path / "results" / "b") == own
 
 
+
+def test_campaigns_recompute_only_the_folders_whose_inputs_changed(tmp_path, monkeypatch, capsys):
+    _campaign_folder(tmp_path / "results" / "a", [0, 1, 2])
+    _campaign_folder(tmp_path / "results" / "b", [0, 1, 2], lambda seed: 100.0)
+    spec = tmp_path / "results" / "campaigns.yaml"
+    spec.write_text("campaigns:\n  - {folder: a, title: A}\n  - {folder: b, title: B}\n")
+    out, readme = tmp_path / "docs" / "results.md", tmp_path / "README.md"
+    readme.write_text(f"{headline.HEADLINE_BEGIN}\n{headline.HEADLINE_END}\n")
+    args = [str(spec), "--out", str(out), "--readme", str(readme), "--reps", str(REPS)]
+    outputs = [out, readme, *(tmp_path / "results" / n / f for n in "ab"
+                              for f in ("statistics.json", "report.md"))]
+
+    def run(*extra):
+        built, drawn = [], []
+        real_build, real_draw = report.build, report.write_figures
+        monkeypatch.setattr(report, "build", lambda root, reps: built.append(root.name)
+                            or real_build(root, reps))
+        monkeypatch.setattr(report, "write_figures", lambda doc, d, reps: drawn.append(
+            d.parent.name) or real_draw(doc, d, reps))
+        assert campaigns.main([*args, *extra]) == 0
+        return built, drawn, [p.read_bytes() for p in outputs]
+
+    assert run()[:2] == (["a", "b"], ["a", "b"])
+    first = run()  # nothing changed: nothing rebuilt or redrawn, the same bytes written
+    assert first[:2] == ([], []) and "0 folder(s) computed, 2 unchanged" in capsys.readouterr().err
+    figures = sorted((tmp_path / "results" / "a" / "figures").iterdir())
+    assert figures, "no figure to reuse"
+    assert [f.suffix for f in figures] == [".pdf", ".png"]
+    figures[0].unlink()  # a lost figure (its PDF) is redrawn, the statistics not recomputed
+    assert run()[:2] == ([], ["a"]) and all(f.is_file() for f in figures)
+    # One run's result changes: only its folder is recomputed, and the page shows it.
+    _campaign_folder(tmp_path / "results" / "a", [3], lambda seed: 100.0)
+    built, drawn, after = run()
+    assert built == ["a"] and drawn == ["a"] and after[0] != first[2][0]
+    assert "| env2 | SAC | 0, 1, 2, 3 |" in out.read_text()
+    assert run("--reps", str(REPS + 100))[0] == ["a", "b"]  # other resamples: other numbers
+    assert run("--reps", str(REPS), "--force")[0] == ["a", "b"]
+    assert run()[2] == after  # what --force recomputed is what the cache held
+
+
 def test_a_comparison_in_one_room_of_runs_trained_elsewhere_with_a_loss_bound(tmp_path):
     # Trained in env 2 (its final evaluations: 30 / 35 / 40 % on both protocols) against
     # trained on generated rooms and scored in env 2 by the suite (paper 100 %, navigation

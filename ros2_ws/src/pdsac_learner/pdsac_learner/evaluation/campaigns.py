@@ -2,7 +2,7 @@
 campaigns file lists: `make results`.
 
     python -m pdsac_learner.evaluation.campaigns results/campaigns.yaml [--out docs/results.md]
-        [--readme README.md] [--reps 2000] [--no-figures]
+        [--readme README.md] [--reps 2000] [--no-figures] [--force]
 
 The campaigns file (results/campaigns.yaml; YAML):
     campaigns:                 in the order docs/results.md and the README show them
@@ -34,7 +34,9 @@ Per campaign it writes what `pdsac_learner.evaluation.report FOLDER` writes besi
 runs (report.md citing the campaign's commands, statistics.json, the figures), then docs/results.md (every campaign's report, one section
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
 (headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
-README) is found before anything is written: one line, exit 2.
+README) is found before anything is written: one line, exit 2. A folder whose statistics.json
+was made from the same inputs (cache.build_cached: its files, the code, the libraries, --reps)
+is not recomputed, nor are its figures redrawn; --force recomputes every folder.
 
 API: load(path) -> [Campaign], load_comparisons(path) -> [Comparison], side_scores(side,
 variant) -> {seed: success} (what a comparison judges), compare(comparison, reps) -> dict.
@@ -50,7 +52,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import generalization, report, stats
+from pdsac_learner.evaluation import cache, generalization, report, stats
 from pdsac_learner.evaluation.headline import headline, replace_headline
 
 TITLE = "# Results: the paper's question, with confidence intervals"
@@ -275,6 +277,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--readme", type=Path, help="a markdown file with the headline markers")
     parser.add_argument("--reps", type=int, default=stats.REPS, help="bootstrap resamples")
     parser.add_argument("--no-figures", action="store_true")
+    parser.add_argument("--force", action="store_true", help="recompute every folder, even one "
+                        "whose statistics.json was made from the same inputs")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         if args.reps < 100:
@@ -286,9 +290,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.readme is not None:
             readme_text = args.readme.read_text()
             replace_headline(readme_text, "", str(args.readme))
+        reused = 0  # folders whose statistics.json was made from the same inputs
         in_headline, parts, written = [], [], []  # in_headline: the README table's docs
         for c in campaigns:
-            doc = report.build(c.folder, args.reps)
+            doc, cached = cache.build_cached(c.folder, args.reps, args.force)
+            reused += cached
+            figures = ([] if args.no_figures
+                       else cache.cached_figures(doc, c.folder, args.reps, cached))
             name = os.path.relpath(c.folder).replace(os.sep, "/")
             doc["source"] = f"`{name}/`" + (f", made by {_made_by(c.commands)}"
                                             if c.commands else "")
@@ -298,8 +306,6 @@ def main(argv: list[str] | None = None) -> int:
             doc["campaign"] = os.path.relpath(c.folder, args.campaigns.parent).replace(os.sep, "/")
             if c.headline:
                 in_headline.append(doc)
-            figures = ([] if args.no_figures
-                       else report.write_figures(doc, c.folder / "figures", args.reps))
             # The folder's own report too, so that it never lags its statistics.json.
             written += [write_text_atomic(c.folder / "statistics.json",
                                           json.dumps(doc, indent=1)), *figures,
@@ -327,6 +333,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     for path in written:
         print(path)
+    print(f"campaigns: {len(campaigns) - reused} folder(s) computed, {reused} unchanged "
+          "(their statistics.json reused; --force recomputes)", file=sys.stderr)
     return 0
 
 

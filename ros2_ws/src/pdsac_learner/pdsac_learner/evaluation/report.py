@@ -1,7 +1,8 @@
 """docs/results.md from a results folder's small committed files, with rliable's statistics.
 
     python -m pdsac_learner.evaluation.report results/medium-paced2 [--out docs/results.md]
-        [--readme README.md] [--reps 20000] [--no-figures] [--command "scripts/reproduce.sh ..."]
+        [--readme README.md] [--reps 20000] [--no-figures] [--force]
+        [--command "scripts/reproduce.sh ..."]
 
 Reads, under the results folder (scripts/reproduce.sh's layout):
     eval/<world>/<method>/seed<N>/<stem>.json    each run's final policy on a protocol
@@ -23,6 +24,10 @@ never seen" column: the mean success over the 20 held-out rooms, per training wo
 (markers in the file), with the headline table: per world and method the paper's number, ours
 on the paper's protocol and on the navigation protocol, the seeds, and the verdicts; so the
 README's table comes from the same committed files as the report.
+
+statistics.json records the digest of what it was made from (cache.inputs_digest); when the
+folder, the code, the libraries and --reps are unchanged it is reused instead of recomputed
+(cache.build_cached), with its figures; --force recomputes.
 """
 
 from __future__ import annotations
@@ -37,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import generalization, stats, timing
+from pdsac_learner.evaluation import cache, generalization, stats, timing
 from pdsac_learner.evaluation.headline import (  # noqa: F401 (HEADLINE_*: the markers)
     HEADLINE_BEGIN,
     HEADLINE_END,
@@ -167,6 +172,7 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
     doc["heldout"] = heldout  # trained on `world`, scored on the rooms it never saw
     doc["generalization"] = generalization.statistics(root, reps)  # the whole suite, the claims
     return doc
+
 
 
 _ci = stats.percent
@@ -330,6 +336,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="markdown file (default RESULTS/report.md)")
     parser.add_argument("--reps", type=int, default=stats.REPS, help="bootstrap resamples")
     parser.add_argument("--no-figures", action="store_true")
+    parser.add_argument("--force", action="store_true",
+                        help="recompute even when statistics.json was made from the same inputs")
     parser.add_argument("--command", default="", help="the command line to cite")
     parser.add_argument("--readme", type=Path,
                         help="a markdown file whose headline block gets the headline table")
@@ -344,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.readme is not None:  # its markers are checked before the long part
             readme_text = args.readme.read_text()
             replace_headline(readme_text, "", str(args.readme))
-        doc = build(root, args.reps)
+        doc, cached = cache.build_cached(root, args.reps, args.force)
         if not any(doc["variants"].values()) and not doc["generalization"]["table"]:
             raise ValueError(f"no evaluations in {root} (eval/<world>/<method>/seed<N>/*.json "
                              "or runs/.../eval/checkpoints_*.csv)")
@@ -354,7 +362,7 @@ def main(argv: list[str] | None = None) -> int:
         readme = None
         if args.readme is not None:  # checked before anything is written
             readme = replace_headline(readme_text, headline(doc), str(args.readme))
-        figures = [] if args.no_figures else write_figures(doc, root / "figures", args.reps)
+        figures = [] if args.no_figures else cache.cached_figures(doc, root, args.reps, cached)
         numbers = write_text_atomic(root / "statistics.json", json.dumps(doc, indent=1))
         write_text_atomic(out, markdown(doc, args.command, figures, out.parent))
         if readme is not None:
