@@ -8,10 +8,9 @@ minutes of bootstraps; the numbers are deterministic: stats fixes the bootstrap'
         worlds the passage widths are measured in) and the versions of the numeric libraries.
 
         A change to any of them (a committed run, a code change, a new rliable) changes it.
-    build_cached(root, reps, force) -> (doc, cached): report.build's doc with "inputs" (the
-        digest), or root/statistics.json's when its "inputs" is today's digest (cached True).
-    cached_figures(doc, root, reps, cached) -> [Path]: report.write_figures, or the figures
-        doc["figures"] names when doc came from the cache and they are all still there.
+    load(root, key) -> dict | None: root/statistics.json's numbers when made from inputs key.
+    figures_there(root, listed) -> [Path] | None: the figures a cached doc lists, if all there.
+report.build_cached and report.cached_figures use them.
 """
 
 from __future__ import annotations
@@ -61,36 +60,28 @@ def inputs_digest(root: str | Path, reps: int) -> str:
     return h.hexdigest()
 
 
+
 BUILT = ("variants", "updates", "timing", "heldout", "generalization", "inputs", "figures")
 
 
-def build_cached(root: str | Path, reps: int, force: bool = False) -> tuple[dict, bool]:
-    """report.build(root, reps), or root/statistics.json when it was made from the same inputs
-    (inputs_digest: the folder's files, the code, the libraries, reps); True if so.
+def load(root: str | Path, key: str) -> dict | None:
+    """root/statistics.json's numbers (the keys report.build and this module write, in the
+    file's order) when its "inputs" is key; None when it is another or the file is unreadable.
     What else a caller put in that file (a campaign's label, source) is dropped."""
-    from pdsac_learner.evaluation import report  # (report imports this module)
-
-    root = Path(root)
-    key = inputs_digest(root, reps)
-    if not force:
-        try:
-            old = json.loads((root / "statistics.json").read_text())
-        except (OSError, ValueError):
-            old = {}
-        if isinstance(old, dict) and old.get("inputs") == key:
-            return {k: v for k, v in old.items() if k in BUILT}, True  # in its order
-    return {**report.build(root, reps), "inputs": key}, False
+    try:
+        old = json.loads((Path(root) / "statistics.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(old, dict) or old.get("inputs") != key:
+        return None
+    return {k: v for k, v in old.items() if k in BUILT}
 
 
-def cached_figures(doc: dict, root: Path, reps: int, cached: bool) -> list[Path]:
-    """write_figures into root/figures, unless doc came from the cache with every figure it
-    lists (a PNG, and the PDF beside it) still there; doc["figures"] gets the PNGs' names."""
-    from pdsac_learner.evaluation import report
-
-    listed = doc.pop("figures", None)  # put back last: statistics.json's key order is the same
-    paths = [root / name for name in listed or []]  # whether drawn now or reused
-    there = all(p.is_file() and p.with_suffix(".pdf").is_file() for p in paths)  # PNG + PDF
-    if not (cached and listed is not None and there):
-        paths = report.write_figures(doc, root / "figures", reps)
-    doc["figures"] = [p.relative_to(root).as_posix() for p in paths]
-    return paths
+def figures_there(root: str | Path, listed: list[str] | None) -> list[Path] | None:
+    """The figures a cached doc lists (PNG names; each with its PDF beside it) when every one
+    is still there, else None (they must be drawn)."""
+    if listed is None:
+        return None
+    paths = [Path(root) / name for name in listed]
+    there = all(p.is_file() and p.with_suffix(".pdf").is_file() for p in paths)
+    return paths if there else None

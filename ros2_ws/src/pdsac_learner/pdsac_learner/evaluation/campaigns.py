@@ -35,7 +35,7 @@ runs (report.md citing the campaign's commands, statistics.json, the figures), t
 each) and the README's block between headline.HEADLINE_BEGIN and HEADLINE_END
 (headline.headline over every campaign). Bad input (a missing folder or key, no markers in the
 README) is found before anything is written: one line, exit 2. A folder whose statistics.json
-was made from the same inputs (cache.build_cached: its files, the code, the libraries, --reps)
+was made from the same inputs (report.build_cached: its files, the code, the libraries, --reps)
 is not recomputed, nor are its figures redrawn; --force recomputes every folder.
 
 API: load(path) -> [Campaign], load_comparisons(path) -> [Comparison], side_scores(side,
@@ -52,7 +52,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import cache, generalization, report, stats
+from pdsac_learner.evaluation import generalization, report, stats
 from pdsac_learner.evaluation.headline import headline, replace_headline
 
 TITLE = "# Results: the paper's question, with confidence intervals"
@@ -293,10 +293,10 @@ def main(argv: list[str] | None = None) -> int:
         reused = 0  # folders whose statistics.json was made from the same inputs
         in_headline, parts, written = [], [], []  # in_headline: the README table's docs
         for c in campaigns:
-            doc, cached = cache.build_cached(c.folder, args.reps, args.force)
+            doc, cached = report.build_cached(c.folder, args.reps, args.force)
             reused += cached
             figures = ([] if args.no_figures
-                       else cache.cached_figures(doc, c.folder, args.reps, cached))
+                       else report.cached_figures(doc, c.folder, args.reps, cached))
             name = os.path.relpath(c.folder).replace(os.sep, "/")
             doc["source"] = f"`{name}/`" + (f", made by {_made_by(c.commands)}"
                                             if c.commands else "")

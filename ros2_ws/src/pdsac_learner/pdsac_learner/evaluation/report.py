@@ -27,7 +27,7 @@ README's table comes from the same committed files as the report.
 
 statistics.json records the digest of what it was made from (cache.inputs_digest); when the
 folder, the code, the libraries and --reps are unchanged it is reused instead of recomputed
-(cache.build_cached), with its figures; --force recomputes.
+(build_cached), with its figures; --force recomputes.
 """
 
 from __future__ import annotations
@@ -173,6 +173,25 @@ def build(root: str | Path, reps: int = stats.REPS) -> dict:
     doc["generalization"] = generalization.statistics(root, reps)  # the whole suite, the claims
     return doc
 
+
+
+def build_cached(root: str | Path, reps: int = stats.REPS, force: bool = False
+                 ) -> tuple[dict, bool]:
+    """build(root, reps) with "inputs" (cache.inputs_digest), or root/statistics.json when it
+    was made from the same inputs (the folder's files, the code, the libraries, reps): True."""
+    key = cache.inputs_digest(root, reps)
+    old = None if force else cache.load(root, key)
+    return (old, True) if old is not None else ({**build(root, reps), "inputs": key}, False)
+
+
+def cached_figures(doc: dict, root: Path, reps: int, cached: bool) -> list[Path]:
+    """write_figures into root/figures, unless doc came from the cache and every figure it
+    lists is still there; doc["figures"] gets the PNGs' names (last: the same key order)."""
+    paths = cache.figures_there(root, doc.pop("figures", None)) if cached else None
+    if paths is None:
+        paths = write_figures(doc, root / "figures", reps)
+    doc["figures"] = [p.relative_to(root).as_posix() for p in paths]
+    return paths
 
 
 _ci = stats.percent
@@ -352,7 +371,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.readme is not None:  # its markers are checked before the long part
             readme_text = args.readme.read_text()
             replace_headline(readme_text, "", str(args.readme))
-        doc, cached = cache.build_cached(root, args.reps, args.force)
+        doc, cached = build_cached(root, args.reps, args.force)
         if not any(doc["variants"].values()) and not doc["generalization"]["table"]:
             raise ValueError(f"no evaluations in {root} (eval/<world>/<method>/seed<N>/*.json "
                              "or runs/.../eval/checkpoints_*.csv)")
@@ -362,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
         readme = None
         if args.readme is not None:  # checked before anything is written
             readme = replace_headline(readme_text, headline(doc), str(args.readme))
-        figures = [] if args.no_figures else cache.cached_figures(doc, root, args.reps, cached)
+        figures = [] if args.no_figures else cached_figures(doc, root, args.reps, cached)
         numbers = write_text_atomic(root / "statistics.json", json.dumps(doc, indent=1))
         write_text_atomic(out, markdown(doc, args.command, figures, out.parent))
         if readme is not None:
