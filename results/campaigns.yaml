@@ -12,7 +12,7 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --commit-results --out results/medium-paced2
   - folder: long-paced2
-    title: "100k updates, paced: trained on generated rooms, in env 2 and in env 3, scored on rooms never seen (issue 22); PDSAC-P against SAC in env 2 (issue 20; docs/experiments.md E10)"
+    title: "100k updates, paced: PDSAC-P trained on generated rooms and in env 2, scored on rooms never seen (issue 22); PDSAC-P against SAC in env 2 (issue 20; docs/experiments.md E10)"
     label: 100k updates
     commands:
       - >-
