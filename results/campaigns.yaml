@@ -28,7 +28,7 @@ campaigns:
     label: 30k updates, unpaced
     commands:
       - >-
-        scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p --seeds 0
+        scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p,sac,pdsac --seeds 0
         --train-arg --param --train-arg keep_checkpoints:=50 --commit-results
         --out results/medium-unpaced
   - folder: medium-paced2-vertical
@@ -41,11 +41,15 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --sim-param vertical_rangefinders:=true --commit-results --out results/medium-paced2-vertical
   - folder: random-30k
-    title: "Generated rooms, the default settings, 30k updates, paced: the baseline of the settings below (issue 22; docs/experiments.md E14)"
+    title: "Generated rooms, the default settings, 30k updates, paced: PDSAC-P's baseline of the settings below (three seeds), and the other three methods (issue 22; docs/experiments.md E14, E20)"
     label: generated rooms, 30k updates
     commands:
       - >-
         scripts/reproduce.sh --worlds random --seeds 0,1,2 --updates 30000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --out results/random-30k
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods sac-p,pdsac,sac
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --generalization --commit-results --out results/random-30k
   - folder: random-altitude
