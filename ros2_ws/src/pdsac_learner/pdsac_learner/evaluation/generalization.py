@@ -4,6 +4,9 @@ in and rooms it has never seen.
     python -m pdsac_learner.evaluation.generalization --checkpoint CKPT [--out DIR]
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
         [--sim-config FILE] [--sim-param KEY:=VALUE ...]
+    python -m pdsac_learner.evaluation.generalization --expert --out DIR [...]: the same
+        suite flown by the privileged expert (pdsac_learner.evaluation.expert), which knows
+        the map and the pose: what the drone's limits allow, not a mapless policy
 
 Every evaluation repeats the run's drone, sensors, limits and observation (its sim_params.yaml,
 --sim-config FILE, or none: config/sim.yaml; evaluation.loop.training_settings); --sim-param
@@ -312,9 +315,12 @@ def markdown(statistics: dict, heading: str = "##") -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="generalization", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--checkpoint", required=True, help="learner checkpoint (ckpt_*.pt)")
+    flown = parser.add_mutually_exclusive_group(required=True)
+    flown.add_argument("--checkpoint", help="learner checkpoint (ckpt_*.pt)")
+    flown.add_argument("--expert", action="store_true", help="fly the privileged expert "
+                       "(pdsac_learner.evaluation.expert: a bound on the drone's limits)")
     parser.add_argument("--out", type=Path, help="folder of generalization.json (default: "
-                        "<checkpoint folder>/eval)")
+                        "<checkpoint folder>/eval; with --expert required)")
     parser.add_argument("--rooms", type=int, default=None, help="score only the first N "
                         "held-out rooms (default: all 20)")
     parser.add_argument("--seed", type=int, default=0, help="evaluation seed (per-trial seeds)")
@@ -331,16 +337,28 @@ def main(argv: list[str] | None = None) -> int:
         from pdsac_learner.evaluation.loop import make_task, parse_sim_params, training_settings
         from pdsac_learner.evaluation.policies import CheckpointPolicy
 
-        sim_params = {**training_settings(args.checkpoint, args.sim_config),
-                      **parse_sim_params(args.sim_param)}
+        if args.expert and not args.out:
+            raise EvaluationError("--expert needs --out (the folder of its generalization.json)")
+        sim_params = {**(training_settings(args.checkpoint, args.sim_config)
+                         if args.checkpoint else {}), **parse_sim_params(args.sim_param)}
 
         heldout_keys(args.rooms)  # bad --rooms before any work
         if args.trials_per_target < 1:
             raise EvaluationError(f"--trials-per-target must be >= 1, got "
                                   f"{args.trials_per_target}")
-        checkpoint = Path(args.checkpoint).expanduser()
         task = make_task(PAPER_WORLDS[0], sim_params)  # every suite world: the same obs
-        policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
+        if args.expert:
+            from pdsac_learner.evaluation.expert import Expert
+
+            checkpoint, policy, method = "", Expert(), Expert.label
+            updates = 0
+        else:
+            checkpoint = Path(args.checkpoint).expanduser()
+            policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
+            # a checkpoint trained otherwise than by the learner (pdsac_learner.imitation) says
+            # so in its extra; the learner's name their method in their config
+            method = policy.extra.get("method") or policy.config.get("method", "")
+            updates = policy.updates
         out = args.out or checkpoint.parent / "eval"
         print(HEADER, flush=True)
         started = time.monotonic()
@@ -348,8 +366,8 @@ def main(argv: list[str] | None = None) -> int:
                        echo=lambda e: print(format_entry(e), flush=True), sim_params=sim_params)
         seconds = time.monotonic() - started
         held = scored["heldout"]
-        doc = {"checkpoint": str(checkpoint), "updates": policy.updates,
-               "method": policy.config.get("method", ""), "label": args.label,
+        doc = {"checkpoint": str(checkpoint), "updates": updates,
+               "method": method, "label": args.label or ("expert" if args.expert else ""),
                "seed": args.seed, "trials_per_target": args.trials_per_target,
                "rooms": held["rooms"], "sim_params": sim_params,
                "wall_seconds": round(seconds, 1),

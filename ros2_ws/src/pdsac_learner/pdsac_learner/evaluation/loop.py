@@ -64,8 +64,11 @@ class Trajectory:
 
 def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Trajectory]:
     """One episode: reset to the world's start with the trial's goal and seed, then act until
-    the task says the episode ended. Returns the accounting and the trajectory."""
+    the task says the episode ended. Returns the accounting and the trajectory. A privileged
+    policy (one with see_frame, evaluation.expert) is shown each frame, the goal and the task
+    before it acts; every other policy sees the observation alone."""
     goal = np.asarray(trial.target, dtype=np.float64)
+    see_frame = getattr(policy, "see_frame", None)
     frames = [sim.reset(trial)]
     prev_action = np.zeros(task.act_dim, dtype=np.float32)
     actions, cmds, total = [], [], 0.0
@@ -73,6 +76,8 @@ def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Tra
     while True:
         f = frames[-1]
         obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev_action, obs)
+        if see_frame is not None:
+            see_frame(f, goal, task)
         action = np.clip(np.asarray(policy(obs), dtype=np.float32).reshape(task.act_dim), -1, 1)
         if not np.isfinite(action).all():
             raise EvaluationError(f"the policy returned a non-finite action in trial "
