@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import importlib.metadata
 import json
+from functools import lru_cache
 from pathlib import Path
 
 OUTPUTS = ("statistics.json", "report.md")  # written by the report, at the folder's top
@@ -52,12 +53,21 @@ def inputs_digest(root: str | Path, reps: int) -> str:
         except importlib.metadata.PackageNotFoundError:
             version = "absent"
         h.update(f"{name} {version}\n".encode())
-    tops = [(Path(root), True)] + [(d, False) for d in _package_dirs()]
-    for i, (top, skip) in enumerate(tops):
-        for rel, path in _files(top, skip):
-            h.update(f"{i} {rel.as_posix()} {hashlib.sha256(path.read_bytes()).hexdigest()}\n"
-                     .encode())
+    h.update(_tree_lines(Path(root), 0, True).encode())
+    h.update(_packages_lines().encode())
     return h.hexdigest()
+
+
+def _tree_lines(top: Path, i: int, skip: bool) -> str:
+    return "".join(f"{i} {rel.as_posix()} {hashlib.sha256(path.read_bytes()).hexdigest()}\n"
+                   for rel, path in _files(top, skip))
+
+
+@lru_cache(maxsize=1)
+def _packages_lines() -> str:
+    """The packages' part of every digest: their source does not change during one process
+    (`make results` digests every campaign folder with it)."""
+    return "".join(_tree_lines(d, i, False) for i, d in enumerate(_package_dirs(), start=1))
 
 
 
