@@ -1,0 +1,301 @@
+"""DAgger (Ross, Gordon and Bagnell, AISTATS 2011): a mapless policy taught by the privileged
+expert (pdsac_learner.evaluation.expert) on generated rooms. The student sees what every policy
+here sees (the scan, the goal's distance and bearings: NavTask.observe); only its teacher knows
+the map. ROS-free and in process.
+
+    python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
+        [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
+        [--sim-param KEY:=VALUE ...]
+
+Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
+is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
+each of `rooms` generated rooms (rng [ROOM_SEED, seed, room]: never the held-out rooms' seed;
+--world NAME: that one world instead, `rooms` x `episodes` flights in it), and every frame it sees is labelled with the expert's action there. The student is fit to all
+frames so far (the aggregate): the squared error of its deterministic action (tanh of the mean)
+to the label, Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
+learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary
+learner checkpoint that evaluation, the navigator and export read.
+
+Writes (atomically; a rerun with the same arguments continues after the last whole iteration):
+    DIR/checkpoints/ckpt_<iteration>.pt  (extra: method "dagger", iteration, frames)
+    DIR/imitation.csv  one row per iteration: the flight's episodes and outcomes (iteration 0:
+        the expert's), the aggregate's frames, the last pass's loss, seconds
+    DIR/frames.npz  the aggregate (observations and labels; not for committing)
+    DIR/config.json  the arguments
+Bad input: one line, exit 2. Score a checkpoint with
+`python -m pdsac_learner.evaluation.generalization --checkpoint DIR/checkpoints/ckpt_4.pt`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOM_SEED = 23  # the rooms' rng is [ROOM_SEED, seed, room]; the held-out rooms' 22_000_022
+LR = 1e-3
+BATCH = 512
+METHOD = "dagger"  # the checkpoints' extra["method"]
+FIELDS = ("iteration", "flown_by", "episodes", "arrived", "collisions", "timeouts",
+          "success_rate", "frames", "loss", "seconds")
+
+
+class ImitationError(ValueError):
+    """Bad arguments or a foreign output folder, in one line."""
+
+
+def rooms(seed: int, n: int, world: str = "random") -> list:
+    """The n generated training rooms of a seed; for a world file or name, [that world]."""
+    from hydrone_sim.generator import generate, is_generator_spec, load_spec
+    from hydrone_sim.world import WorldError, load_world
+
+    try:
+        if not is_generator_spec(world):
+            return [load_world(world)]
+        s = load_spec(world)
+    except WorldError as err:
+        raise ImitationError(" ".join(str(err).split())) from None
+    return [generate(s, np.random.default_rng([ROOM_SEED, seed, i]), f"train{i:02d}")
+            for i in range(n)]
+
+
+def _episode(task, expert, rng):
+    """A navigation-protocol draw whose start reaches its goal (the expert plans it)."""
+    from hydrone_sim.task import yaw_pitch
+
+    for _ in range(100):
+        start, goal = task.sample_episode(rng)
+        expert.plan(task.world, goal)
+        if expert.reaches(start[0]):
+            return start[0], yaw_pitch(start[1])[0], goal
+    raise ImitationError(f"no reachable episode in 100 draws in {task.world.name}")
+
+
+def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = None):
+    """episodes flights in world by student (None: the expert), every frame labelled by the
+    expert: (observations float32[N, obs], labels float32[N, 3], outcomes)."""
+    import dataclasses
+
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.task import NavTask
+
+    from pdsac_learner.evaluation.backends import InProcessSim
+    from pdsac_learner.evaluation.navigation import MIN_GOAL_DISTANCE
+    from pdsac_learner.evaluation.trials import Trial
+
+    sim_cfg, task_cfg = load_sim_params(overrides={**(sim_params or {}), "shaping": 0.0})
+    task_cfg = dataclasses.replace(task_cfg, random_start=1.0, start_radius=0.0,
+                                   min_goal_distance=MIN_GOAL_DISTANCE)
+    task = NavTask(world, task_cfg, sim_cfg)
+    sim = InProcessSim(world, sim_cfg)
+    obs_rows, labels, outcomes = [], [], []
+    try:
+        for e in range(episodes):
+            start, yaw, goal = _episode(task, expert, rng)
+            trial = Trial(e, 0, tuple(goal), int(rng.integers(2**31)), tuple(start), yaw)
+            f, obs = sim.reset(trial), None
+            prev = np.zeros(task.act_dim, dtype=np.float32)
+            for step in range(1, task_cfg.max_steps + 1):
+                obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev, obs)
+                expert.see_frame(f, goal, task)
+                label = expert(obs)
+                obs_rows.append(obs)
+                labels.append(label)
+                action = label if student is None else student.act(obs, deterministic=True)
+                f = sim.step(task.action_to_cmd(action))
+                result = task.outcome(f.ranges, f.position, f.quaternion, goal, f.in_contact,
+                                      step)
+                prev = np.asarray(action, dtype=np.float32)
+                if result.terminated or result.truncated:
+                    break
+            outcomes.append(result.outcome)
+    finally:
+        sim.close()
+    return (np.array(obs_rows, dtype=np.float32).reshape(-1, task.obs_dim),
+            np.array(labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes)
+
+
+def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator) -> float:
+    """epochs passes of Adam over the aggregate; the last pass's mean squared error."""
+    import torch
+
+    x, y = torch.as_tensor(observations), torch.as_tensor(labels)
+    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    loss_sum = 0.0
+    for _ in range(epochs):
+        order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
+        for first in range(0, len(x), BATCH):
+            idx = order[first:first + BATCH]
+            loss = (policy.deterministic(x[idx]) - y[idx]).square().sum(-1).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            loss_sum += float(loss.detach()) * len(idx)
+    return loss_sum / max(len(x), 1)
+
+
+def _write_npz(path: Path, **arrays) -> None:
+    from pdsac_learner.atomic import write_atomic
+
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    write_atomic(path, lambda f: f.write(buf.getvalue()))
+
+
+def _resume(out: Path, config: dict, agent):
+    """(next iteration, observations, labels, rows) from a folder this config wrote."""
+    from pdsac_learner.checkpoint import load_checkpoint
+
+    cfg_path = out / "config.json"
+    if not cfg_path.is_file():
+        if (out / "checkpoints").exists():
+            raise ImitationError(f"{out} has checkpoints but no config.json: not an imitation "
+                                 f"folder")
+        return 0, None, None, []
+    try:
+        old = json.loads(cfg_path.read_text())
+    except ValueError:
+        raise ImitationError(f"{cfg_path} is unreadable") from None
+    old.setdefault("world", "random")  # written before --world existed
+    if {k: v for k, v in old.items() if k != "iterations"} != {
+            k: v for k, v in config.items() if k != "iterations"}:
+        raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
+                             f"--out")
+    done = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("ckpt_*.pt"))
+    if not done or not (out / "frames.npz").is_file():
+        return 0, None, None, []
+    with np.load(out / "frames.npz") as data:
+        observations, labels = data["observations"], data["labels"]
+    load_checkpoint(out / "checkpoints" / f"ckpt_{done[-1]}.pt", agent)
+    rows = []
+    if (out / "imitation.csv").is_file():
+        import csv
+
+        with (out / "imitation.csv").open() as f:
+            rows = [r for r in csv.DictReader(f) if int(r["iteration"]) <= done[-1]]
+    return done[-1] + 1, observations, labels, rows
+
+
+def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
+          iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
+          sim_params: dict | None = None, echo=print, world: str = "random") -> list[dict]:
+    """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
+    import torch
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.task import NavTask
+
+    from pdsac_learner.atomic import write_text_atomic
+    from pdsac_learner.checkpoint import save_checkpoint
+    from pdsac_learner.config import DEFAULT_PROFILE, load_config
+    from pdsac_learner.evaluation.expert import Expert
+    from pdsac_learner.sac import Agent
+
+    for name, value, low in (("rooms", n_rooms, 1), ("episodes", episodes, 1),
+                             ("iterations", iterations, 1), ("epochs", epochs, 1)):
+        if value < low:
+            raise ImitationError(f"--{name} must be >= {low}, got {value}")
+    out = Path(out)
+    sim_params = dict(sim_params or {})
+    try:
+        sim_cfg, task_cfg = load_sim_params(overrides=sim_params)
+        cfg = load_config(method, overrides={"mirror_augment": 0.0}, profile=DEFAULT_PROFILE)
+    except ValueError as err:
+        raise ImitationError(" ".join(str(err).split())) from None
+    task = NavTask(None, task_cfg, sim_cfg)
+    config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
+              "epochs": epochs, "method": method, "sim_params": sim_params, "world": world}
+    torch.manual_seed(seed)
+    agent = Agent(cfg, task.obs_dim, task.act_dim)
+    worlds = rooms(seed, n_rooms, world)
+    if len(worlds) == 1 and n_rooms > 1:  # one world: its share of the flights
+        episodes *= n_rooms
+    start, observations, labels, rows = _resume(out, config, agent)
+    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out / "config.json", json.dumps(config, indent=1) + "\n")
+    expert = Expert()
+    generator = torch.Generator().manual_seed(seed)
+    for it in range(start, iterations):
+        began = time.monotonic()
+        rng = np.random.default_rng([seed, it])
+        student = None if it == 0 else agent.policy
+        flown, outcomes = [], []
+        for world in worlds:
+            o, y, res = fly(world, student, expert, episodes, rng, sim_params)
+            flown.append((o, y))
+            outcomes += res
+        new_obs = np.concatenate([o for o, _ in flown])
+        new_lab = np.concatenate([y for _, y in flown])
+        observations = new_obs if observations is None else np.concatenate([observations,
+                                                                             new_obs])
+        labels = new_lab if labels is None else np.concatenate([labels, new_lab])
+        loss = fit(agent.policy, observations, labels, epochs, generator)
+        agent.updates += epochs * -(-len(observations) // BATCH)
+        counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
+        rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
+                     "episodes": len(outcomes), "arrived": counts["arrived"],
+                     "collisions": counts["collision"], "timeouts": counts["timeout"],
+                     "success_rate": round(100.0 * counts["arrived"] / len(outcomes), 2),
+                     "frames": len(observations), "loss": round(loss, 5),
+                     "seconds": round(time.monotonic() - began, 1)})
+        _write_npz(out / "frames.npz", observations=observations, labels=labels)
+        save_checkpoint(out / "checkpoints" / f"ckpt_{it}.pt", agent,
+                        extra={"method": METHOD, "iteration": it, "frames": len(observations)})
+        text = io.StringIO()
+        import csv
+
+        writer = csv.DictWriter(text, fieldnames=FIELDS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        write_text_atomic(out / "imitation.csv", text.getvalue())
+        r = rows[-1]
+        echo(f"iteration {it} ({r['flown_by']}): {r['success_rate']:.1f} % of {r['episodes']} "
+             f"flights arrived; {r['frames']} frames, loss {r['loss']:.4f}, {r['seconds']:.0f} s")
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    from pdsac_learner.evaluation.loop import parse_sim_params
+    from pdsac_learner.evaluation.trials import EvaluationError, one_line
+
+    p = argparse.ArgumentParser(prog="python -m pdsac_learner.imitation",
+                                description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", required=True, type=Path, help="the run's folder")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--rooms", type=int, default=40, help="generated training rooms")
+    p.add_argument("--episodes", type=int, default=25, help="flights per room and iteration")
+    p.add_argument("--iterations", type=int, default=5)
+    p.add_argument("--epochs", type=int, default=10, help="passes over the aggregate per "
+                   "iteration")
+    p.add_argument("--method", default="pdsac-p", help="the learner Agent whose policy the "
+                   "student is (its networks' sizes)")
+    p.add_argument("--world", default="random", help="random or a generator spec: a fresh "
+                   "set of rooms; a world name or file: that room alone")
+    p.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE")
+    args = p.parse_args(argv)
+    try:
+        torch_threads()
+        train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
+              args.method, parse_sim_params(args.sim_param), world=args.world)
+    except (ImitationError, EvaluationError, OSError) as err:
+        print(f"imitation: {one_line(err)}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("imitation: interrupted; rerun the same command to continue", file=sys.stderr)
+        return 130
+    return 0
+
+
+def torch_threads() -> None:
+    """One thread: the fits are small and the machine's other core flies or trains."""
+    import torch
+
+    torch.set_num_threads(1)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

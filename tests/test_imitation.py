@@ -1,0 +1,137 @@
+"""DAgger from the privileged expert (pdsac_learner.imitation): its rooms, its files, its resume,
+its errors, and that its checkpoints are ordinary learner checkpoints the suite scores."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pdsac_learner import imitation
+
+
+def _rows(out):
+    with (out / "imitation.csv").open() as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("dagger") / "seed0"
+    rows = imitation.train(out, seed=0, n_rooms=2, episodes=2, iterations=2, epochs=1,
+                           echo=lambda text: None)
+    return out, rows
+
+
+def test_rooms_are_seeded_and_not_the_held_out_ones():
+    from hydrone_sim.heldout import heldout_world
+
+    a, b = imitation.rooms(0, 2), imitation.rooms(0, 2)
+    assert [r.name for r in a] == ["train00", "train01"]
+    assert repr(a[1].obstacles) == repr(b[1].obstacles)  # the same seed, the same rooms
+    assert repr(imitation.rooms(1, 1)[0].obstacles) != repr(a[0].obstacles)
+    assert repr(heldout_world(0).obstacles) != repr(a[0].obstacles)
+
+
+def test_a_run_writes_its_iterations(small_run):
+    out, rows = small_run
+    assert [p.name for p in sorted((out / "checkpoints").glob("*.pt"))] == ["ckpt_0.pt",
+                                                                           "ckpt_1.pt"]
+    on_disk = _rows(out)
+    assert [r["iteration"] for r in on_disk] == ["0", "1"]
+    assert on_disk[0]["flown_by"] == "expert" and on_disk[1]["flown_by"] == "student"
+    assert on_disk[0]["episodes"] == "4" and on_disk[0]["success_rate"] == "100.0"
+    assert int(on_disk[1]["frames"]) > int(on_disk[0]["frames"]) > 100  # the aggregate grows
+    with np.load(out / "frames.npz") as data:
+        assert data["observations"].shape == (int(on_disk[1]["frames"]), 26)
+        assert data["labels"].shape == (int(on_disk[1]["frames"]), 3)
+        assert np.abs(data["labels"]).max() <= 1.0
+    assert json.loads((out / "config.json").read_text())["rooms"] == 2
+    assert rows[-1]["frames"] == int(on_disk[1]["frames"])
+
+
+def test_its_checkpoints_are_learner_checkpoints(small_run):
+    from pdsac_learner.evaluation.policies import CheckpointPolicy
+
+    out, _ = small_run
+    policy = CheckpointPolicy(out / "checkpoints" / "ckpt_1.pt", 26, 3)
+    assert policy.extra["method"] == "dagger" and policy.extra["iteration"] == 1
+    assert policy.config["method"] == "pdsac-p" and policy.updates > 0
+    action = policy(np.zeros(26, dtype=np.float32))
+    assert action.shape == (3,) and np.all(np.abs(action) <= 1.0)
+
+
+def test_a_rerun_continues_after_the_last_iteration(small_run, tmp_path):
+    import shutil
+
+    out = tmp_path / "again"
+    shutil.copytree(small_run[0], out)
+    before = _rows(out)
+    lines = []
+    imitation.train(out, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1,
+                    echo=lines.append)
+    after = _rows(out)
+    assert len(lines) == 1 and lines[0].startswith("iteration 2 (student)")
+    assert after[:2] == before and after[2]["iteration"] == "2"
+    assert int(after[2]["frames"]) > int(before[1]["frames"])
+    with pytest.raises(imitation.ImitationError, match="other arguments"):
+        imitation.train(out, seed=1, n_rooms=2, episodes=2, iterations=3, epochs=1)
+
+
+def test_fit_lowers_the_error_on_the_aggregate():
+    import torch
+    from pdsac_learner.policy import GaussianPolicy
+
+    rng = np.random.default_rng(0)
+    x = rng.uniform(0, 1, (2048, 26)).astype(np.float32)
+    y = np.tanh(x[:, :3] * 2 - 1).astype(np.float32)
+    torch.manual_seed(0)
+    policy = GaussianPolicy(26, 3, [64, 64])
+    g = torch.Generator().manual_seed(0)
+    first = imitation.fit(policy, x, y, 1, g)
+    later = imitation.fit(policy, x, y, 20, g)
+    assert later < 0.2 * first
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "pdsac_learner.imitation", *args],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_bad_input_is_one_line(tmp_path):
+    for args, text in ((["--out", str(tmp_path / "a"), "--rooms", "0"], "--rooms must be >= 1"),
+                       (["--out", str(tmp_path / "b"), "--sim-param", "nope:=1"],
+                        "unknown simulator/task setting 'nope'"),
+                       (["--out", str(tmp_path / "c"), "--method", "ppo"], "unknown method")):
+        done = _cli(*args)
+        assert done.returncode == 2, done.stderr
+        assert done.stderr.startswith("imitation: ") and text in done.stderr
+        assert len(done.stderr.strip().splitlines()) == 1
+    (tmp_path / "d" / "checkpoints").mkdir(parents=True)
+    done = _cli("--out", str(tmp_path / "d"))
+    assert done.returncode == 2 and "not an imitation folder" in done.stderr
+
+
+def test_the_suite_names_an_imitation_checkpoint_dagger(small_run, tmp_path, monkeypatch):
+    from pdsac_learner.evaluation import generalization as gen
+
+    monkeypatch.setattr(gen, "SUITE_WORLDS", ("env1",))
+    monkeypatch.setattr(gen, "PROTOCOLS", ("paper",))
+    ckpt = small_run[0] / "checkpoints" / "ckpt_1.pt"
+    assert gen.main(["--checkpoint", str(ckpt), "--out", str(tmp_path), "--rooms", "0",
+                     "--trials-per-target", "1"]) == 0
+    doc = json.loads((tmp_path / "generalization.json").read_text())
+    assert doc["method"] == "dagger" and [e["world"] for e in doc["results"]] == ["env1"]
+    assert doc["results"][0]["trials"] == 4
+
+
+def test_a_fixed_world_gets_all_the_flights(tmp_path):
+    assert [w.name for w in imitation.rooms(0, 3, "env2")] == ["env2"]
+    rows = imitation.train(tmp_path / "env2", seed=0, n_rooms=3, episodes=1, iterations=1,
+                           epochs=1, echo=lambda text: None, world="env2")
+    assert rows[0]["episodes"] == 3 and rows[0]["success_rate"] == 100.0
+    with pytest.raises(imitation.ImitationError, match="nowhere"):
+        imitation.rooms(0, 1, "nowhere")
