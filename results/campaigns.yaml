@@ -137,6 +137,16 @@ campaigns:
         --train-arg --sim-param --train-arg narrow_fraction:=1.0 --generalization
         --commit-results --train-arg --learner-domain --train-arg 40 --train-arg
         --sim-domain-base --train-arg 41 --out results/random-narrow
+  - folder: imitation
+    title: "DAgger from the privileged expert: a mapless student of the PDSAC-P policy network taught on generated rooms, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E22)"
+    label: DAgger from the expert, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s
+        --out results/imitation/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation/eval/random/dagger/seed$s --label dagger; done
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -171,5 +181,16 @@ comparisons:
     max_loss: 5
   - title: Generated rooms against the room itself, env 3 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env3, name: PDSAC-P trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: DAgger from the expert against PDSAC-P, generated rooms (issue 22)
+    better: {folder: imitation, world: random, method: dagger, name: DAgger student}
+    worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: DAgger on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation, world: random, method: dagger, scored_in: env2, name: DAgger student trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation, world: random, method: dagger, scored_in: env3, name: DAgger student trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
