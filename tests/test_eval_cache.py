@@ -39,8 +39,8 @@ def test_digest_follows_the_inputs_and_ignores_the_reports_outputs(tmp_path):
 
 def test_the_packages_are_hashed_once_per_process(tmp_path, monkeypatch):
     calls = []
-    real = cache._package_dirs
-    monkeypatch.setattr(cache, "_package_dirs", lambda: calls.append(1) or real())
+    real = cache.statistics_modules
+    monkeypatch.setattr(cache, "statistics_modules", lambda: calls.append(1) or real())
     cache._packages_lines.cache_clear()
     try:
         a = cache.inputs_digest(_folder(tmp_path), 10)
@@ -60,3 +60,35 @@ def test_load_keeps_the_built_numbers_of_the_same_inputs_only(tmp_path):
     assert cache.load(root, "k2") is None
     (root / "statistics.json").write_text("{broken")
     assert cache.load(root, "k1") is None
+
+
+def test_the_statistics_code_is_the_import_closure_of_make_results(tmp_path, monkeypatch):
+    pkg = tmp_path / "pkga"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text("")
+    (pkg / "sub" / "entry.py").write_text(
+        "from . import near\nimport json\n\ndef f():\n    from pkga.lazy import g\n")
+    (pkg / "sub" / "near.py").write_text("from ..far import x\n")
+    (pkg / "far.py").write_text("x = 1\n")
+    (pkg / "lazy.py").write_text("def g():\n    pass\n")
+    (pkg / "unused.py").write_text("import pkga.far\n")
+    (pkg / "data.yaml").write_text("a: 1\n")
+    monkeypatch.setattr(cache, "_package_dirs", lambda: [pkg])
+    monkeypatch.setattr(cache, "ENTRY", "pkga.sub.entry")
+    assert sorted(cache.statistics_modules()) == [
+        "pkga", "pkga.far", "pkga.lazy", "pkga.sub", "pkga.sub.entry", "pkga.sub.near"]
+    cache._packages_lines.cache_clear()
+    try:
+        lines = cache._packages_lines()
+    finally:
+        cache._packages_lines.cache_clear()
+    assert "1 data.yaml " in lines and "1 lazy.py " in lines and "unused.py" not in lines
+
+
+def test_code_the_statistics_never_import_is_no_input():
+    modules = cache.statistics_modules()
+    assert {"pdsac_learner.evaluation.stats", "pdsac_learner.evaluation.expert",
+            "hydrone_sim.world"} <= set(modules)
+    assert not {"pdsac_learner.imitation", "pdsac_learner.learner_node",
+                "pdsac_learner.replay"} & set(modules)
