@@ -76,48 +76,47 @@ def _episode(task, expert, rng):
     raise ImitationError(f"no reachable episode in 100 draws in {task.world.name}")
 
 
+class _Labelled:
+    """The policy a flight is flown by (the student; None: the expert) for
+    evaluation.loop.run_trial, with every observation it is shown kept and labelled with the
+    expert's action there."""
+
+    def __init__(self, expert, student) -> None:
+        self.expert, self.student = expert, student
+        self.observations: list[np.ndarray] = []
+        self.labels: list[np.ndarray] = []
+
+    def see_frame(self, frame, goal, task) -> None:
+        self.expert.see_frame(frame, goal, task)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        label = self.expert(obs)
+        self.observations.append(np.array(obs, dtype=np.float32))
+        self.labels.append(label)
+        return label if self.student is None else self.student.act(obs, deterministic=True)
+
+
 def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = None):
     """episodes flights in world by student (None: the expert), every frame labelled by the
     expert: (observations float32[N, obs], labels float32[N, 3], outcomes)."""
-    import dataclasses
-
-    from hydrone_sim.config import load_sim_params
-    from hydrone_sim.task import NavTask
-
     from pdsac_learner.evaluation.backends import InProcessSim
-    from pdsac_learner.evaluation.navigation import MIN_GOAL_DISTANCE
+    from pdsac_learner.evaluation.loop import run_trial
+    from pdsac_learner.evaluation.navigation import navigation_task
     from pdsac_learner.evaluation.trials import Trial
 
-    sim_cfg, task_cfg = load_sim_params(overrides={**(sim_params or {}), "shaping": 0.0})
-    task_cfg = dataclasses.replace(task_cfg, random_start=1.0, start_radius=0.0,
-                                   min_goal_distance=MIN_GOAL_DISTANCE)
-    task = NavTask(world, task_cfg, sim_cfg)
-    sim = InProcessSim(world, sim_cfg)
-    obs_rows, labels, outcomes = [], [], []
+    task = navigation_task(world, {**(sim_params or {}), "shaping": 0.0})
+    sim = InProcessSim(world, task.sim_config)
+    policy, outcomes = _Labelled(expert, student), []
     try:
         for e in range(episodes):
             start, yaw, goal = _episode(task, expert, rng)
             trial = Trial(e, 0, tuple(goal), int(rng.integers(2**31)), tuple(start), yaw)
-            f, obs = sim.reset(trial), None
-            prev = np.zeros(task.act_dim, dtype=np.float32)
-            for step in range(1, task_cfg.max_steps + 1):
-                obs = task.observe(f.ranges, f.position, f.quaternion, goal, prev, obs)
-                expert.see_frame(f, goal, task)
-                label = expert(obs)
-                obs_rows.append(obs)
-                labels.append(label)
-                action = label if student is None else student.act(obs, deterministic=True)
-                f = sim.step(task.action_to_cmd(action))
-                result = task.outcome(f.ranges, f.position, f.quaternion, goal, f.in_contact,
-                                      step)
-                prev = np.asarray(action, dtype=np.float32)
-                if result.terminated or result.truncated:
-                    break
+            result, _ = run_trial(sim, task, policy, trial)
             outcomes.append(result.outcome)
     finally:
         sim.close()
-    return (np.array(obs_rows, dtype=np.float32).reshape(-1, task.obs_dim),
-            np.array(labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes)
+    return (np.array(policy.observations, dtype=np.float32).reshape(-1, task.obs_dim),
+            np.array(policy.labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes)
 
 
 def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator) -> float:

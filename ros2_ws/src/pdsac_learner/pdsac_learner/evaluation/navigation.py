@@ -24,7 +24,8 @@ API:
     PASSAGE_LEVELS
     Episode(start float64[3], yaw (rad), goal float64[3])
     NavigationError(ValueError): one-line message.
-    navigation_task(world) -> NavTask drawing the protocol's pairs (config/sim.yaml's settings).
+    navigation_task(world, sim_params=None) -> NavTask drawing the protocol's pairs
+        (config/sim.yaml's settings, sim_params over them).
     reach_labels(world, clearance=REACH_CLEARANCE) -> Reach: connected free cells (cells at
         least `clearance` m from every obstacle); .same_component(a, b) -> bool.
     widest_passage(world, start, goal, levels=PASSAGE_LEVELS) -> float: the largest level (m)
@@ -89,14 +90,15 @@ def _world(world):
         raise NavigationError(str(err)) from None
 
 
-def navigation_task(world):
-    """The NavTask whose sample_episode draws this protocol's pairs: config/sim.yaml's task
-    settings with random_start 1, start_radius 0 and min_goal_distance MIN_GOAL_DISTANCE."""
-    from hydrone_sim.config import make_configs
+def navigation_task(world, sim_params: dict | None = None):
+    """The NavTask whose sample_episode draws this protocol's pairs: config/sim.yaml's
+    settings (with sim_params, {SimConfig or TaskConfig field: value}, over them) with
+    random_start 1, start_radius 0 and min_goal_distance MIN_GOAL_DISTANCE."""
+    from hydrone_sim.config import load_sim_params
     from hydrone_sim.task import NavTask
 
     world = _world(world)
-    sim_cfg, task_cfg = make_configs()
+    sim_cfg, task_cfg = load_sim_params(overrides=sim_params)
     task_cfg = dataclasses.replace(task_cfg, random_start=1.0, start_radius=0.0,
                                    min_goal_distance=MIN_GOAL_DISTANCE)
     return NavTask(world, task_cfg, sim_cfg)
