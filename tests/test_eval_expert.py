@@ -51,6 +51,24 @@ def test_expert_uses_reverse_when_the_way_lies_behind():
     assert ev.results[0].duration < 4.0 / 0.25 + 2.0  # 3.15 m to the arrival radius at 0.25 m/s
 
 
+def test_expert_forward_only_turns_on_the_spot_and_a_turn_scale_is_proportional():
+    # the same goal behind the start, forward only: it turns about pi at 0.1 rad/s first
+    from pdsac_learner.evaluation.trials import Trial
+
+    trial = Trial(0, 0, (-3.0, 0.0, 2.0), 1, (1.0, 0.0, 2.0), 0.0)
+    ev = evaluate(ex.Expert(reverse=False, turn_scale=0.3), "env1", trials_per_target=1,
+                  targets=np.array([trial.target]), starts=[(np.array(trial.start), 0.0)])
+    traj = ev.trajectories[0]
+    assert ev.results[0].outcome == "arrived"
+    assert (traj.cmds[:, 0] >= 0).all()  # never backwards
+    assert ev.results[0].duration > np.pi / 0.1 - 2.0  # the turn on the spot
+    turn = np.abs(traj.actions[:, 1])
+    assert turn[:20].min() > 0.99  # far off heading: full turn rate
+    assert ((turn > 0.01) & (turn < 0.9)).sum() >= 3  # near the heading: proportionally less
+    with pytest.raises(EvaluationError, match="turn_scale"):
+        ex.Expert(turn_scale=-1.0)
+
+
 def test_expert_refuses_to_fly_blind():
     with pytest.raises(EvaluationError, match="see_frame"):
         ex.Expert()(np.zeros(26, dtype=np.float32))

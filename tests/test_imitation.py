@@ -135,3 +135,25 @@ def test_a_fixed_world_gets_all_the_flights(tmp_path):
     assert rows[0]["episodes"] == 3 and rows[0]["success_rate"] == 100.0
     with pytest.raises(imitation.ImitationError, match="nowhere"):
         imitation.rooms(0, 1, "nowhere")
+
+
+def test_its_sensors_and_teacher_are_the_run_settings(tmp_path):
+    from pdsac_learner.evaluation.loop import training_settings
+
+    out = tmp_path / "altitude"
+    imitation.train(out, seed=0, n_rooms=1, episodes=1, iterations=1, epochs=1,
+                    sim_params={"observe_altitude": True}, echo=lambda text: None,
+                    expert_reverse=False, expert_turn_scale=0.3)
+    with np.load(out / "frames.npz") as data:
+        assert data["observations"].shape[1] == 27  # the altitude joined the input
+        assert data["labels"][:, 0].min() >= 0.0  # a forward-only teacher
+    # evaluation (and export, the navigator) read the run's sim_params.yaml, as train.sh's
+    settings = training_settings(out / "checkpoints" / "ckpt_0.pt", echo=lambda text: None)
+    assert settings["observe_altitude"] is True
+    config = json.loads((out / "config.json").read_text())
+    assert config["expert_reverse"] is False and config["expert_turn_scale"] == 0.3
+    with pytest.raises(imitation.ImitationError, match="other arguments"):
+        imitation.train(out, seed=0, n_rooms=1, episodes=1, iterations=2, epochs=1,
+                        sim_params={"observe_altitude": True}, echo=lambda text: None)
+    with pytest.raises(imitation.ImitationError, match="turn_scale must be >= 0"):
+        imitation.train(tmp_path / "bad", expert_turn_scale=-0.1)

@@ -5,7 +5,7 @@ the map. ROS-free and in process.
 
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
-        [--sim-param KEY:=VALUE ...]
+        [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -22,6 +22,10 @@ Writes (atomically; a rerun with the same arguments continues after the last who
         the expert's), the aggregate's frames, the last pass's loss, seconds
     DIR/frames.npz  the aggregate (observations and labels; not for committing)
     DIR/config.json  the arguments
+    DIR/sim_params.yaml  with --sim-param: config/sim.yaml with them (train.sh's file), so that
+        evaluation, export and the navigator fly the student with the sensors it learned with
+--no-expert-reverse and --expert-turn-scale change the teacher's labels (evaluation.expert.Expert:
+forward only; a turn proportional to the heading error), docs/worlds.md has what they did.
 Bad input: one line, exit 2. Score a checkpoint with
 `python -m pdsac_learner.evaluation.generalization --checkpoint DIR/checkpoints/ckpt_4.pt`.
 """
@@ -160,7 +164,8 @@ def _resume(out: Path, config: dict, agent):
         old = json.loads(cfg_path.read_text())
     except ValueError:
         raise ImitationError(f"{cfg_path} is unreadable") from None
-    old.setdefault("world", "random")  # written before --world existed
+    # written before --world and the expert's options existed
+    old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
@@ -182,16 +187,18 @@ def _resume(out: Path, config: dict, agent):
 
 def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
-          sim_params: dict | None = None, echo=print, world: str = "random") -> list[dict]:
+          sim_params: dict | None = None, echo=print, world: str = "random",
+          expert_reverse: bool = True, expert_turn_scale: float = 0.0) -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
-    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.config import load_sim_params, write_params_file
     from hydrone_sim.task import NavTask
 
     from pdsac_learner.atomic import write_text_atomic
     from pdsac_learner.checkpoint import save_checkpoint
     from pdsac_learner.config import DEFAULT_PROFILE, load_config
     from pdsac_learner.evaluation.expert import Expert
+    from pdsac_learner.evaluation.trials import EvaluationError
     from pdsac_learner.sac import Agent
 
     for name, value, low in (("rooms", n_rooms, 1), ("episodes", episodes, 1),
@@ -207,7 +214,12 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         raise ImitationError(" ".join(str(err).split())) from None
     task = NavTask(None, task_cfg, sim_cfg)
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
-              "epochs": epochs, "method": method, "sim_params": sim_params, "world": world}
+              "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
+              "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale}
+    try:
+        expert = Expert(expert_reverse, expert_turn_scale)
+    except EvaluationError as err:
+        raise ImitationError(str(err)) from None
     torch.manual_seed(seed)
     agent = Agent(cfg, task.obs_dim, task.act_dim)
     worlds = rooms(seed, n_rooms, world)
@@ -216,7 +228,9 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     start, observations, labels, rows = _resume(out, config, agent)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / "config.json", json.dumps(config, indent=1) + "\n")
-    expert = Expert()
+    if sim_params:
+        write_params_file(out / "sim_params.yaml",
+                          [f"{k}:={json.dumps(v)}" for k, v in sim_params.items()])
     generator = torch.Generator().manual_seed(seed)
     for it in range(start, iterations):
         began = time.monotonic()
@@ -275,11 +289,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--world", default="random", help="random or a generator spec: a fresh "
                    "set of rooms; a world name or file: that room alone")
     p.add_argument("--sim-param", action="append", default=[], metavar="KEY:=VALUE")
+    p.add_argument("--expert-reverse", action=argparse.BooleanOptionalAction, default=True,
+                   help="the teacher flies backward where that turns less (default: yes)")
+    p.add_argument("--expert-turn-scale", type=float, default=0.0, metavar="RAD",
+                   help="the heading error the teacher turns at full rate; smaller ones "
+                   "proportionally slower (default 0: always the fastest turn)")
     args = p.parse_args(argv)
     try:
         torch_threads()
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
-              args.method, parse_sim_params(args.sim_param), world=args.world)
+              args.method, parse_sim_params(args.sim_param), world=args.world,
+              expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2

@@ -7,13 +7,14 @@ at all in 500 steps?).
     python -m pdsac_learner.evaluation.generalization --expert --out DIR [--rooms N]
         the generalisation suite flown by the expert (generalization.json, label "expert").
 
-    Expert(): a Policy for evaluation.loop.run_trial. Before each action the loop shows it the
+    Expert(reverse=True, turn_scale=0.0): a Policy for evaluation.loop.run_trial. Before each action the loop shows it the
         frame, the goal and the task (see_frame); it keeps, per world, a grid of CELL (m) over
         the goal region and, per goal, the cost to go from every free cell (Dijkstra; free:
         clearance >= MIN_CLEARANCE, cost per m 1 + CROWDING * how far the clearance is below
         PREFERRED_CLEARANCE), and flies toward the point LOOKAHEAD (m) down that field from its
-        cell: yaw toward it at up to max_angular, forward (or backward, whichever needs less
-        turning) at max_linear scaled down as the heading error grows, climb at max_vertical.
+        cell: yaw toward it at up to max_angular (proportionally to the heading error with
+        turn_scale), forward (or backward, whichever needs less turning, unless reverse is
+        False) at max_linear scaled down as the heading error grows, climb at max_vertical.
 
 The planner is written here (scipy's csgraph Dijkstra on a numpy-built grid graph): no kept
 library plans for a unicycle over a signed-distance room, and the bound needs only a good one.
@@ -112,7 +113,14 @@ class Expert:
 
     label = "expert"
 
-    def __init__(self) -> None:
+    def __init__(self, reverse: bool = True, turn_scale: float = 0.0) -> None:
+        """reverse: fly backward when that needs less turning (False: forward only, turning on
+        the spot first). turn_scale (rad): the heading error asked to turn at max_angular,
+        smaller errors proportionally slower (0: the error turned away within one control
+        period, nearly always max_angular: the fastest turn, a bang-bang label)."""
+        if turn_scale < 0:
+            raise EvaluationError(f"the expert's turn_scale must be >= 0, got {turn_scale}")
+        self.reverse, self.turn_scale = reverse, turn_scale
         self._world = self._grid = self._goal_key = None
         self._next = None  # per node: the next node toward the goal (-9999: none)
         self._target = -1  # the goal's node
@@ -176,13 +184,13 @@ class Expert:
         error = math.remainder(math.atan2(dy, dx) - yaw, 2 * math.pi)
         back_error = math.remainder(error - math.pi, 2 * math.pi)
         current, other = (back_error, error) if self._backward else (error, back_error)
-        if abs(other) + SWITCH_MARGIN < abs(current):
+        if self.reverse and abs(other) + SWITCH_MARGIN < abs(current):
             self._backward = not self._backward
             current = other
         if math.hypot(dx, dy) < 1e-6:
             current = 0.0
         speed = min(max((STOP_ERROR - abs(current)) / (STOP_ERROR - FULL_SPEED_ERROR), 0.0), 1.0)
-        turn = current / (sim.max_angular * sim.control_period)
+        turn = current / (self.turn_scale or sim.max_angular * sim.control_period)
         climb = (aim[2] - position[2]) / CLIMB_TIME / sim.max_vertical
         action = np.array([-speed if self._backward else speed, turn, climb], dtype=np.float32)
         return np.clip(action, -1.0, 1.0)
