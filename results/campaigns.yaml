@@ -28,7 +28,7 @@ campaigns:
     label: 30k updates, unpaced
     commands:
       - >-
-        scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p,sac,pdsac --seeds 0
+        scripts/reproduce.sh --budget medium --worlds env2 --methods pdsac-p,sac,pdsac,sac-p --seeds 0
         --train-arg --param --train-arg keep_checkpoints:=50 --commit-results
         --out results/medium-unpaced
   - folder: medium-paced2-vertical
