@@ -10,9 +10,10 @@ the map. ROS-free and in process.
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
 each of `rooms` generated rooms (rng [ROOM_SEED, seed, room]: never the held-out rooms' seed;
---world NAME: that one world instead, `rooms` x `episodes` flights in it), and every frame it sees is labelled with the expert's action there. The student is fit to all
-frames so far (the aggregate): the squared error of its deterministic action (tanh of the mean)
-to the label, Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
+--world NAME: that one world instead, `rooms` x `episodes` flights in it), and every frame
+it sees is labelled with the expert's action there. The student is fit to all frames so far
+(the aggregate): the squared error of its deterministic action (tanh of the mean) to the
+label, Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
 learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary
 learner checkpoint that evaluation, the navigator and export read.
 
