@@ -20,6 +20,10 @@ usage: scripts/train.sh [options]        (make train ARGS="...")
                        (the sim gets n_envs N; the evaluator always runs 1)     (default 1)
   --out DIR            run directory (default runs/<method>-<world>-<time>)
   --resume             continue the run in --out from its newest checkpoint
+  --init-policy CKPT   start the new run's policy from that checkpoint's (e.g. a DAgger
+                       student: python -m pdsac_learner.imitation); critics, temperature and
+                       counters start fresh; with --param critic_warmup:=N the policy is
+                       held for the first N updates while the critics learn
   --seed S             seed of the learner and the actors (actor i: S + i; each reseeds its
                        sim)  (default: the YAML's, 0); the same as --param seed:=S
                        --actor-param seed:=S
@@ -47,7 +51,7 @@ EOF
 die() { echo "train.sh: $*" >&2; exit 2; }
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false
+METHOD=pdsac-p WORLD=env1 ACTORS=5 UPDATES="" OUT="" RESUME=false INIT_POLICY=""
 AUTH_KEY_FILE="${HYDRONE_AUTH_KEY_FILE:-}"
 SEED="" LEARNER_DOMAIN=10 SIM_BASE=11 FINAL_EVAL=true ACTORS_GIVEN=false NICE=19
 # 1 env per explorer by default: at replay ratio 0.25 the learner needs ~150 env steps/s, which
@@ -75,6 +79,7 @@ while [ $# -gt 0 ]; do
     --envs-per-actor) need_value "$@"; ENVS_PER_ACTOR="$2"; shift 2 ;;
     --out) need_value "$@"; OUT="$2"; shift 2 ;;
     --resume) RESUME=true; shift ;;
+    --init-policy) need_value "$@"; INIT_POLICY="$2"; shift 2 ;;
     --seed) need_value "$@"; SEED="$2"; shift 2 ;;
     --learner-domain) need_value "$@"; LEARNER_DOMAIN="$2"; shift 2 ;;
     --sim-domain-base) need_value "$@"; SIM_BASE="$2"; shift 2 ;;
@@ -118,6 +123,11 @@ case "$WORLD" in
   env1|env2|env3|random) ;;
   *) die "unknown world '$WORLD' (env1, env2, env3, random or a path to a world or generator spec file)" ;;
 esac
+if [ -n "$INIT_POLICY" ]; then
+  [ -f "$INIT_POLICY" ] || die "--init-policy '$INIT_POLICY' does not exist"
+  INIT_POLICY="$(cd "$(dirname "$INIT_POLICY")" && pwd)/$(basename "$INIT_POLICY")"
+  LEARNER_PARAMS=("init_policy:=$INIT_POLICY" "${LEARNER_PARAMS[@]}")
+fi
 OUT="${OUT:-runs/$METHOD-$(basename "${WORLD%.yaml}")-$(date +%Y%m%d-%H%M%S)}"
 if ! $RESUME && [ -d "$OUT/checkpoints" ] && [ -n "$(ls -A "$OUT/checkpoints" 2>/dev/null)" ]; then
   die "$OUT already holds a run; pass --resume to continue it or choose another --out"

@@ -41,7 +41,8 @@ def test_train_sh_rejects_bad_arguments(tmp_path):
                           (["--seed", "x"], "--seed must be a non-negative integer"),
                           (["--bogus"], "unknown argument"),
                           (["--sim-param", "shaping:=fast"], "shaping must be"),
-                          (["--sim-param", "z_min:=9.0"], "z_min must be below z_max")):
+                          (["--sim-param", "z_min:=9.0"], "z_min must be below z_max"),
+                          (["--init-policy", str(tmp_path / "no.pt")], "no.pt' does not exist")):
         done = subprocess.run(["bash", str(TRAIN_SH), *args, "--out", str(tmp_path / "x")],
                               capture_output=True, text=True, timeout=30)
         assert done.returncode == 2, args

@@ -7,6 +7,7 @@
   ros__parameters:
     run_dir: runs/learner       # checkpoints/, metrics.csv, episodes.csv, tb/ go here
     resume: false               # continue from the latest checkpoint in run_dir
+    init_policy: ""             # a checkpoint whose policy starts a new run (e.g. imitation's); its critics, temperature and counters are not taken; "" = none
     weights_every: 100          # updates between PolicyWeights publications (the paper: 100)
     keep_checkpoints: 3         # newest checkpoint files kept in run_dir/checkpoints
     n_actors: 0                 # actors 0..n_actors-1 are known (0 = n_explorers + 1)

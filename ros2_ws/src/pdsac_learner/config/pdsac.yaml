@@ -32,6 +32,9 @@
     n_step: 1                       # 1..20, bootstrap gamma^k * (1 - terminated)
     mirror_augment: 0.0             # probability of a sample's left-right mirror image (not in
                                     # the paper; needs a task with a mirror: HydroneNav)
+    critic_warmup: 0                # updates at the start of a run in which only the critics
+                                    # learn, the policy and temperature held: for a policy that
+                                    # starts trained (the learner's init_policy); 0 = off
 
     # distributional critics
     n_atoms: 51                     # categorical: atoms evenly spaced on [v_min, v_max]

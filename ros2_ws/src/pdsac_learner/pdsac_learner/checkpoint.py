@@ -12,6 +12,10 @@ API:
         (its "config", a dict, rebuilds a matching Agent through config.stored_config, which
         also reads the configs of files written before LearnerConfig, with fewer keys; its
         "extra" holds the caller's counters).
+    load_policy(path, agent) -> dict
+        Loads only the checkpoint's policy weights into agent (a new run that starts from a
+        trained policy: its critics, temperature, optimizers and counters stay as they are);
+        the policies' architectures must match. Returns the checkpoint dict.
     agent_from_checkpoint(path, mirror=None) -> (Agent, dict): a checkpoint trained with
         mirror_augment > 0 needs the task's mirror (NavTask.mirror()) to rebuild its Agent.
     agent_from_payload(payload, path, mirror=None) -> Agent: the same for a payload already read
@@ -124,6 +128,25 @@ def _load_into(agent, payload: dict, path: Path, restore_rng: bool) -> None:
         ) from None
     if restore_rng:
         _set_rng_state(payload["rng"])
+
+
+def load_policy(path: str | Path, agent) -> dict:
+    """The checkpoint's policy weights into agent.policy; nothing else of either changes."""
+    from pdsac_learner.policy import policy_architecture
+
+    payload = load_checkpoint(path)
+    theirs = payload["architecture"].get("policy")
+    ours = policy_architecture(agent.policy)
+    if theirs != ours:
+        raise CheckpointError(f"the policy of {path} does not match this agent's: "
+                              f"{_differences(theirs or {}, ours)}")
+    try:
+        agent.policy.load_state_dict(payload["agent"]["policy"])
+    except (KeyError, RuntimeError, ValueError) as err:
+        raise CheckpointError(
+            f"checkpoint {path} has unusable policy weights ({_first_line(err)})"
+        ) from None
+    return payload
 
 
 def agent_from_checkpoint(path: str | Path, mirror=None):

@@ -80,6 +80,7 @@ class LearnerConfig:
     target_entropy_per_dim: float
     n_step: int
     mirror_augment: float
+    critic_warmup: int
     n_atoms: int
     v_min: float
     v_max: float
@@ -168,6 +169,7 @@ _RANGES: dict[str, tuple[str, Any]] = {
     "max_episode_steps": ("an integer >= 0", lambda v: v >= 0),
     "checkpoint_every": ("an integer >= 0", lambda v: v >= 0),
     "mirror_augment": ("in [0, 1]", lambda v: 0 <= v <= 1),
+    "critic_warmup": ("an integer >= 0", lambda v: v >= 0),
     "precision": ("one of " + ", ".join(PRECISIONS), lambda v: v in PRECISIONS),
 }
 

@@ -20,6 +20,10 @@
   weights and writes their success rate to run_dir/final_eval.json.
 - `resume:=true` continues from the newest checkpoint in run_dir: update counter, optimizers,
   temperature, PER beta schedule and policy version (the replay refills; see replay.py).
+- `init_policy:=CKPT` starts a new run (not a resumed one) with that checkpoint's policy
+  weights, e.g. a DAgger student (pdsac_learner.imitation); critics, temperature, optimizers
+  and counters start fresh, and `critic_warmup:=N` holds the policy for the first N updates
+  while the critics learn its values. The actors get the policy at once (version 1).
 - Logs: console progress, run_dir/metrics.csv, run_dir/episodes.csv (every EpisodeStats; the
   evaluator's are the training curve), TensorBoard events in run_dir/tb.
 
@@ -241,9 +245,11 @@ class Learner:
             if candidates:
                 raise ValueError(f"{self.run_dir} already has checkpoints; pass resume:=true "
                                  "or use a new run_dir")
+            self._init_policy()
             return
         if not candidates:
             self.log.info(f"resume: no checkpoint in {self.run_dir} yet, starting fresh")
+            self._init_policy()
             return
         for latest in reversed(candidates):  # newest first; an unreadable one is skipped
             try:
@@ -259,6 +265,17 @@ class Learner:
         self.replay.set_progress(self.agent.updates / self.cfg.max_updates)
         self.log.info(f"resumed from {latest.name}: {self.agent.updates} updates, "
                       f"policy version {self.version}")
+
+    def _init_policy(self) -> None:
+        """A new run's policy from init_policy (a resumed run has its own in its checkpoint)."""
+        from pdsac_learner.checkpoint import load_policy
+
+        if not self.p["init_policy"]:
+            return
+        path = Path(self.p["init_policy"]).expanduser()
+        load_policy(path, self.agent)  # CheckpointError (a ValueError): one line
+        self.version = 1  # published at start, so the actors fly it from their first step
+        self.log.info(f"policy from {path}; critic warm-up of {self.cfg.critic_warmup} updates")
 
     def save_checkpoint(self) -> None:
         from pdsac_learner.checkpoint import save_checkpoint

@@ -124,7 +124,7 @@ class Agent:
 
     @property
     def alpha(self) -> float:
-        return float(self.log_alpha.exp())
+        return float(self.log_alpha.detach().exp())
 
     def act(self, obs: np.ndarray, deterministic: bool = False) -> np.ndarray:
         return self.policy.act(obs, deterministic)
@@ -234,22 +234,27 @@ class Agent:
         critic_loss.backward()
         self.critic_opt.step()
 
-        # actor (critic weights frozen: their gradients are not needed here)
+        # actor (critic weights frozen: their gradients are not needed here); during the
+        # critic warm-up the policy and the temperature are held (their losses still logged)
+        hold = self.updates < self.cfg.critic_warmup
         for p in self._critic_params:
             p.requires_grad_(False)
-        actor_loss, log_prob, q = self._actor_step(obs, alpha)
-        self.actor_opt.zero_grad(set_to_none=True)
-        actor_loss.backward()
-        self.actor_opt.step()
+        with torch.set_grad_enabled(not hold):
+            actor_loss, log_prob, q = self._actor_step(obs, alpha)
+        if not hold:
+            self.actor_opt.zero_grad(set_to_none=True)
+            actor_loss.backward()
+            self.actor_opt.step()
         for p in self._critic_params:
             p.requires_grad_(True)
 
         # temperature: raise alpha when the entropy is below its target, lower it when above
         log_prob = log_prob.detach()
         alpha_loss = -(self.log_alpha * (log_prob + self.target_entropy)).mean()
-        self.alpha_opt.zero_grad(set_to_none=True)
-        alpha_loss.backward()
-        self.alpha_opt.step()
+        if not hold:
+            self.alpha_opt.zero_grad(set_to_none=True)
+            alpha_loss.backward()
+            self.alpha_opt.step()
 
         with torch.no_grad():
             torch._foreach_lerp_(self._target_params, self._critic_params, self.tau)

@@ -8,6 +8,7 @@ from pdsac_learner.checkpoint import (
     agent_from_checkpoint,
     agent_from_payload,
     load_checkpoint,
+    load_policy,
     save_checkpoint,
 )
 from pdsac_learner.config import load_config
@@ -25,9 +26,9 @@ def one_torch_thread():
     torch.set_num_threads(previous)
 
 
-def make_agent(critic="categorical", hidden=(32, 32)):
+def make_agent(critic="categorical", hidden=(32, 32), **overrides):
     cfg = load_config("pdsac", overrides={"critic": critic, "actor_hidden": list(hidden),
-                                          "critic_hidden": list(hidden)})
+                                          "critic_hidden": list(hidden), **overrides})
     return Agent(cfg, OBS, ACT)
 
 
@@ -180,3 +181,41 @@ def test_truncated_corrupt_foreign_and_missing_files(tmp_path):
     torch.save({"weights": torch.zeros(3)}, tmp_path / "foreign.pt")
     assert "not a PDSAC checkpoint" in one_line_error(tmp_path / "foreign.pt")
     assert "does not exist" in one_line_error(tmp_path / "missing.pt")
+
+
+def _same(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_load_policy_takes_the_policy_alone(tmp_path):
+    torch.manual_seed(0)
+    trained = make_agent("mlp")  # another critic: only the policies must match
+    for b in batches(3):
+        trained.update(b)
+    save_checkpoint(tmp_path / "c.pt", trained)
+    torch.manual_seed(1)
+    fresh = make_agent("categorical")
+    critic = {k: v.clone() for k, v in fresh.critic.state_dict().items()}
+    alpha = fresh.alpha
+    load_policy(tmp_path / "c.pt", fresh)
+    assert _same(fresh.policy.state_dict(), trained.policy.state_dict())
+    assert _same(fresh.critic.state_dict(), critic) and fresh.alpha == alpha
+    assert fresh.updates == 0 and trained.updates == 3
+    with pytest.raises(CheckpointError) as err:
+        load_policy(tmp_path / "c.pt", make_agent(hidden=(64, 64)))
+    message = str(err.value)
+    assert "\n" not in message and "does not match" in message and "hidden" in message
+
+
+def test_critic_warmup_holds_the_policy_and_temperature(tmp_path):
+    torch.manual_seed(0)
+    agent = make_agent(critic_warmup=2)
+    policy, alpha = {k: v.clone() for k, v in agent.policy.state_dict().items()}, agent.alpha
+    critic = {k: v.clone() for k, v in agent.critic.state_dict().items()}
+    data = batches(3)
+    metrics = [agent.update(b)[0] for b in data[:2]]
+    assert _same(agent.policy.state_dict(), policy) and agent.alpha == alpha
+    assert not _same(agent.critic.state_dict(), critic)  # the critics learn meanwhile
+    assert all(np.isfinite(m["actor_loss"]) and np.isfinite(m["entropy"]) for m in metrics)
+    agent.update(data[2])  # update 3: past the warm-up
+    assert not _same(agent.policy.state_dict(), policy) and agent.alpha != alpha
