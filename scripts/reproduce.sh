@@ -55,7 +55,9 @@ usage: scripts/reproduce.sh [options]        (make reproduce ARGS="...")
                        where each actor's Gazebo ran in real time); without it every method
                        gets what the 2 cores give (default: off; out: results/<budget>-paced<D>)
   --train-arg ARG      extra argument for scripts/train.sh (repeatable), e.g.
-                       --train-arg --param --train-arg replay_ratio:=0.5
+                       --train-arg --param --train-arg replay_ratio:=0.5; {seed} in it
+                       becomes the run's seed, e.g. --train-arg --init-policy --train-arg
+                       runs/dagger/seed{seed}/checkpoints/ckpt_4.pt (each seed its own student)
   --sim-param K:=V     simulator setting of training and of every evaluation (repeatable),
                        e.g. vertical_rangefinders:=true (the policy's sensors: its evaluations
                        must see them too); recorded in train_args.txt like --train-arg.
@@ -298,7 +300,7 @@ for world in "${WORLD_LIST[@]}"; do
         echo "reproduce.sh: $what: training for $UPDATES updates"
         timed train "$UPDATES" scripts/train.sh --method "$method" --world "$world" \
           --seed "$seed" --updates "$UPDATES" --out "$run" --no-final-eval "${resume[@]}" \
-          "${TRAIN_ARGS[@]}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}"
+          "${TRAIN_ARGS[@]//\{seed\}/$seed}" "${PACE_ARGS[@]}" "${SIM_ARGS[@]}"
         ckpt=$(newest_checkpoint "$run" || true)
         [ -n "$ckpt" ] || die "$method on $world, seed $seed left no checkpoint in $run/checkpoints"
       fi

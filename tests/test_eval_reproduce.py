@@ -163,6 +163,19 @@ def test_reproduce_bad_arguments(args, message, tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+def test_reproduce_puts_each_seed_into_its_train_args(tmp_path):
+    """{seed} in a --train-arg becomes the run's seed (each seed its own DAgger student): train.sh
+    is called with seed 3's path, which it refuses in its one line as missing."""
+    proc = subprocess.run(
+        ["bash", str(SCRIPT), "--updates", "5", "--worlds", "env1", "--methods", "sac",
+         "--seeds", "3", "--train-arg", "--init-policy", "--train-arg",
+         str(tmp_path / "dagger" / "seed{seed}.pt"), "--out", str(tmp_path / "r")],
+        capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert proc.returncode != 0
+    assert f"train.sh: --init-policy '{tmp_path}/dagger/seed3.pt' does not exist" in proc.stderr
+    assert "seed{seed}.pt" in (tmp_path / "r" / "train_args.txt").read_text()  # the template
+
+
 @pytest.mark.slow
 def test_reproduce_records_its_train_args_and_refuses_others(tmp_path):
     """--explorer-steps-per-update 2 reaches train.sh as --param explorer_steps_per_update:=2 and
