@@ -157,3 +157,27 @@ def test_its_sensors_and_teacher_are_the_run_settings(tmp_path):
                         sim_params={"observe_altitude": True}, echo=lambda text: None)
     with pytest.raises(imitation.ImitationError, match="turn_scale must be >= 0"):
         imitation.train(tmp_path / "bad", expert_turn_scale=-0.1)
+
+
+def test_capacity_scores_fresh_students_on_held_out_blocks(tmp_path):
+    """--capacity: labels that are a function of the observation are fit far better by the
+    bigger student, scored on the tenth blocks it never saw; too few frames are one line."""
+    rng = np.random.default_rng(0)
+    x = rng.standard_normal((10 * imitation.BLOCK, 5)).astype(np.float32)
+    y = np.tanh(np.stack([x[:, 0], 2 * x[:, 1] * x[:, 2], -x[:, 3]], 1)).astype(np.float32)
+    imitation._write_npz(tmp_path / "frames.npz", observations=x, labels=y)
+    rows = imitation.capacity(tmp_path, [(1,), (64, 64)], epochs=20, echo=lambda t: None)
+    assert [r["hidden"] for r in rows] == ["1", "64x64"]
+    assert all(r["heldout_frames"] == imitation.BLOCK and r["fit_frames"] == 9 * imitation.BLOCK
+               for r in rows)
+    assert rows[1]["heldout_loss"] < 0.5 * rows[0]["heldout_loss"]
+    total = sum(rows[1][f"heldout_mse_{i}"] for i in range(3))
+    assert abs(total - rows[1]["heldout_loss"]) < 1e-3
+    with (tmp_path / "capacity.csv").open() as f:
+        assert [r["hidden"] for r in csv.DictReader(f)] == ["1", "64x64"]
+    imitation._write_npz(tmp_path / "few" / "frames.npz", observations=x[:50], labels=y[:50])
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.imitation", "--out",
+                           str(tmp_path / "few"), "--capacity", "8,8"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "has 50 frames: too few to hold out a block" in proc.stderr
