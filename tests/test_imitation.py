@@ -181,3 +181,29 @@ def test_capacity_scores_fresh_students_on_held_out_blocks(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "has 50 frames: too few to hold out a block" in proc.stderr
+
+
+def test_mirror_fits_every_frame_and_its_mirror_image(tmp_path):
+    """--mirror: each frame's mirror image (scan reversed, yaw error and turn negated) joins the
+    fit, so the student fits twice the frames; the setting is part of the run's config."""
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.task import NavTask
+    from pdsac_learner.checkpoint import load_checkpoint
+
+    task = NavTask(None, *reversed(load_sim_params()))
+    rng = np.random.default_rng(0)
+    x = rng.random((3, task.obs_dim)).astype(np.float32)
+    y = rng.uniform(-1, 1, (3, 3)).astype(np.float32)
+    mx, my = imitation.mirrored(x, y, task.mirror())
+    b = task.n_beams
+    np.testing.assert_array_equal(mx[:3], x)
+    np.testing.assert_array_equal(mx[3:, :b], x[:, :b][:, ::-1])
+    np.testing.assert_array_equal(mx[3:, task.n_ranges + 1], -x[:, task.n_ranges + 1])
+    np.testing.assert_array_equal(my[3:], y * [1, -1, 1])
+    out = tmp_path / "m"
+    imitation.train(out, n_rooms=1, episodes=1, iterations=1, epochs=1, mirror=True,
+                    echo=lambda text: None)
+    frames = int(_rows(out)[0]["frames"])
+    ckpt = load_checkpoint(out / "checkpoints" / "ckpt_0.pt")
+    assert ckpt["agent"]["updates"] == -(-2 * frames // imitation.BATCH)
+    assert json.loads((out / "config.json").read_text())["mirror"] is True

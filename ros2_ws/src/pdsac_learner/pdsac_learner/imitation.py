@@ -5,7 +5,7 @@ the map. ROS-free and in process.
 
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
-        [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD]
+        [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
     python -m pdsac_learner.imitation --out DIR --capacity 256,256 [--capacity H1,H2 ...]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
@@ -27,6 +27,8 @@ Writes (atomically; a rerun with the same arguments continues after the last who
     DIR/capacity.csv  with --capacity (below)
     DIR/sim_params.yaml  with --sim-param: config/sim.yaml with them (train.sh's file), so that
         evaluation, export and the navigator fly the student with the sensors it learned with
+--mirror fits the student to every frame and its left-right mirror image (NavTask.mirror(): the
+scan reversed, the yaw error and the turn negated), twice the data and a symmetric student.
 --no-expert-reverse and --expert-turn-scale change the teacher's labels (evaluation.expert.Expert:
 forward only; a turn proportional to the heading error), docs/worlds.md has what they did.
 --capacity H1,H2,.. (repeatable) trains nothing: it fits fresh students of those hidden sizes to
@@ -153,6 +155,13 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
     return loss_sum / max(len(x), 1)
 
 
+def mirrored(observations: np.ndarray, labels: np.ndarray, mirror) -> tuple:
+    """The frames followed by their mirror images (mirror: NavTask.mirror())."""
+    index, obs_sign, act_sign = mirror
+    return (np.concatenate([observations, observations[:, index] * obs_sign]),
+            np.concatenate([labels, labels * act_sign]))
+
+
 def _write_npz(path: Path, **arrays) -> None:
     from pdsac_learner.atomic import write_atomic
 
@@ -176,7 +185,8 @@ def _resume(out: Path, config: dict, agent):
     except ValueError:
         raise ImitationError(f"{cfg_path} is unreadable") from None
     # written before --world and the expert's options existed
-    old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, **old}
+    old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
+           **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
@@ -199,7 +209,8 @@ def _resume(out: Path, config: dict, agent):
 def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
           sim_params: dict | None = None, echo=print, world: str = "random",
-          expert_reverse: bool = True, expert_turn_scale: float = 0.0) -> list[dict]:
+          expert_reverse: bool = True, expert_turn_scale: float = 0.0,
+          mirror: bool = False) -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
     from hydrone_sim.config import load_sim_params, write_params_file
@@ -226,7 +237,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     task = NavTask(None, task_cfg, sim_cfg)
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
-              "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale}
+              "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
+              "mirror": mirror}
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
     except EvaluationError as err:
@@ -257,8 +269,10 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         observations = new_obs if observations is None else np.concatenate([observations,
                                                                              new_obs])
         labels = new_lab if labels is None else np.concatenate([labels, new_lab])
-        loss = fit(agent.policy, observations, labels, epochs, generator)
-        agent.updates += epochs * -(-len(observations) // BATCH)
+        fit_set = (mirrored(observations, labels, task.mirror()) if mirror
+                   else (observations, labels))
+        loss = fit(agent.policy, *fit_set, epochs, generator)
+        agent.updates += epochs * -(-len(fit_set[0]) // BATCH)
         counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
         rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
                      "episodes": len(outcomes), "arrived": counts["arrived"],
@@ -364,6 +378,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--expert-turn-scale", type=float, default=0.0, metavar="RAD",
                    help="the heading error the teacher turns at full rate; smaller ones "
                    "proportionally slower (default 0: always the fastest turn)")
+    p.add_argument("--mirror", action="store_true", help="fit to every frame and its "
+                   "left-right mirror image too")
     p.add_argument("--capacity", action="append", type=_hidden, default=[], metavar="H1,H2",
                    help="train nothing: fit fresh students of these hidden sizes to DIR's "
                    "frames and score them on held-out ones (DIR/capacity.csv; repeatable)")
@@ -375,7 +391,8 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
               args.method, parse_sim_params(args.sim_param), world=args.world,
-              expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale)
+              expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
+              mirror=args.mirror)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2
