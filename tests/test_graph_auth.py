@@ -3,23 +3,18 @@ accepts a batch signed for that nonce, and drops (counts, logs) unsigned, forged
 stale and authentic-but-impossible batches; the rogue's messages never reach the replay."""
 
 import json
-import time
 
 import pytest
 from pdsac_learner import auth
 from pdsac_learner.rogue import batch
-from test_graph_common import FAST_PARAMS, executable, metrics, wait_until
+from test_graph_common import FAST_PARAMS, executable, metrics, peer, wait_until
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
 def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, tmp_path):
-    import rclpy
     from hydrone_msgs.msg import PolicyWeights, TransitionBatch
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     key_path = auth.write_key(tmp_path / "auth.key")
     key = auth.load_key(key_path)
@@ -33,28 +28,12 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
     learner = procs.start(args, env=env)
     wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
 
-    context = Context()
-    rclpy.init(context=context, domain_id=ros_domain)
-    try:
-        node = Node("peer", context=context)
+    with peer(ros_domain) as (node, spin_until, latched):
         announced = []
-        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
         node.create_subscription(PolicyWeights, "/pdsac/policy", announced.append, latched)
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                          reliability=ReliabilityPolicy.RELIABLE)
         pub = node.create_publisher(TransitionBatch, "/pdsac/experience", qos)
-
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-
-        def spin_until(what, predicate, timeout=30.0):
-            deadline = time.monotonic() + timeout
-            while not predicate() and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
-            assert predicate(), f"timed out waiting for {what}"
-
         spin_until("the nonce announcement", lambda: announced)
         spin_until("the learner's subscription", lambda: pub.get_subscription_count() > 0)
         weights = announced[-1]
@@ -81,9 +60,6 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
         last = metrics(run_dir)[-1]
         assert int(last["accepted_batches"]) == 1 and int(last["replay_size"]) == 4
         assert int(last["rejected_batches"]) == 5
-        executor.shutdown()
-    finally:
-        context.try_shutdown()
     procs.stop(learner)
     output = learner.stdout.read()
     assert "experience and weights signed" in output and "Traceback" not in output

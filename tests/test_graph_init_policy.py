@@ -3,12 +3,11 @@ publishes that checkpoint's policy as version 1 before any update, so its actors
 their first step; a checkpoint whose policy does not fit is one line and exit 2."""
 
 import subprocess
-import time
 
 import numpy as np
 import pytest
 import torch
-from test_graph_common import FAST_PARAMS, executable, metrics, wait_until
+from test_graph_common import FAST_PARAMS, executable, metrics, peer, wait_until
 
 pytestmark = pytest.mark.ros
 
@@ -39,13 +38,8 @@ def _args(*params):
 
 
 def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain, tmp_path):
-    import rclpy
     from hydrone_msgs.msg import PolicyWeights
     from pdsac_learner.policy import flatten_policy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     student = _student(tmp_path / "student.pt", [32, 32])
     run_dir = tmp_path / "run"
@@ -53,23 +47,10 @@ def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain
                                 f"init_policy:={tmp_path / 'student.pt'}",
                                 "critic_warmup:=500"), env=ros_env)
     wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
-    context = Context()
-    rclpy.init(context=context, domain_id=ros_domain)
-    try:
-        node = Node("peer", context=context)
-        got = []
-        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    got = []
+    with peer(ros_domain) as (node, spin_until, latched):
         node.create_subscription(PolicyWeights, "/pdsac/policy", got.append, latched)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        deadline = time.monotonic() + 30.0
-        while not got and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        executor.shutdown()
-    finally:
-        context.try_shutdown()
+        spin_until("the learner's PolicyWeights", lambda: got)
     assert got, "no PolicyWeights from a learner started with init_policy"
     architecture, data = flatten_policy(student.policy)
     assert got[-1].version == 1 and got[-1].learner_updates == 0
