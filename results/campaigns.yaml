@@ -147,6 +147,33 @@ campaigns:
         python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation/eval/random/dagger/seed$s --label dagger; done
+  - folder: dagger-finetune
+    title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
+    label: PDSAC-P from the DAgger student, generated rooms
+    headline: false
+    commands:
+      - >-
+        python -m pdsac_learner.imitation --seed 0 --out runs/dagger/seed0
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 20000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --init-policy --train-arg
+        runs/dagger/seed{seed}/checkpoints/ckpt_4.pt --train-arg --param --train-arg
+        critic_warmup:=3000 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --out results/dagger-finetune
+  - folder: dagger-finetune-slow
+    title: "PDSAC-P fine-tuned from the DAgger student, a tenth of the actor's learning rate, critics held 5k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
+    label: PDSAC-P from the DAgger student, actor lr 5e-5, generated rooms
+    headline: false
+    commands:
+      - >-
+        python -m pdsac_learner.imitation --seed 0 --out runs/dagger/seed0
+      - >-
+        scripts/reproduce.sh --worlds random --seeds 0 --updates 20000 --methods pdsac-p
+        --explorer-steps-per-update 2 --train-arg --init-policy --train-arg
+        runs/dagger/seed{seed}/checkpoints/ckpt_4.pt --train-arg --param --train-arg
+        critic_warmup:=5000 --train-arg --param --train-arg actor_lr:=0.00005 --train-arg
+        --param --train-arg keep_checkpoints:=50 --generalization --commit-results
+        --out results/dagger-finetune-slow
 comparisons:
   - title: The vertical rangefinders in env 3 (issue 20)
     better: {folder: medium-paced2-vertical, world: env3, method: pdsac-p, name: PDSAC-P + vertical rangefinders}
@@ -194,3 +221,6 @@ comparisons:
     better: {folder: imitation, world: random, method: dagger, scored_in: env3, name: DAgger student trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
+  - title: PDSAC-P fine-tuned from the DAgger student against the student, generated rooms (issue 22)
+    better: {folder: dagger-finetune, world: random, method: pdsac-p, name: PDSAC-P from the DAgger student}
+    worse: {folder: imitation, world: random, method: dagger, name: DAgger student}
