@@ -147,6 +147,16 @@ campaigns:
         python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation/eval/random/dagger/seed$s --label dagger; done
+  - folder: imitation-mirror
+    title: "DAgger from the privileged expert with every frame's mirror image in the fit, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E27)"
+    label: DAgger from the expert + mirror images, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror
+        --out results/imitation-mirror/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-mirror/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-mirror/eval/random/dagger/seed$s --label dagger-mirror; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -223,4 +233,7 @@ comparisons:
     max_loss: 5
   - title: PDSAC-P fine-tuned from the DAgger student against the student, generated rooms (issue 22)
     better: {folder: dagger-finetune, world: random, method: pdsac-p, name: PDSAC-P from the DAgger student}
+    worse: {folder: imitation, world: random, method: dagger, name: DAgger student}
+  - title: DAgger with mirror images against DAgger, generated rooms (issue 22)
+    better: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
     worse: {folder: imitation, world: random, method: dagger, name: DAgger student}
