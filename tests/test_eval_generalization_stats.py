@@ -248,6 +248,12 @@ def test_a_comparison_in_one_room_of_runs_trained_elsewhere_with_a_loss_bound(tm
            "| 3 vs 3 | 12.0 [10.0, 14.0] | 35.0 [30.0, " in md and "| loss 23.0 [" in md
     assert headline.comparison_line(r) == ("Generated rooms in env 2: generated loses at most 5 "
                                            "points to env2: paper holds, navigation refuted.")
+    few = {"title": "One seed", "relation": "a > b",
+           "variants": {"heldout": {"verdict": "too few seeds"}}}
+    block = headline.headline([], [r, few, few])
+    assert "- Generated rooms in env 2: generated loses at most 5 points" in block
+    assert "One seed" not in block
+    assert "- 2 more with too few seeds for a verdict (anecdotes): docs/results.md." in block
 
 
 _SIDES = ("campaigns:\n  - {folder: a, title: T}\ncomparisons:\n  - title: X\n"

@@ -9,7 +9,8 @@
         tells folders apart in the verdict lines, doc["campaign"] (optional, set by
         campaigns: the folder's name in campaigns.yaml) makes a first column of the table.
     headline(docs, comparisons): also one line per comparison across campaigns
-        (campaigns.compare's results: a setting against the default), its verdict per protocol.
+        (campaigns.compare's results: a setting against the default), its verdict per protocol;
+        those with too few seeds on every protocol only counted, in one last line.
     replace_headline(text, block, name) -> text with the lines between HEADLINE_BEGIN and
         HEADLINE_END replaced by block (ValueError without the markers).
 """
@@ -87,10 +88,16 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
             md.append(f"Rooms never seen (issue 22{label}): " + "; ".join(
                 f"{c['claim']}: {c['verdict']}" for c in claims) + ".")
     if comparisons:
+        # A front door: the comparisons with a verdict; those of too few seeds are counted.
+        judged = [r for r in comparisons if not r["variants"] or any(
+            e.get("verdict") != "too few seeds" for e in r["variants"].values())]
         md += ["", "Comparisons across campaigns (a setting against the default, or one way of "
                "training against another; "
                "[docs/results.md](docs/results.md#comparisons-across-campaigns)):", ""]
-        md += [f"- {comparison_line(r)}" for r in comparisons]
+        md += [f"- {comparison_line(r)}" for r in judged]
+        if len(judged) < len(comparisons):
+            md.append(f"- {len(comparisons) - len(judged)} more with too few seeds for a "
+                      f"verdict (anecdotes): docs/results.md.")
     sources = "; ".join(d.get("source", "-") for d in docs)
     md += ["", f"Source: {sources}; tables, intervals and figures: "
            "[docs/results.md](docs/results.md)."]
