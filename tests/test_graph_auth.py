@@ -28,14 +28,14 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
     learner = procs.start(args, env=env)
     wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
 
-    with peer(ros_domain) as (node, spin_until, latched):
+    with peer(ros_domain) as (node, spin, latched):
         announced = []
         node.create_subscription(PolicyWeights, "/pdsac/policy", announced.append, latched)
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                          reliability=ReliabilityPolicy.RELIABLE)
         pub = node.create_publisher(TransitionBatch, "/pdsac/experience", qos)
-        spin_until("the nonce announcement", lambda: announced)
-        spin_until("the learner's subscription", lambda: pub.get_subscription_count() > 0)
+        assert spin(lambda: announced), "no nonce announcement"
+        assert spin(lambda: pub.get_subscription_count() > 0), "no learner subscription"
         weights = announced[-1]
         assert weights.version == 0 and len(weights.data) == 0 and weights.auth_nonce != 0
         guard = auth.WeightsGuard(key)

@@ -6,9 +6,9 @@ import csv
 import os
 import signal
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
+from pdsac_learner.rogue import peer  # noqa: F401  (the tests import it from here)
 from pdsac_learner.run_dir import run_processes  # noqa: F401  (the tests import it from here)
 
 REPO = Path(__file__).resolve().parent.parent
@@ -142,38 +142,6 @@ def wait_until(predicate, timeout: float, what: str, interval: float = 0.2):
             return value
         time.sleep(interval)
     raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
-
-
-@contextmanager
-def peer(domain: int):
-    """(node, spin_until, latched QoS) of a node in an rclpy context of its own on `domain`: a peer
-    of the graph under test. spin_until(what, predicate, timeout) spins it until predicate()."""
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-
-    latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    context = Context()
-    rclpy.init(context=context, domain_id=domain)
-    try:
-        node = Node("peer", context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-
-        def spin_until(what: str, predicate, timeout: float = 30.0):
-            deadline = time.monotonic() + timeout
-            while not predicate() and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
-            assert predicate(), f"timed out waiting for {what}"
-
-        yield node, spin_until, latched
-        executor.shutdown()
-    finally:
-        context.try_shutdown()
 
 
 def test_read_csv_skips_a_partial_last_line(tmp_path):

@@ -48,10 +48,9 @@ def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain
                                 "critic_warmup:=500"), env=ros_env)
     wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
     got = []
-    with peer(ros_domain) as (node, spin_until, latched):
+    with peer(ros_domain) as (node, spin, latched):
         node.create_subscription(PolicyWeights, "/pdsac/policy", got.append, latched)
-        spin_until("the learner's PolicyWeights", lambda: got)
-    assert got, "no PolicyWeights from a learner started with init_policy"
+        assert spin(lambda: got), "no PolicyWeights from a learner started with init_policy"
     architecture, data = flatten_policy(student.policy)
     assert got[-1].version == 1 and got[-1].learner_updates == 0
     assert got[-1].architecture == architecture

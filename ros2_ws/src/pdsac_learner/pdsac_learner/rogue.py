@@ -8,12 +8,16 @@ pdsac_learner.chaos): what a rogue node on the learner's domain could publish.
         the run nonce sniffed from /pdsac/policy) from a node of its own on `domain` (reliable,
         in rounds of the QoS depth) once the learner's subscription is matched; returns how
         many were published (0 when nobody subscribed within timeout).
+    peer(domain, name="peer") -> context manager of (node, spin, latched QoS): a node in an
+        rclpy context of its own on `domain`; spin(predicate, timeout) spins it until
+        predicate() or the timeout, and returns predicate() (the graph tests' peer too).
 """
 
 from __future__ import annotations
 
 import array
 import time
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -72,35 +76,52 @@ def batch(kind: str, n: int = 4, obs_dim: int = 26, act_dim: int = 3, actor_id: 
     return msg
 
 
-def flood(domain: int, messages, timeout: float = 30.0, depth: int = 100) -> int:
-    """Publishes `messages` (a list, or a function of the run nonce seen on /pdsac/policy, 0
-    when none is latched there: what a rogue can sniff) once the learner subscribes."""
+@contextmanager
+def peer(domain: int, name: str = "peer"):
+    """(node, spin, latched QoS) of a node in an rclpy context of its own on `domain`."""
     import rclpy
-    from hydrone_msgs.msg import PolicyWeights, TransitionBatch
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+    latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     try:
-        node = Node("rogue", context=context)
+        node = Node(name, context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
+
+        def spin(predicate, timeout: float = 30.0):
+            deadline = time.monotonic() + timeout
+            while not predicate() and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+            return predicate()
+
+        yield node, spin, latched
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+
+
+def flood(domain: int, messages, timeout: float = 30.0, depth: int = 100) -> int:
+    """Publishes `messages` (a list, or a function of the run nonce seen on /pdsac/policy, 0
+    when none is latched there: what a rogue can sniff) once the learner subscribes."""
+    from hydrone_msgs.msg import PolicyWeights, TransitionBatch
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    with peer(domain, "rogue") as (node, spin, latched):
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                          reliability=ReliabilityPolicy.RELIABLE)
-        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
         seen = []
         node.create_subscription(PolicyWeights, "/pdsac/policy", seen.append, latched)
         pub = node.create_publisher(TransitionBatch, "/pdsac/experience", qos)
-        deadline = time.monotonic() + timeout
-        while pub.get_subscription_count() == 0 or (callable(messages) and not seen):
-            if time.monotonic() > deadline:
-                break
-            executor.spin_once(timeout_sec=0.1)
+        spin(lambda: pub.get_subscription_count() > 0 and (seen or not callable(messages)),
+             timeout)
         if pub.get_subscription_count() == 0:
             return 0
         if callable(messages):
@@ -111,8 +132,4 @@ def flood(domain: int, messages, timeout: float = 30.0, depth: int = 100) -> int
                 pub.publish(msg)
             time.sleep(0.5)  # a round per half second: within the subscriber's depth
         time.sleep(1.0)
-        executor.shutdown()
-        node.destroy_node()
         return len(messages)
-    finally:
-        context.try_shutdown()
