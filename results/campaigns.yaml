@@ -237,3 +237,11 @@ comparisons:
   - title: DAgger with mirror images against DAgger, generated rooms (issue 22)
     better: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
     worse: {folder: imitation, world: random, method: dagger, name: DAgger student}
+  - title: DAgger with mirror images on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-mirror, world: random, method: dagger, scored_in: env2, name: DAgger student + mirror images trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger with mirror images on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-mirror, world: random, method: dagger, scored_in: env3, name: DAgger student + mirror images trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
