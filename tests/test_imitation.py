@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 import pytest
-from pdsac_learner import imitation
+from pdsac_learner import imitation, imitation_capacity
 
 
 def _rows(out):
@@ -160,15 +160,15 @@ def test_its_sensors_and_teacher_are_the_run_settings(tmp_path):
 
 
 def test_capacity_scores_fresh_students_on_held_out_blocks(tmp_path):
-    """--capacity: labels that are a function of the observation are fit far better by the
+    """imitation_capacity: labels that are a function of the observation are fit far better by the
     bigger student, scored on the tenth blocks it never saw; too few frames are one line."""
     rng = np.random.default_rng(0)
-    x = rng.standard_normal((10 * imitation.BLOCK, 5)).astype(np.float32)
+    x = rng.standard_normal((10 * imitation_capacity.BLOCK, 5)).astype(np.float32)
     y = np.tanh(np.stack([x[:, 0], 2 * x[:, 1] * x[:, 2], -x[:, 3]], 1)).astype(np.float32)
     imitation._write_npz(tmp_path / "frames.npz", observations=x, labels=y)
-    rows = imitation.capacity(tmp_path, [(1,), (64, 64)], epochs=20, echo=lambda t: None)
+    rows = imitation_capacity.capacity(tmp_path, [(1,), (64, 64)], epochs=20, echo=lambda t: None)
     assert [r["hidden"] for r in rows] == ["1", "64x64"]
-    assert all(r["heldout_frames"] == imitation.BLOCK and r["fit_frames"] == 9 * imitation.BLOCK
+    assert all(r["heldout_frames"] == imitation_capacity.BLOCK and r["fit_frames"] == 9 * imitation_capacity.BLOCK
                for r in rows)
     assert rows[1]["heldout_loss"] < 0.5 * rows[0]["heldout_loss"]
     total = sum(rows[1][f"heldout_mse_{i}"] for i in range(3))
@@ -176,8 +176,8 @@ def test_capacity_scores_fresh_students_on_held_out_blocks(tmp_path):
     with (tmp_path / "capacity.csv").open() as f:
         assert [r["hidden"] for r in csv.DictReader(f)] == ["1", "64x64"]
     imitation._write_npz(tmp_path / "few" / "frames.npz", observations=x[:50], labels=y[:50])
-    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.imitation", "--out",
-                           str(tmp_path / "few"), "--capacity", "8,8"],
+    proc = subprocess.run([sys.executable, "-m", "pdsac_learner.imitation_capacity", "--out",
+                           str(tmp_path / "few"), "8,8"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "has 50 frames: too few to hold out a block" in proc.stderr

@@ -6,7 +6,6 @@ the map. ROS-free and in process.
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
         [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
-    python -m pdsac_learner.imitation --out DIR --capacity 256,256 [--capacity H1,H2 ...]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -24,18 +23,14 @@ Writes (atomically; a rerun with the same arguments continues after the last who
         the expert's), the aggregate's frames, the last pass's loss, seconds
     DIR/frames.npz  the aggregate (observations and labels; not for committing)
     DIR/config.json  the arguments
-    DIR/capacity.csv  with --capacity (below)
     DIR/sim_params.yaml  with --sim-param: config/sim.yaml with them (train.sh's file), so that
         evaluation, export and the navigator fly the student with the sensors it learned with
 --mirror fits the student to every frame and its left-right mirror image (NavTask.mirror(): the
 scan reversed, the yaw error and the turn negated), twice the data and a symmetric student.
 --no-expert-reverse and --expert-turn-scale change the teacher's labels (evaluation.expert.Expert:
 forward only; a turn proportional to the heading error), docs/worlds.md has what they did.
---capacity H1,H2,.. (repeatable) trains nothing: it fits fresh students of those hidden sizes to
-DIR/frames.npz for `epochs` passes, holding out every tenth block of BLOCK consecutive frames
-(whole flights, mostly: no near-copies of a held-out frame in the fit), and writes each one's
-fit and held-out errors, per action dimension too, to DIR/capacity.csv: how much of the error a
-bigger network removes, and how much no function of the observation can.
+`python -m pdsac_learner.imitation_capacity --out DIR 256,256 512,512,512` fits fresh students of
+those sizes to DIR/frames.npz and scores them on held-out flights (DIR/capacity.csv).
 Bad input: one line, exit 2. Score a checkpoint with
 `python -m pdsac_learner.evaluation.generalization --checkpoint DIR/checkpoints/ckpt_4.pt`.
 """
@@ -55,9 +50,6 @@ ROOM_SEED = 23  # the rooms' rng is [ROOM_SEED, seed, room]; the held-out rooms'
 LR = 1e-3
 BATCH = 512
 METHOD = "dagger"  # the checkpoints' extra["method"]
-BLOCK = 1000  # frames per block of the capacity check's split (about seven flights)
-CAPACITY_FIELDS = ("hidden", "parameters", "fit_frames", "heldout_frames", "epochs", "fit_loss",
-                   "heldout_loss", "heldout_mse_0", "heldout_mse_1", "heldout_mse_2", "seconds")
 FIELDS = ("iteration", "flown_by", "episodes", "arrived", "collisions", "timeouts",
           "success_rate", "frames", "loss", "seconds")
 
@@ -302,59 +294,6 @@ def _write_csv(path: Path, fields, rows) -> None:
     write_text_atomic(path, text.getvalue())
 
 
-def capacity(out: str | Path, sizes: list[tuple[int, ...]], epochs: int = 10, seed: int = 0,
-             echo=print) -> list[dict]:
-    """Fits a fresh student of each hidden size to out/frames.npz, scored on held-out blocks;
-    writes out/capacity.csv and returns its rows."""
-    import torch
-
-    from pdsac_learner.policy import GaussianPolicy
-
-    out = Path(out)
-    if epochs < 1 or not sizes or any(not h or min(h) < 1 for h in sizes):
-        raise ImitationError("--capacity wants hidden sizes such as 256,256 and --epochs >= 1")
-    try:
-        with np.load(out / "frames.npz") as data:
-            x, y = data["observations"], data["labels"]
-    except (OSError, KeyError, ValueError):
-        raise ImitationError(f"{out / 'frames.npz'} is missing or unreadable: run the DAgger "
-                             f"into {out} first") from None
-    held = (np.arange(len(x)) // BLOCK) % 10 == 9
-    if held.all() or not held.any():
-        raise ImitationError(f"{out / 'frames.npz'} has {len(x)} frames: too few to hold "
-                             f"out a block of {BLOCK}")
-    rows = []
-    for hidden in sizes:
-        began = time.monotonic()
-        torch.manual_seed(seed)
-        policy = GaussianPolicy(x.shape[1], y.shape[1], list(hidden))
-        fit_loss = fit(policy, x[~held], y[~held], epochs,
-                       torch.Generator().manual_seed(seed))
-        with torch.no_grad():
-            error = (policy.deterministic(torch.as_tensor(x[held])).numpy() - y[held]) ** 2
-        mse = error.mean(0)
-        rows.append({"hidden": "x".join(map(str, hidden)),
-                     "parameters": sum(p.numel() for p in policy.parameters()),
-                     "fit_frames": int((~held).sum()), "heldout_frames": int(held.sum()),
-                     "epochs": epochs, "fit_loss": round(fit_loss, 5),
-                     "heldout_loss": round(float(error.sum(1).mean()), 5),
-                     **{f"heldout_mse_{i}": round(float(mse[i]), 5) for i in range(3)},
-                     "seconds": round(time.monotonic() - began, 1)})
-        _write_csv(out / "capacity.csv", CAPACITY_FIELDS, rows)
-        r = rows[-1]
-        echo(f"hidden {r['hidden']}: fit {r['fit_loss']:.4f}, held out {r['heldout_loss']:.4f} "
-             f"(per action {r['heldout_mse_0']:.3f} {r['heldout_mse_1']:.3f} "
-             f"{r['heldout_mse_2']:.3f}), {r['seconds']:.0f} s")
-    return rows
-
-
-def _hidden(text: str) -> tuple[int, ...]:
-    try:
-        return tuple(int(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"hidden sizes such as 256,256, got {text!r}") from None
-
-
 def main(argv: list[str] | None = None) -> int:
     from pdsac_learner.evaluation.loop import parse_sim_params
     from pdsac_learner.evaluation.trials import EvaluationError, one_line
@@ -380,15 +319,9 @@ def main(argv: list[str] | None = None) -> int:
                    "proportionally slower (default 0: always the fastest turn)")
     p.add_argument("--mirror", action="store_true", help="fit to every frame and its "
                    "left-right mirror image too")
-    p.add_argument("--capacity", action="append", type=_hidden, default=[], metavar="H1,H2",
-                   help="train nothing: fit fresh students of these hidden sizes to DIR's "
-                   "frames and score them on held-out ones (DIR/capacity.csv; repeatable)")
     args = p.parse_args(argv)
     try:
         torch_threads()
-        if args.capacity:
-            capacity(args.out, args.capacity, args.epochs, args.seed)
-            return 0
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
               args.method, parse_sim_params(args.sim_param), world=args.world,
               expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
