@@ -247,6 +247,7 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         write_params_file(out / "sim_params.yaml",
                           [f"{k}:={json.dumps(v)}" for k, v in sim_params.items()])
     generator = torch.Generator().manual_seed(seed)
+    mirror_map = task.mirror() if mirror else None
     for it in range(start, iterations):
         began = time.monotonic()
         rng = np.random.default_rng([seed, it])
@@ -261,7 +262,7 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         observations = new_obs if observations is None else np.concatenate([observations,
                                                                              new_obs])
         labels = new_lab if labels is None else np.concatenate([labels, new_lab])
-        fit_set = (mirrored(observations, labels, task.mirror()) if mirror
+        fit_set = (mirrored(observations, labels, mirror_map) if mirror
                    else (observations, labels))
         loss = fit(agent.policy, *fit_set, epochs, generator)
         agent.updates += epochs * -(-len(fit_set[0]) // BATCH)
@@ -275,14 +276,15 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         _write_npz(out / "frames.npz", observations=observations, labels=labels)
         save_checkpoint(out / "checkpoints" / f"ckpt_{it}.pt", agent,
                         extra={"method": METHOD, "iteration": it, "frames": len(observations)})
-        _write_csv(out / "imitation.csv", FIELDS, rows)
+        write_csv(out / "imitation.csv", FIELDS, rows)
         r = rows[-1]
         echo(f"iteration {it} ({r['flown_by']}): {r['success_rate']:.1f} % of {r['episodes']} "
              f"flights arrived; {r['frames']} frames, loss {r['loss']:.4f}, {r['seconds']:.0f} s")
     return rows
 
 
-def _write_csv(path: Path, fields, rows) -> None:
+def write_csv(path: Path, fields, rows) -> None:
+    """rows under a header of fields, written atomically (imitation.csv, capacity.csv)."""
     import csv
 
     from pdsac_learner.atomic import write_text_atomic

@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pdsac_learner.imitation import ImitationError, _write_csv, fit
+from pdsac_learner.evaluation.trials import one_line
+from pdsac_learner.imitation import ImitationError, fit, write_csv
 
 BLOCK = 1000  # frames per block of the split (about seven flights)
 FIELDS = ("hidden", "parameters", "fit_frames", "heldout_frames", "epochs", "fit_loss",
@@ -36,7 +37,7 @@ def capacity(out: str | Path, sizes: list[tuple[int, ...]], epochs: int = 10, se
 
     out = Path(out)
     if epochs < 1 or not sizes or any(not h or min(h) < 1 for h in sizes):
-        raise ImitationError("--capacity wants hidden sizes such as 256,256 and --epochs >= 1")
+        raise ImitationError("hidden sizes must be positive integers such as 256,256, --epochs >= 1")
     try:
         with np.load(out / "frames.npz") as data:
             x, y = data["observations"], data["labels"]
@@ -64,7 +65,7 @@ def capacity(out: str | Path, sizes: list[tuple[int, ...]], epochs: int = 10, se
                      "heldout_loss": round(float(error.sum(1).mean()), 5),
                      **{f"heldout_mse_{i}": round(float(mse[i]), 5) for i in range(3)},
                      "seconds": round(time.monotonic() - began, 1)})
-        _write_csv(out / "capacity.csv", FIELDS, rows)
+        write_csv(out / "capacity.csv", FIELDS, rows)
         r = rows[-1]
         echo(f"hidden {r['hidden']}: fit {r['fit_loss']:.4f}, held out {r['heldout_loss']:.4f} "
              f"(per action {r['heldout_mse_0']:.3f} {r['heldout_mse_1']:.3f} "
@@ -94,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
         torch_threads()
         capacity(args.out, args.sizes, args.epochs, args.seed)
     except (ImitationError, OSError) as err:
-        print(f"imitation_capacity: {' '.join(str(err).split())}", file=sys.stderr)
+        print(f"imitation_capacity: {one_line(err)}", file=sys.stderr)
         return 2
     return 0
 

@@ -241,14 +241,12 @@ class Learner:
         from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
 
         candidates = self.checkpoints.paths()
-        if not self.p["resume"]:
-            if candidates:
-                raise ValueError(f"{self.run_dir} already has checkpoints; pass resume:=true "
-                                 "or use a new run_dir")
-            self._init_policy()
-            return
-        if not candidates:
-            self.log.info(f"resume: no checkpoint in {self.run_dir} yet, starting fresh")
+        if candidates and not self.p["resume"]:
+            raise ValueError(f"{self.run_dir} already has checkpoints; pass resume:=true "
+                             "or use a new run_dir")
+        if not candidates:  # a new run
+            if self.p["resume"]:
+                self.log.info(f"resume: no checkpoint in {self.run_dir} yet, starting fresh")
             self._init_policy()
             return
         for latest in reversed(candidates):  # newest first; an unreadable one is skipped
