@@ -96,6 +96,26 @@ def test_fit_lowers_the_error_on_the_aggregate():
     assert later < 0.2 * first
 
 
+def test_l1_fits_the_labels_median_mse_their_mean():
+    """--loss l1: where 70 % of the same-looking frames turn left and 30 % right, the student
+    turns left (the median); the squared error's student turns at 0.7 - 0.3 = 0.4 (the mean)."""
+    import torch
+    from pdsac_learner.policy import GaussianPolicy
+
+    x = np.zeros((1000, 26), dtype=np.float32)
+    y = np.zeros((1000, 3), dtype=np.float32)
+    y[:700, 1], y[700:, 1] = 1.0, -1.0
+    turns = {}
+    for loss in ("mse", "l1"):
+        torch.manual_seed(0)
+        policy = GaussianPolicy(26, 3, [32, 32])
+        imitation.fit(policy, x, y, 300, torch.Generator().manual_seed(0), loss)
+        with torch.no_grad():
+            turns[loss] = float(policy.deterministic(torch.as_tensor(x[:1]))[0, 1])
+    assert abs(turns["mse"] - 0.4) < 0.08, turns
+    assert turns["l1"] > 0.8, turns
+
+
 def _cli(*args):
     return subprocess.run([sys.executable, "-m", "pdsac_learner.imitation", *args],
                           capture_output=True, text=True, timeout=300)

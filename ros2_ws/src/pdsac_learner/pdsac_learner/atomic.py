@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import BinaryIO
 
@@ -35,3 +35,18 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], object]) -> Path:
 def write_text_atomic(path: str | Path, text: str) -> Path:
     """Writes text (UTF-8) to path atomically."""
     return write_atomic(path, lambda f: f.write(text.encode()))
+
+
+def write_csv_atomic(path: str | Path, fields: Iterable[str], rows: Iterable[Mapping],
+                     ignore_extra: bool = False) -> Path:
+    """rows under a header of fields (csv.DictWriter's dialect), written atomically; a row's
+    keys outside fields are an error, or left out with ignore_extra."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(fields),
+                            extrasaction="ignore" if ignore_extra else "raise")
+    writer.writeheader()
+    writer.writerows(rows)
+    return write_text_atomic(path, buf.getvalue())

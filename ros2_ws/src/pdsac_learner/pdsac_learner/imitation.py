@@ -6,6 +6,7 @@ the map. ROS-free and in process.
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
         [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
+        [--loss mse|l1]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -13,7 +14,9 @@ each of `rooms` generated rooms (rng [ROOM_SEED, seed, room]: never the held-out
 --world NAME: that one world instead, `rooms` x `episodes` flights in it), and every frame
 it sees is labelled with the expert's action there. The student is fit to all frames so far
 (the aggregate): the squared error of its deterministic action (tanh of the mean) to the
-label, Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
+label (--loss l1: the absolute error, whose minimiser is the labels' median, not their mean:
+where the teacher turns left in some frames and right in others that look the same, the
+student picks the likelier side instead of flying straight between them), Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
 learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary
 learner checkpoint that evaluation, the navigator and export read.
 
@@ -128,8 +131,12 @@ def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = No
             np.array(policy.labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes)
 
 
-def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator) -> float:
-    """epochs passes of Adam over the aggregate; the last pass's mean squared error."""
+LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
+
+
+def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator,
+        loss_name: str = "mse") -> float:
+    """epochs passes of Adam over the aggregate; the last pass's mean loss (LOSSES)."""
     import torch
 
     x, y = torch.as_tensor(observations), torch.as_tensor(labels)
@@ -139,7 +146,8 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
         order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
         for first in range(0, len(x), BATCH):
             idx = order[first:first + BATCH]
-            loss = (policy.deterministic(x[idx]) - y[idx]).square().sum(-1).mean()
+            err = policy.deterministic(x[idx]) - y[idx]
+            loss = (err.abs() if loss_name == "l1" else err.square()).sum(-1).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -178,7 +186,7 @@ def _resume(out: Path, config: dict, agent):
         raise ImitationError(f"{cfg_path} is unreadable") from None
     # written before --world and the expert's options existed
     old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
-           **old}
+           "loss": "mse", **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
@@ -202,13 +210,13 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
           sim_params: dict | None = None, echo=print, world: str = "random",
           expert_reverse: bool = True, expert_turn_scale: float = 0.0,
-          mirror: bool = False) -> list[dict]:
+          mirror: bool = False, loss: str = "mse") -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
     from hydrone_sim.config import load_sim_params, write_params_file
     from hydrone_sim.task import NavTask
 
-    from pdsac_learner.atomic import write_text_atomic
+    from pdsac_learner.atomic import write_csv_atomic, write_text_atomic
     from pdsac_learner.checkpoint import save_checkpoint
     from pdsac_learner.config import DEFAULT_PROFILE, load_config
     from pdsac_learner.evaluation.expert import Expert
@@ -219,6 +227,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
                              ("iterations", iterations, 1), ("epochs", epochs, 1)):
         if value < low:
             raise ImitationError(f"--{name} must be >= {low}, got {value}")
+    if loss not in LOSSES:
+        raise ImitationError(f"--loss must be one of {', '.join(LOSSES)}, got {loss!r}")
     out = Path(out)
     sim_params = dict(sim_params or {})
     try:
@@ -230,7 +240,7 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
               "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
-              "mirror": mirror}
+              "mirror": mirror, "loss": loss}
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
     except EvaluationError as err:
@@ -264,36 +274,23 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         labels = new_lab if labels is None else np.concatenate([labels, new_lab])
         fit_set = (mirrored(observations, labels, mirror_map) if mirror
                    else (observations, labels))
-        loss = fit(agent.policy, *fit_set, epochs, generator)
+        fit_loss = fit(agent.policy, *fit_set, epochs, generator, loss)
         agent.updates += epochs * -(-len(fit_set[0]) // BATCH)
         counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
         rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
                      "episodes": len(outcomes), "arrived": counts["arrived"],
                      "collisions": counts["collision"], "timeouts": counts["timeout"],
                      "success_rate": round(100.0 * counts["arrived"] / len(outcomes), 2),
-                     "frames": len(observations), "loss": round(loss, 5),
+                     "frames": len(observations), "loss": round(fit_loss, 5),
                      "seconds": round(time.monotonic() - began, 1)})
         _write_npz(out / "frames.npz", observations=observations, labels=labels)
         save_checkpoint(out / "checkpoints" / f"ckpt_{it}.pt", agent,
                         extra={"method": METHOD, "iteration": it, "frames": len(observations)})
-        write_csv(out / "imitation.csv", FIELDS, rows)
+        write_csv_atomic(out / "imitation.csv", FIELDS, rows)
         r = rows[-1]
         echo(f"iteration {it} ({r['flown_by']}): {r['success_rate']:.1f} % of {r['episodes']} "
              f"flights arrived; {r['frames']} frames, loss {r['loss']:.4f}, {r['seconds']:.0f} s")
     return rows
-
-
-def write_csv(path: Path, fields, rows) -> None:
-    """rows under a header of fields, written atomically (imitation.csv, capacity.csv)."""
-    import csv
-
-    from pdsac_learner.atomic import write_text_atomic
-
-    text = io.StringIO()
-    writer = csv.DictWriter(text, fieldnames=fields, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    write_text_atomic(path, text.getvalue())
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -321,13 +318,15 @@ def main(argv: list[str] | None = None) -> int:
                    "proportionally slower (default 0: always the fastest turn)")
     p.add_argument("--mirror", action="store_true", help="fit to every frame and its "
                    "left-right mirror image too")
+    p.add_argument("--loss", default="mse", choices=LOSSES, help="the fit's error per frame: "
+                   "squared (the labels' mean) or absolute (their median)")
     args = p.parse_args(argv)
     try:
         torch_threads()
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
               args.method, parse_sim_params(args.sim_param), world=args.world,
               expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
-              mirror=args.mirror)
+              mirror=args.mirror, loss=args.loss)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2

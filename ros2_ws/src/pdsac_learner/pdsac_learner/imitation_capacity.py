@@ -19,8 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from pdsac_learner.atomic import write_csv_atomic
 from pdsac_learner.evaluation.trials import one_line
-from pdsac_learner.imitation import ImitationError, fit, write_csv
+from pdsac_learner.imitation import ImitationError, fit
 
 BLOCK = 1000  # frames per block of the split (about seven flights)
 FIELDS = ("hidden", "parameters", "fit_frames", "heldout_frames", "epochs", "fit_loss",
@@ -65,7 +66,7 @@ def capacity(out: str | Path, sizes: list[tuple[int, ...]], epochs: int = 10, se
                      "heldout_loss": round(float(error.sum(1).mean()), 5),
                      **{f"heldout_mse_{i}": round(float(mse[i]), 5) for i in range(3)},
                      "seconds": round(time.monotonic() - began, 1)})
-        write_csv(out / "capacity.csv", FIELDS, rows)
+        write_csv_atomic(out / "capacity.csv", FIELDS, rows)
         r = rows[-1]
         echo(f"hidden {r['hidden']}: fit {r['fit_loss']:.4f}, held out {r['heldout_loss']:.4f} "
              f"(per action {r['heldout_mse_0']:.3f} {r['heldout_mse_1']:.3f} "

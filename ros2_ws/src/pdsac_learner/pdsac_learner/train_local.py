@@ -22,8 +22,6 @@ parse_args(argv) -> (LearnerConfig, out_dir, progress); main(argv=None) -> exit 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import random
 import sys
@@ -34,7 +32,7 @@ import numpy as np
 import torch
 import yaml
 
-from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.atomic import write_csv_atomic, write_text_atomic
 from pdsac_learner.checkpoint import save_checkpoint
 from pdsac_learner.config import (
     DEFAULT_PROFILE,
@@ -99,11 +97,7 @@ class EpisodeLog:
         return self.rows[-1]
 
     def write(self) -> None:
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS)
-        writer.writeheader()
-        writer.writerows(self.rows)
-        write_text_atomic(self.path, buffer.getvalue())
+        write_csv_atomic(self.path, CSV_FIELDS, self.rows)
 
 
 def _progress_bar(total: int, enabled: bool):

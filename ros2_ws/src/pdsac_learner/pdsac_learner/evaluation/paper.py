@@ -15,14 +15,13 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 import json
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 from statistics import fmean
 
-from pdsac_learner.atomic import write_text_atomic
+from pdsac_learner.atomic import write_csv_atomic, write_text_atomic
 from pdsac_learner.csv_log import read_rows
 from pdsac_learner.evaluation.loop import TrialResult, summarize
 
@@ -282,14 +281,10 @@ def ordering_table(by_updates: dict[tuple, dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _csv_text(fields: tuple, rows: list[dict]) -> str:
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
-    writer.writeheader()
-    for r in rows:
-        writer.writerow({k: ";".join(map(str, v)) if isinstance(v, list) else v
-                         for k, v in r.items()})
-    return buf.getvalue()
+def _flat(rows: list[dict]) -> list[dict]:
+    """rows with their lists joined by ';' (one CSV cell each)."""
+    return [{k: ";".join(map(str, v)) if isinstance(v, list) else v for k, v in r.items()}
+            for r in rows]
 
 
 def write_report(results_dir: str | Path, rows: list[dict], table: list[dict],
@@ -317,8 +312,8 @@ def write_report(results_dir: str | Path, rows: list[dict], table: list[dict],
                "seeds.", "", ordering_table(by_updates)]
     paths = [out / "results.md", out / "results.csv", out / "results_by_seed.csv"]
     write_text_atomic(paths[0], "\n".join(md))
-    write_text_atomic(paths[1], _csv_text(CSV_FIELDS, table))
-    write_text_atomic(paths[2], _csv_text(SEED_FIELDS, rows))
+    write_csv_atomic(paths[1], CSV_FIELDS, _flat(table), ignore_extra=True)
+    write_csv_atomic(paths[2], SEED_FIELDS, _flat(rows), ignore_extra=True)
     return paths
 
 

@@ -4,8 +4,6 @@ one row per trial) and trajectories_<world>.npz (save_trajectories / load_trajec
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 from collections.abc import Sequence
@@ -14,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pdsac_learner.atomic import write_atomic
+from pdsac_learner.atomic import write_atomic, write_csv_atomic
 from pdsac_learner.evaluation.loop import Evaluation, Trajectory
 
 
@@ -85,12 +83,7 @@ def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None
              "trajectories": out / f"trajectories_{stem}.npz"}
     text = json.dumps(_json_safe(doc), indent=1)
     write_atomic(paths["json"], lambda f: f.write(text.encode()))
-    buf = io.StringIO()
     names = list(asdict(ev.results[0]).keys()) if ev.results else []
-    writer = csv.DictWriter(buf, fieldnames=names)
-    writer.writeheader()
-    for r in ev.results:
-        writer.writerow(asdict(r))
-    write_atomic(paths["csv"], lambda f: f.write(buf.getvalue().encode()))
+    write_csv_atomic(paths["csv"], names, (asdict(r) for r in ev.results))
     save_trajectories(paths["trajectories"], ev.trajectories)
     return paths

@@ -23,8 +23,6 @@ pdsac_learner.evaluation.protocols (paper, navigation, paper-noise, navigation-n
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
 import sys
 from pathlib import Path
@@ -138,13 +136,9 @@ def format_row(row: dict) -> str:
 
 
 def write_rows(rows: list[dict], path: Path) -> Path:
-    from pdsac_learner.atomic import write_atomic
+    from pdsac_learner.atomic import write_csv_atomic
 
-    text = io.StringIO()
-    writer = csv.DictWriter(text, COLUMNS)
-    writer.writeheader()
-    writer.writerows(rows)
-    return write_atomic(path, lambda f: f.write(text.getvalue().encode()))
+    return write_csv_atomic(path, COLUMNS, rows)
 
 
 def plot_rows(rows: list[dict], label: str, world: str, out_base: Path,
