@@ -166,7 +166,37 @@ def test_suite_command_scores_a_checkpoint_and_writes_one_json(tmp_path, capsys)
                       for c in ("altitude", "scan", "contact")}
     assert (f"held-out collisions by cause: altitude {causes['altitude']}, scan "
             f"{causes['scan']}, contact {causes['contact']} of 200") in printed
+    # No timeouts, so none of either kind, in every entry and pooled.
+    assert all(e["timeout_kinds"] == {"stalled": 0, "wandering": 0} for e in doc["results"])
+    assert "held-out timeouts: stalled 0, wandering 0 of 0" in printed
     assert f"json: {out / 'generalization.json'}" in printed
+
+
+def test_timeouts_are_stalled_or_wandering_by_the_last_20_s():
+    """A timeout is stalled when the drone's last 20 s stay in a 0.5 m box; a hovering policy's
+    are, a drone that drifted 1 m in them is not; arrivals and collisions are no timeouts."""
+    from types import SimpleNamespace
+
+    from pdsac_learner.evaluation.loop import evaluate
+
+    ev = evaluate(lambda obs: np.zeros(3, dtype=np.float32), "env1", trials_per_target=1)
+    assert [r.outcome for r in ev.results] == ["timeout"] * 4
+    assert outcomes.timeout_kinds(ev) == {"stalled": 4, "wandering": 0}
+
+    def traj(xs):  # one position a second for 100 s
+        xs = np.asarray(xs, dtype=np.float64)
+        return SimpleNamespace(stamps_ns=np.arange(len(xs)) * 10**9,
+                               positions=np.stack([xs, np.zeros_like(xs), np.ones_like(xs)], 1))
+    still, drift = np.zeros(101), np.r_[np.zeros(80), np.linspace(0, 1, 21)]
+    late = np.r_[np.linspace(0, 5, 70), np.full(31, 5.0)]  # flew, then stalled for 30 s
+    fake = SimpleNamespace(
+        results=[SimpleNamespace(outcome=o) for o in ("timeout", "timeout", "timeout",
+                                                      "arrived", "collision")],
+        trajectories=[traj(still), traj(drift), traj(late), traj(still), traj(still)])
+    assert outcomes.timeout_kinds(fake) == {"stalled": 2, "wandering": 1}
+    assert outcomes.merge_causes([{"stalled": 2}, {"stalled": 1, "wandering": 4}],
+                                 outcomes.TIMEOUT_KINDS) == {"stalled": 3, "wandering": 4}
+    assert outcomes.format_counts({"stalled": 3, "wandering": 4}) == "stalled 3, wandering 4 of 7"
 
 
 @pytest.mark.parametrize("case", ["missing", "rooms", "trials", "run-settings"])

@@ -32,7 +32,8 @@ Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomical
     arrived, collisions, timeouts, success_rate}] per bin of DISTANCE_EDGES of the episodes'
     straight start-goal distance, and by_passage, the same per bin of PASSAGE_EDGES of their
     widest passage (outcomes.passage_bins), both pooled over the rooms in heldout; every entry
-    and heldout has collision_causes: {altitude, scan, contact} counts, CAUSES)
+    and heldout has collision_causes: {altitude, scan, contact} counts, CAUSES, and
+    timeout_kinds: {stalled, wandering} counts, outcomes.TIMEOUT_KINDS)
 (heldout.success_rate_mean is the "rooms never seen" figure: the mean over rooms, each 100
 episodes, so also the rate over all of them), and prints a table. Bad input: one line, exit 2.
 
@@ -63,10 +64,9 @@ import sys
 import time
 from pathlib import Path
 
+from pdsac_learner.evaluation import outcomes
 from pdsac_learner.evaluation.outcomes import (
-    CAUSES,
     bin_name,
-    collision_causes,
     distance_bins,
     format_bins,
     merge_bins,
@@ -110,7 +110,8 @@ def _entry(world: str, protocol: str, ev, seconds: float) -> dict:
     summary = ev.summary
     entry = {"world": world, "protocol": protocol, **{k: summary[k] for k in KEYS},
              "steps": sum(r.steps for r in ev.results), "seconds": round(seconds, 2)}
-    entry["collision_causes"] = collision_causes(ev.results)
+    entry["collision_causes"] = outcomes.collision_causes(ev.results)
+    entry["timeout_kinds"] = outcomes.timeout_kinds(ev)
     if protocol == "navigation":
         entry["by_distance"] = distance_bins(ev)
         entry["by_passage"] = passage_bins(ev, world)
@@ -127,6 +128,8 @@ def heldout_summary(entries: list[dict]) -> dict:
             **{key: merge_bins([e[key] for e in rooms if key in e])
                for key in ("by_distance", "by_passage")},
             "collision_causes": merge_causes([e.get("collision_causes", {}) for e in rooms]),
+            "timeout_kinds": merge_causes([e.get("timeout_kinds", {}) for e in rooms],
+                                          outcomes.TIMEOUT_KINDS),
             "per_room": rooms}
 
 
@@ -276,10 +279,10 @@ def markdown(statistics: dict, heading: str = "##") -> list[str]:
             md.append(f"| {world} | {NAMES.get(method, method)} | "
                       f"{', '.join(map(str, e['seeds']))} | " + " | ".join(cells) + " |")
     tables = (
-        ("heldout_by_distance", CAUSES, "Held-out success by the straight start-goal distance, "
-         "success % (episodes), and the held-out collisions by cause, % of the collisions "
-         "(altitude: outside [z_min, z_max]; scan: an obstacle in the horizontal scan; contact: "
-         "a shape the scan does not see); pooled over the 20 rooms and the seeds."),
+        ("heldout_by_distance", outcomes.CAUSES, "Held-out success by the straight start-goal "
+         "distance, success % (episodes), and the held-out collisions by cause, % of the "
+         "collisions (altitude: outside [z_min, z_max]; scan: an obstacle in the horizontal "
+         "scan; contact: a shape the scan does not see); pooled over the 20 rooms and the seeds."),
         ("heldout_by_passage", (), "Held-out success by the widest passage of the episode's "
          "way, success % (episodes): the largest clearance (m) at which start and goal connect "
          "through cells that far from every obstacle (navigation.widest_passage; a drone nearer "
@@ -385,9 +388,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{held['collision_rate_mean']:.1f} %, timeout {held['timeout_rate_mean']:.1f} %")
         print(f"held-out rooms by start-goal distance: {format_bins(held['by_distance'])}")
         print(f"held-out rooms by widest passage: {format_bins(held['by_passage'])}")
-        causes = held["collision_causes"]
-        print("held-out collisions by cause: " + ", ".join(f"{c} {causes[c]}" for c in CAUSES)
-              + f" of {sum(causes.values())}")
+        print(f"held-out collisions by cause: {outcomes.format_counts(held['collision_causes'])}")
+        print(f"held-out timeouts: {outcomes.format_counts(held['timeout_kinds'])}")
     print(f"{len(scored['results'])} evaluations, {doc['steps']} steps in {seconds:.1f} s")
     print(f"json: {path}")
     return 0

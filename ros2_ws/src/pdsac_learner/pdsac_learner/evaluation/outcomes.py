@@ -9,6 +9,8 @@ pdsac_learner.evaluation.generalization).
         goal connect through cells that far from every obstacle)
     merge_bins([bins, ...]) -> the bins summed;  format_bins(bins) -> '3-4 m 70 % (154), ...'
     collision_causes(results) -> {altitude, scan, contact: collisions}; merge_causes([...])
+    timeout_kinds(ev) -> {stalled, wandering: timeouts}; merge_causes([...], TIMEOUT_KINDS)
+    format_counts(counts) -> 'altitude 1, scan 2, contact 0 of 3'
 """
 
 from __future__ import annotations
@@ -26,6 +28,12 @@ _OUTCOME_KEYS = {"arrived": "arrived", "collision": "collisions", "timeout": "ti
 # Why an episode collided: its altitude left [z_min, z_max]; an obstacle in the horizontal scan
 # came nearer than collision_range; or it touched a shape the scan does not see.
 CAUSES = ("altitude", "scan", "contact")
+# What a timeout was: the drone stalled (in its last STALL_WINDOW s it stayed inside a box
+# STALL_EXTENT m wide on every axis: a fixed point of the policy, e.g. a turn that cancels
+# itself) or it kept wandering (moved farther, yet did not arrive).
+TIMEOUT_KINDS = ("stalled", "wandering")
+STALL_WINDOW = 20.0  # s of simulated time, the end of the episode (100 s in all)
+STALL_EXTENT = 0.5  # m (the drone flies 0.25 m/s: 5 m in STALL_WINDOW)
 
 
 def _bins(values, results, edges) -> list[dict]:
@@ -81,6 +89,23 @@ def collision_causes(results) -> dict[str, int]:
     return counts
 
 
+def timeout_kinds(ev) -> dict[str, int]:
+    """Timeouts of an Evaluation per kind (TIMEOUT_KINDS) from their trajectories."""
+    import numpy as np
+
+    counts = dict.fromkeys(TIMEOUT_KINDS, 0)
+    for r, t in zip(ev.results, ev.trajectories, strict=True):
+        if r.outcome == "timeout":
+            last = t.positions[t.stamps_ns >= t.stamps_ns[-1] - int(STALL_WINDOW * 1e9)]
+            counts["stalled" if np.ptp(last, axis=0).max() < STALL_EXTENT else "wandering"] += 1
+    return counts
+
+
+def format_counts(counts: dict[str, int]) -> str:
+    """'altitude 1, scan 2, contact 0 of 3'."""
+    return ", ".join(f"{k} {v}" for k, v in counts.items()) + f" of {sum(counts.values())}"
+
+
 def format_bins(bins: list[dict]) -> str:
     """'3-4 m 70 % (154), ..., >= 7 m 20 % (101)': success % (episodes) per non-empty bin."""
     return ", ".join(f"{bin_name(b)} {b['success_rate']:.0f} % ({b['episodes']})"
@@ -91,6 +116,7 @@ def bin_name(b: dict) -> str:
     return f"{b['from_m']:g}-{b['to_m']:g} m" if b["to_m"] is not None else f">= {b['from_m']:g} m"
 
 
-def merge_causes(counts: list[dict]) -> dict[str, int]:
-    """collision_causes of several evaluations summed (a missing cause counts 0)."""
-    return {c: sum(x.get(c, 0) for x in counts) for c in CAUSES}
+def merge_causes(counts: list[dict], keys: tuple = CAUSES) -> dict[str, int]:
+    """collision_causes (or timeout_kinds, keys TIMEOUT_KINDS) of several evaluations summed
+    (a missing key counts 0)."""
+    return {c: sum(x.get(c, 0) for x in counts) for c in keys}
