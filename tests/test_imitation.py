@@ -79,6 +79,18 @@ def test_a_rerun_continues_after_the_last_iteration(small_run, tmp_path):
     assert int(after[2]["frames"]) > int(before[1]["frames"])
     with pytest.raises(imitation.ImitationError, match="other arguments"):
         imitation.train(out, seed=1, n_rooms=2, episodes=2, iterations=3, epochs=1)
+    # ... exactly as the uninterrupted run: the same flights, losses and weights.
+    import torch
+    from pdsac_learner.checkpoint import load_checkpoint
+
+    whole = tmp_path / "whole"
+    imitation.train(whole, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1,
+                    echo=lambda text: None)
+    drop = lambda rows: [{k: v for k, v in r.items() if k != "seconds"} for r in rows]  # noqa: E731
+    assert drop(_rows(whole)) == drop(after)
+    a, b = (load_checkpoint(d / "checkpoints" / "ckpt_2.pt")["agent"]["policy"]
+            for d in (whole, out))
+    assert all(torch.equal(a[k], b[k]) for k in a)
 
 
 def test_fit_lowers_the_error_on_the_aggregate():

@@ -20,7 +20,8 @@ student picks the likelier side instead of flying straight between them), Adam (
 learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary
 learner checkpoint that evaluation, the navigator and export read.
 
-Writes (atomically; a rerun with the same arguments continues after the last whole iteration):
+Writes (atomically; a rerun with the same arguments continues after the last whole iteration,
+exactly as the uninterrupted run would: the fit's shuffling state is in each checkpoint):
     DIR/checkpoints/ckpt_<iteration>.pt  (extra: method "dagger", iteration, frames)
     DIR/imitation.csv  one row per iteration: the flight's episodes and outcomes (iteration 0:
         the expert's), the aggregate's frames, the last pass's loss, seconds
@@ -171,7 +172,8 @@ def _write_npz(path: Path, **arrays) -> None:
 
 
 def _resume(out: Path, config: dict, agent):
-    """(next iteration, observations, labels, rows) from a folder this config wrote."""
+    """(next iteration, observations, labels, rows, the fit's shuffling state or None) from a
+    folder this config wrote."""
     from pdsac_learner.checkpoint import load_checkpoint
 
     cfg_path = out / "config.json"
@@ -179,7 +181,7 @@ def _resume(out: Path, config: dict, agent):
         if (out / "checkpoints").exists():
             raise ImitationError(f"{out} has checkpoints but no config.json: not an imitation "
                                  f"folder")
-        return 0, None, None, []
+        return 0, None, None, [], None
     try:
         old = json.loads(cfg_path.read_text())
     except ValueError:
@@ -193,17 +195,17 @@ def _resume(out: Path, config: dict, agent):
                              f"--out")
     done = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("ckpt_*.pt"))
     if not done or not (out / "frames.npz").is_file():
-        return 0, None, None, []
+        return 0, None, None, [], None
     with np.load(out / "frames.npz") as data:
         observations, labels = data["observations"], data["labels"]
-    load_checkpoint(out / "checkpoints" / f"ckpt_{done[-1]}.pt", agent)
+    payload = load_checkpoint(out / "checkpoints" / f"ckpt_{done[-1]}.pt", agent)
     rows = []
     if (out / "imitation.csv").is_file():
         import csv
 
         with (out / "imitation.csv").open() as f:
             rows = [r for r in csv.DictReader(f) if int(r["iteration"]) <= done[-1]]
-    return done[-1] + 1, observations, labels, rows
+    return done[-1] + 1, observations, labels, rows, payload.get("extra", {}).get("fit_rng")
 
 
 def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
@@ -250,13 +252,15 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     worlds = rooms(seed, n_rooms, world)
     if len(worlds) == 1 and n_rooms > 1:  # one world: its share of the flights
         episodes *= n_rooms
-    start, observations, labels, rows = _resume(out, config, agent)
+    start, observations, labels, rows, fit_rng = _resume(out, config, agent)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / "config.json", json.dumps(config, indent=1) + "\n")
     if sim_params:
         write_params_file(out / "sim_params.yaml",
                           [f"{k}:={json.dumps(v)}" for k, v in sim_params.items()])
     generator = torch.Generator().manual_seed(seed)
+    if fit_rng is not None:  # a resumed run shuffles as the uninterrupted one would
+        generator.set_state(fit_rng)
     mirror_map = task.mirror() if mirror else None
     for it in range(start, iterations):
         began = time.monotonic()
@@ -285,7 +289,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
                      "seconds": round(time.monotonic() - began, 1)})
         _write_npz(out / "frames.npz", observations=observations, labels=labels)
         save_checkpoint(out / "checkpoints" / f"ckpt_{it}.pt", agent,
-                        extra={"method": METHOD, "iteration": it, "frames": len(observations)})
+                        extra={"method": METHOD, "iteration": it, "frames": len(observations),
+                               "fit_rng": generator.get_state()})
         write_csv_atomic(out / "imitation.csv", FIELDS, rows)
         r = rows[-1]
         echo(f"iteration {it} ({r['flown_by']}): {r['success_rate']:.1f} % of {r['episodes']} "
