@@ -140,6 +140,7 @@ campaigns:
   - folder: imitation
     title: "DAgger from the privileged expert: a mapless student of the PDSAC-P policy network taught on generated rooms, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E22)"
     label: DAgger from the expert, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s
@@ -157,6 +158,16 @@ campaigns:
         python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation-mirror/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-mirror/eval/random/dagger/seed$s --label dagger-mirror; done
+  - folder: imitation-more
+    title: "DAgger from the privileged expert with mirror images, 5 iterations of 80 rooms x 25 flights: twice E27's rooms (issue 22; docs/experiments.md E29)"
+    label: DAgger from the expert + mirror images, 80 rooms, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --rooms 80
+        --iterations 5 --out results/imitation-more/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-more/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-more/eval/random/dagger/seed$s --label dagger-mirror-80rooms; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -243,5 +254,16 @@ comparisons:
     max_loss: 5
   - title: DAgger with mirror images on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-mirror, world: random, method: dagger, scored_in: env3, name: DAgger student + mirror images trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: DAgger with mirror images on 80 rooms against 40, generated rooms (issue 22)
+    better: {folder: imitation-more, world: random, method: dagger, name: DAgger student + mirror images on 80 rooms}
+    worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
+  - title: DAgger with mirror images on 80 rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-more, world: random, method: dagger, scored_in: env2, name: DAgger student + mirror images (80 rooms) trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger with mirror images on 80 rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-more, world: random, method: dagger, scored_in: env3, name: DAgger student + mirror images (80 rooms) trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
