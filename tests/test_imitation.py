@@ -200,7 +200,8 @@ def test_capacity_scores_fresh_students_on_held_out_blocks(tmp_path):
     imitation._write_npz(tmp_path / "frames.npz", observations=x, labels=y)
     rows = imitation_capacity.capacity(tmp_path, [(1,), (64, 64)], epochs=20, echo=lambda t: None)
     assert [r["hidden"] for r in rows] == ["1", "64x64"]
-    assert all(r["heldout_frames"] == imitation_capacity.BLOCK and r["fit_frames"] == 9 * imitation_capacity.BLOCK
+    block = imitation_capacity.BLOCK
+    assert all(r["heldout_frames"] == block and r["fit_frames"] == 9 * block
                for r in rows)
     assert rows[1]["heldout_loss"] < 0.5 * rows[0]["heldout_loss"]
     total = sum(rows[1][f"heldout_mse_{i}"] for i in range(3))

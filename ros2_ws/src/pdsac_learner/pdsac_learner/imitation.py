@@ -16,9 +16,10 @@ it sees is labelled with the expert's action there. The student is fit to all fr
 (the aggregate): the squared error of its deterministic action (tanh of the mean) to the
 label (--loss l1: the absolute error, whose minimiser is the labels' median, not their mean:
 where the teacher turns left in some frames and right in others that look the same, the
-student picks the likelier side instead of flying straight between them), Adam (lr LR, batch BATCH), `epochs` passes per iteration. It is the policy of a
-learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary
-learner checkpoint that evaluation, the navigator and export read.
+student picks the likelier side instead of flying straight between them), Adam (lr LR, batch
+BATCH), `epochs` passes per iteration. It is the policy of a learner Agent of `method`
+(config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary learner checkpoint that
+evaluation, the navigator and export read.
 
 Writes (atomically; a rerun with the same arguments continues after the last whole iteration,
 exactly as the uninterrupted run would: the fit's shuffling state is in each checkpoint):

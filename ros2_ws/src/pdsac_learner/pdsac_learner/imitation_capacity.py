@@ -38,7 +38,8 @@ def capacity(out: str | Path, sizes: list[tuple[int, ...]], epochs: int = 10, se
 
     out = Path(out)
     if epochs < 1 or not sizes or any(not h or min(h) < 1 for h in sizes):
-        raise ImitationError("hidden sizes must be positive integers such as 256,256, --epochs >= 1")
+        raise ImitationError("hidden sizes must be positive integers such as 256,256, "
+                             "--epochs >= 1")
     try:
         with np.load(out / "frames.npz") as data:
             x, y = data["observations"], data["labels"]
