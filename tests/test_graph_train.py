@@ -72,7 +72,7 @@ def test_train_sh_refuses_to_mix_with_an_earlier_run(tmp_path):
 
 def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     """The explorer runs 3 envs through its sim's batched lockstep (the evaluator one). 600
-    updates: the 3 envs fill the replay fast, and explorer episodes with weights must follow."""
+    updates: the 3 envs fill the replay fast, and the learner stops itself at max_updates."""
     train = procs.start(train_args(run_dir, ros_domain, 2, 600, "--envs-per-actor", "3",
                                    "--seed", "3"), env=ros_env)
     output, _ = train.communicate(timeout=170)
@@ -96,7 +96,9 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
     # --sim-param max_steps:=60 reached the actors (they end the episodes), via the run's file.
     assert max(int(r["steps"]) for r in episodes) == 60
     assert "max_steps: 60" in (run_dir / "sim_params.yaml").read_text()
-    assert max(int(r["policy_version"]) for r in episodes if r["role"] == "explore") >= 1
+    # That explorer episodes end with the learner's weights is waited for, not assumed, in
+    # test_kill_actor_sim_learner_then_ctrl_c: 600 updates end when the explorer's 300th step
+    # per env arrives, and on a loaded machine (actors at nice 19) its weights came later.
     # The batched explorer's experience was accepted, and its 3 envs' episodes all arrived.
     # 50 transitions per env in each batch: 150 rows (the last row may miss one batch's count)
     accepted, steps = int(rows[-1]["accepted_batches"]), int(rows[-1]["env_steps"])
@@ -178,6 +180,11 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     train = procs.start(train_args(run_dir, ros_domain, 2, 1_000_000, "--envs-per-actor", "2"),
                         env=ros_env)
     wait_until(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
+    # The batched explorer plays with the learner's weights: an episode of it ends with a
+    # version >= 1 (the version it held when the episode ended; 0 = random actions).
+    wait_until(lambda: any(r["role"] == "explore" and int(r["policy_version"]) >= 1
+                           for r in read_csv(run_dir / "episodes.csv")), 120,
+               "an explorer episode played with the learner's weights")
 
     # kill -9 of the exploring actor and of the evaluator's sim: both come back, the evaluator
     # (whose sim vanished) keeps running in the same process, and training goes on.
