@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 import pytest
-from pdsac_learner import imitation, imitation_capacity
+from pdsac_learner import imitation, imitation_capacity, imitation_fit
 
 
 def _rows(out):
@@ -103,8 +103,8 @@ def test_fit_lowers_the_error_on_the_aggregate():
     torch.manual_seed(0)
     policy = GaussianPolicy(26, 3, [64, 64])
     g = torch.Generator().manual_seed(0)
-    first = imitation.fit(policy, x, y, 1, g)
-    later = imitation.fit(policy, x, y, 20, g)
+    first = imitation_fit.fit(policy, x, y, 1, g)
+    later = imitation_fit.fit(policy, x, y, 20, g)
     assert later < 0.2 * first
 
 
@@ -121,7 +121,7 @@ def test_l1_fits_the_labels_median_mse_their_mean():
     for loss in ("mse", "l1"):
         torch.manual_seed(0)
         policy = GaussianPolicy(26, 3, [32, 32])
-        imitation.fit(policy, x, y, 300, torch.Generator().manual_seed(0), loss)
+        imitation_fit.fit(policy, x, y, 300, torch.Generator().manual_seed(0), loss)
         with torch.no_grad():
             turns[loss] = float(policy.deterministic(torch.as_tensor(x[:1]))[0, 1])
     assert abs(turns["mse"] - 0.4) < 0.08, turns
@@ -227,7 +227,7 @@ def test_mirror_fits_every_frame_and_its_mirror_image(tmp_path):
     rng = np.random.default_rng(0)
     x = rng.random((3, task.obs_dim)).astype(np.float32)
     y = rng.uniform(-1, 1, (3, 3)).astype(np.float32)
-    mx, my = imitation.mirrored(x, y, task.mirror())
+    mx, my = imitation_fit.mirrored(x, y, task.mirror())
     b = task.n_beams
     np.testing.assert_array_equal(mx[:3], x)
     np.testing.assert_array_equal(mx[3:, :b], x[:, :b][:, ::-1])
@@ -238,5 +238,93 @@ def test_mirror_fits_every_frame_and_its_mirror_image(tmp_path):
                     echo=lambda text: None)
     frames = int(_rows(out)[0]["frames"])
     ckpt = load_checkpoint(out / "checkpoints" / "ckpt_0.pt")
-    assert ckpt["agent"]["updates"] == -(-2 * frames // imitation.BATCH)
+    assert ckpt["agent"]["updates"] == -(-2 * frames // imitation_fit.BATCH)
     assert json.loads((out / "config.json").read_text())["mirror"] is True
+
+
+def test_a_recurrent_student_remembers_what_a_reactive_one_cannot():
+    """fit_sequences runs each flight from its start: labels that turn the way a cue shown only
+    in a flight's first frame said are fit by the GRU student (its memory) and not by the
+    method's reactive policy, which sees the same zeros after the first frame either way."""
+    import torch
+    from pdsac_learner.policy import GaussianPolicy, RecurrentPolicy
+
+    rng = np.random.default_rng(0)
+    flights, steps = 64, 20
+    cue = rng.choice([-1.0, 1.0], flights).astype(np.float32)
+    x = np.zeros((flights * steps, 26), dtype=np.float32)
+    x[::steps, 0] = cue  # the first frame of each flight
+    y = np.zeros((flights * steps, 3), dtype=np.float32)
+    y[:, 1] = np.repeat(cue, steps) * 0.9
+    lengths = np.full(flights, steps, dtype=np.int64)
+    torch.manual_seed(0)
+    gru = RecurrentPolicy(26, 3, hidden=32, encoder=32)
+    loss = imitation_fit.fit_sequences(gru, x, y, lengths, 150, torch.Generator().manual_seed(0))
+    mlp = GaussianPolicy(26, 3, [32, 32])
+    reactive = imitation_fit.fit(mlp, x, y, 150, torch.Generator().manual_seed(0))
+    assert loss < 0.05 and reactive > 0.6, (loss, reactive)  # 0.81 * 19/20: the frames after
+    gru.reset()  # flown step by step, as the suite flies it: the last step turns the cue's way
+    turns = [gru.act(x[i])[1] for i in range(steps)]
+    assert np.sign(turns[-1]) == cue[0] and abs(turns[-1]) > 0.7, turns
+
+
+def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
+    """--student gru: frames.npz keeps each flight's length; the checkpoints hold a
+    RecurrentPolicy that the suite's CheckpointPolicy flies with a memory, reset between
+    episodes (run_trial); a rerun continues it exactly; export refuses it in one line."""
+    import torch
+    from pdsac_learner.checkpoint import load_checkpoint
+    from pdsac_learner.evaluation.policies import CheckpointPolicy
+    from pdsac_learner.export import ExportError, build_metadata
+
+    out = tmp_path / "gru"
+    imitation.train(out, seed=0, n_rooms=2, episodes=2, iterations=2, epochs=1, mirror=True,
+                    student="gru", echo=lambda text: None)
+    rows = _rows(out)
+    with np.load(out / "frames.npz") as data:
+        lengths = data["lengths"]
+        assert len(lengths) == 8 and lengths.sum() == int(rows[1]["frames"])
+        assert len(data["observations"]) == int(rows[1]["frames"])
+    ckpt = load_checkpoint(out / "checkpoints" / "ckpt_1.pt")
+    assert ckpt["architecture"]["policy"]["type"] == "RecurrentPolicy"
+    assert ckpt["agent"]["updates"] == -(-2 * 4 // imitation_fit.SEQUENCES) + -(-2 * 8 //
+                                                                           imitation_fit.SEQUENCES)
+    policy = CheckpointPolicy(out / "checkpoints" / "ckpt_1.pt", 26, 3)
+    obs = np.full(26, 0.5, dtype=np.float32)
+    first, second = policy(obs), policy(obs)
+    assert policy.recurrent and not np.allclose(first, second)  # it remembers the first call
+    policy.reset()
+    np.testing.assert_array_equal(policy(obs), first)
+    with pytest.raises(ExportError, match="recurrent student"):
+        build_metadata(out / "checkpoints" / "ckpt_1.pt")
+    # the same suite entry twice: identical (each episode starts from a reset memory)
+    from pdsac_learner.evaluation.backends import InProcessSim
+    from pdsac_learner.evaluation.loop import run_trial
+    from pdsac_learner.evaluation.navigation import navigation_task
+    from pdsac_learner.evaluation.trials import Trial
+
+    world = imitation.rooms(0, 1)[0]
+    task = navigation_task(world, {"shaping": 0.0})
+    sim = InProcessSim(world, task.sim_config)
+    try:
+        trial = Trial(0, 0, (4.0, 0.0, 2.0), 7, (0.0, 0.0, 2.0), 0.0)
+        a, b = (run_trial(sim, task, policy, trial)[1].actions for _ in range(2))
+    finally:
+        sim.close()
+    np.testing.assert_array_equal(a, b)
+    # resumed after iteration 1: the same as a run of three iterations at once
+    again = tmp_path / "again"
+    import shutil
+
+    shutil.copytree(out, again)
+    imitation.train(again, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1, mirror=True,
+                    student="gru", echo=lambda text: None)
+    whole = tmp_path / "whole"
+    imitation.train(whole, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1, mirror=True,
+                    student="gru", echo=lambda text: None)
+    a, b = (load_checkpoint(d / "checkpoints" / "ckpt_2.pt")["agent"]["policy"]
+            for d in (whole, again))
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    with pytest.raises(imitation.ImitationError, match="other arguments"):
+        imitation.train(again, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1,
+                        mirror=True, echo=lambda text: None)  # the mlp student: another run

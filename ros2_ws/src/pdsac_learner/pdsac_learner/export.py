@@ -118,6 +118,9 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
         policy = CheckpointPolicy(checkpoint)
     except EvaluationError as err:
         raise ExportError(str(err)) from None
+    if policy.recurrent:  # the graph and the navigator carry no memory between calls
+        raise ExportError(f"checkpoint {checkpoint} holds a recurrent student (imitation "
+                          f"--student gru): export writes feed-forward policies only")
     source = Path(sim_config).expanduser() if sim_config else default_sim_config(checkpoint)
     world = policy.config.get("world") or policy.extra.get("world") or "env1"
     try:

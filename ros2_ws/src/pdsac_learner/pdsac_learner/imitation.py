@@ -6,7 +6,7 @@ the map. ROS-free and in process.
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
         [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
-        [--loss mse|l1]
+        [--loss mse|l1] [--student mlp|gru]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -16,17 +16,19 @@ it sees is labelled with the expert's action there. The student is fit to all fr
 (the aggregate): the squared error of its deterministic action (tanh of the mean) to the
 label (--loss l1: the absolute error, whose minimiser is the labels' median, not their mean:
 where the teacher turns left in some frames and right in others that look the same, the
-student picks the likelier side instead of flying straight between them), Adam (lr LR, batch
-BATCH), `epochs` passes per iteration. It is the policy of a learner Agent of `method`
-(config/pdsac.yaml, tuned profile), so each checkpoint is an ordinary learner checkpoint that
-evaluation, the navigator and export read.
+student picks the likelier side instead of flying straight between them), Adam (its rate and
+batch in pdsac_learner.imitation_fit), `epochs` passes per iteration. It is the policy of a
+learner Agent of `method` (config/pdsac.yaml, tuned profile), so each checkpoint is an
+ordinary learner checkpoint that evaluation, the navigator and export read (a --student gru
+checkpoint: evaluation only, export refuses it).
 
 Writes (atomically; a rerun with the same arguments continues after the last whole iteration,
 exactly as the uninterrupted run would: the fit's shuffling state is in each checkpoint):
     DIR/checkpoints/ckpt_<iteration>.pt  (extra: method "dagger", iteration, frames)
     DIR/imitation.csv  one row per iteration: the flight's episodes and outcomes (iteration 0:
         the expert's), the aggregate's frames, the last pass's loss, seconds
-    DIR/frames.npz  the aggregate (observations and labels; not for committing)
+    DIR/frames.npz  the aggregate (observations, labels and each flight's frame count
+        `lengths`, in order; not for committing)
     DIR/config.json  the arguments
     DIR/sim_params.yaml  with --sim-param: config/sim.yaml with them (train.sh's file), so that
         evaluation, export and the navigator fly the student with the sensors it learned with
@@ -34,6 +36,10 @@ exactly as the uninterrupted run would: the fit's shuffling state is in each che
 scan reversed, the yaw error and the turn negated), twice the data and a symmetric student.
 --no-expert-reverse and --expert-turn-scale change the teacher's labels (evaluation.expert.Expert:
 forward only; a turn proportional to the heading error), docs/worlds.md has what they did.
+--student gru: a student with a memory (policy.RecurrentPolicy: a GRU over the flight so far,
+reset at each episode's start), fit along whole flights (batches of SEQUENCES flights, the loss
+averaged over their frames) instead of shuffled frames; the reactive student (mlp, the method's
+policy) stalls where its turn changes sign with its heading (docs/experiments.md E29).
 `python -m pdsac_learner.imitation_capacity --out DIR 256,256 512,512,512` fits fresh students of
 those sizes to DIR/frames.npz and scores them on held-out flights (DIR/capacity.csv).
 Bad input: one line, exit 2. Score a checkpoint with
@@ -51,9 +57,10 @@ from pathlib import Path
 
 import numpy as np
 
+from pdsac_learner.imitation_fit import LOSSES, fit, fit_batches, fit_sequences, mirrored
+
 ROOM_SEED = 23  # the rooms' rng is [ROOM_SEED, seed, room]; the held-out rooms' 22_000_022
-LR = 1e-3
-BATCH = 512
+STUDENTS = ("mlp", "gru")  # the method's policy, or policy.RecurrentPolicy
 METHOD = "dagger"  # the checkpoints' extra["method"]
 FIELDS = ("iteration", "flown_by", "episodes", "arrived", "collisions", "timeouts",
           "success_rate", "frames", "loss", "seconds")
@@ -99,6 +106,13 @@ class _Labelled:
         self.expert, self.student = expert, student
         self.observations: list[np.ndarray] = []
         self.labels: list[np.ndarray] = []
+        self.starts: list[int] = []  # each flight's first frame
+
+    def reset(self) -> None:
+        """run_trial starts a flight: a recurrent student forgets the one before."""
+        self.starts.append(len(self.observations))
+        if callable(getattr(self.student, "reset", None)):
+            self.student.reset()
 
     def see_frame(self, frame, goal, task) -> None:
         self.expert.see_frame(frame, goal, task)
@@ -112,7 +126,8 @@ class _Labelled:
 
 def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = None):
     """episodes flights in world by student (None: the expert), every frame labelled by the
-    expert: (observations float32[N, obs], labels float32[N, 3], outcomes)."""
+    expert: (observations float32[N, obs], labels float32[N, 3], outcomes, each flight's frame
+    count int64[episodes])."""
     from pdsac_learner.evaluation.backends import InProcessSim
     from pdsac_learner.evaluation.loop import run_trial
     from pdsac_learner.evaluation.navigation import navigation_task
@@ -129,39 +144,10 @@ def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = No
             outcomes.append(result.outcome)
     finally:
         sim.close()
+    lengths = np.diff(np.array(policy.starts + [len(policy.observations)], dtype=np.int64))
     return (np.array(policy.observations, dtype=np.float32).reshape(-1, task.obs_dim),
-            np.array(policy.labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes)
-
-
-LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
-
-
-def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator,
-        loss_name: str = "mse") -> float:
-    """epochs passes of Adam over the aggregate; the last pass's mean loss (LOSSES)."""
-    import torch
-
-    x, y = torch.as_tensor(observations), torch.as_tensor(labels)
-    opt = torch.optim.Adam(policy.parameters(), lr=LR)
-    loss_sum = 0.0
-    for _ in range(epochs):
-        order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
-        for first in range(0, len(x), BATCH):
-            idx = order[first:first + BATCH]
-            err = policy.deterministic(x[idx]) - y[idx]
-            loss = (err.abs() if loss_name == "l1" else err.square()).sum(-1).mean()
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            loss_sum += float(loss.detach()) * len(idx)
-    return loss_sum / max(len(x), 1)
-
-
-def mirrored(observations: np.ndarray, labels: np.ndarray, mirror) -> tuple:
-    """The frames followed by their mirror images (mirror: NavTask.mirror())."""
-    index, obs_sign, act_sign = mirror
-    return (np.concatenate([observations, observations[:, index] * obs_sign]),
-            np.concatenate([labels, labels * act_sign]))
+            np.array(policy.labels, dtype=np.float32).reshape(-1, task.act_dim), outcomes,
+            lengths)
 
 
 def _write_npz(path: Path, **arrays) -> None:
@@ -173,8 +159,8 @@ def _write_npz(path: Path, **arrays) -> None:
 
 
 def _resume(out: Path, config: dict, agent):
-    """(next iteration, observations, labels, rows, the fit's shuffling state or None) from a
-    folder this config wrote."""
+    """(next iteration, observations, labels, lengths, rows, the fit's shuffling state or None)
+    from a folder this config wrote."""
     from pdsac_learner.checkpoint import load_checkpoint
 
     cfg_path = out / "config.json"
@@ -182,23 +168,27 @@ def _resume(out: Path, config: dict, agent):
         if (out / "checkpoints").exists():
             raise ImitationError(f"{out} has checkpoints but no config.json: not an imitation "
                                  f"folder")
-        return 0, None, None, [], None
+        return 0, None, None, None, [], None
     try:
         old = json.loads(cfg_path.read_text())
     except ValueError:
         raise ImitationError(f"{cfg_path} is unreadable") from None
     # written before --world and the expert's options existed
     old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
-           "loss": "mse", **old}
+           "loss": "mse", "student": "mlp", **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
                              f"--out")
     done = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("ckpt_*.pt"))
     if not done or not (out / "frames.npz").is_file():
-        return 0, None, None, [], None
+        return 0, None, None, None, [], None
     with np.load(out / "frames.npz") as data:
         observations, labels = data["observations"], data["labels"]
+        # written before the flights' lengths were kept: one block (only the mlp student
+        # reads them as a count of frames)
+        lengths = (data["lengths"] if "lengths" in data.files
+                   else np.array([len(observations)], dtype=np.int64))
     payload = load_checkpoint(out / "checkpoints" / f"ckpt_{done[-1]}.pt", agent)
     rows = []
     if (out / "imitation.csv").is_file():
@@ -206,14 +196,15 @@ def _resume(out: Path, config: dict, agent):
 
         with (out / "imitation.csv").open() as f:
             rows = [r for r in csv.DictReader(f) if int(r["iteration"]) <= done[-1]]
-    return done[-1] + 1, observations, labels, rows, payload.get("extra", {}).get("fit_rng")
+    return (done[-1] + 1, observations, labels, lengths, rows,
+            payload.get("extra", {}).get("fit_rng"))
 
 
 def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
           sim_params: dict | None = None, echo=print, world: str = "random",
           expert_reverse: bool = True, expert_turn_scale: float = 0.0,
-          mirror: bool = False, loss: str = "mse") -> list[dict]:
+          mirror: bool = False, loss: str = "mse", student: str = "mlp") -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
     from hydrone_sim.config import load_sim_params, write_params_file
@@ -232,6 +223,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
             raise ImitationError(f"--{name} must be >= {low}, got {value}")
     if loss not in LOSSES:
         raise ImitationError(f"--loss must be one of {', '.join(LOSSES)}, got {loss!r}")
+    if student not in STUDENTS:
+        raise ImitationError(f"--student must be one of {', '.join(STUDENTS)}, got {student!r}")
     out = Path(out)
     sim_params = dict(sim_params or {})
     try:
@@ -243,17 +236,23 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
               "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
-              "mirror": mirror, "loss": loss}
+              "mirror": mirror, "loss": loss, "student": student}
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
     except EvaluationError as err:
         raise ImitationError(str(err)) from None
     torch.manual_seed(seed)
     agent = Agent(cfg, task.obs_dim, task.act_dim)
+    if student == "gru":  # the agent carries it (checkpoints, evaluation); its critics idle
+        from pdsac_learner.policy import RecurrentPolicy
+        from pdsac_learner.sac import ADAM
+
+        agent.policy = RecurrentPolicy(task.obs_dim, task.act_dim)
+        agent.actor_opt = torch.optim.Adam(agent.policy.parameters(), lr=cfg.actor_lr, **ADAM)
     worlds = rooms(seed, n_rooms, world)
     if len(worlds) == 1 and n_rooms > 1:  # one world: its share of the flights
         episodes *= n_rooms
-    start, observations, labels, rows, fit_rng = _resume(out, config, agent)
+    start, observations, labels, lengths, rows, fit_rng = _resume(out, config, agent)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / "config.json", json.dumps(config, indent=1) + "\n")
     if sim_params:
@@ -266,21 +265,23 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     for it in range(start, iterations):
         began = time.monotonic()
         rng = np.random.default_rng([seed, it])
-        student = None if it == 0 else agent.policy
+        flyer = None if it == 0 else agent.policy
         flown, outcomes = [], []
         for world in worlds:
-            o, y, res = fly(world, student, expert, episodes, rng, sim_params)
-            flown.append((o, y))
+            o, y, res, n = fly(world, flyer, expert, episodes, rng, sim_params)
+            flown.append((o, y, n))
             outcomes += res
-        new_obs = np.concatenate([o for o, _ in flown])
-        new_lab = np.concatenate([y for _, y in flown])
-        observations = new_obs if observations is None else np.concatenate([observations,
-                                                                             new_obs])
-        labels = new_lab if labels is None else np.concatenate([labels, new_lab])
+        new = [np.concatenate(parts) for parts in zip(*flown, strict=True)]
+        observations, labels, lengths = new if observations is None else [
+            np.concatenate(pair) for pair in zip((observations, labels, lengths), new, strict=True)]
         fit_set = (mirrored(observations, labels, mirror_map) if mirror
                    else (observations, labels))
-        fit_loss = fit(agent.policy, *fit_set, epochs, generator, loss)
-        agent.updates += epochs * -(-len(fit_set[0]) // BATCH)
+        fit_lengths = np.concatenate([lengths, lengths]) if mirror else lengths
+        if student == "gru":
+            fit_loss = fit_sequences(agent.policy, *fit_set, fit_lengths, epochs, generator, loss)
+        else:
+            fit_loss = fit(agent.policy, *fit_set, epochs, generator, loss)
+        agent.updates += epochs * fit_batches(fit_lengths, len(fit_set[0]), student)
         counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
         rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
                      "episodes": len(outcomes), "arrived": counts["arrived"],
@@ -288,7 +289,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
                      "success_rate": round(100.0 * counts["arrived"] / len(outcomes), 2),
                      "frames": len(observations), "loss": round(fit_loss, 5),
                      "seconds": round(time.monotonic() - began, 1)})
-        _write_npz(out / "frames.npz", observations=observations, labels=labels)
+        _write_npz(out / "frames.npz", observations=observations, labels=labels,
+                   lengths=lengths)
         save_checkpoint(out / "checkpoints" / f"ckpt_{it}.pt", agent,
                         extra={"method": METHOD, "iteration": it, "frames": len(observations),
                                "fit_rng": generator.get_state()})
@@ -326,13 +328,15 @@ def main(argv: list[str] | None = None) -> int:
                    "left-right mirror image too")
     p.add_argument("--loss", default="mse", choices=LOSSES, help="the fit's error per frame: "
                    "squared (the labels' mean) or absolute (their median)")
+    p.add_argument("--student", default="mlp", choices=STUDENTS, help="the method's policy "
+                   "(mlp) or a recurrent one (gru: a memory of the flight so far)")
     args = p.parse_args(argv)
     try:
         torch_threads()
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
               args.method, parse_sim_params(args.sim_param), world=args.world,
               expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
-              mirror=args.mirror, loss=args.loss)
+              mirror=args.mirror, loss=args.loss, student=args.student)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2

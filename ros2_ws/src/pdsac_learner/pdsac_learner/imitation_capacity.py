@@ -3,7 +3,7 @@
     python -m pdsac_learner.imitation_capacity --out DIR H1,H2 [H1,H2 ...] [--epochs 10] [--seed 0]
 
 Fresh students of the given hidden sizes fit to a DAgger run's DIR/frames.npz for `epochs` passes
-(imitation.fit), holding out every tenth block of BLOCK consecutive frames (whole flights,
+(imitation_fit.fit), holding out every tenth block of BLOCK consecutive frames (whole flights,
 mostly: no near-copies of a held-out frame in the fit), each one's fit and held-out errors, per
 action dimension too, written to DIR/capacity.csv: how much of the student's error a bigger
 network removes, and how much no function of the observation can (docs/experiments.md E26).
@@ -21,7 +21,8 @@ import numpy as np
 
 from pdsac_learner.atomic import write_csv_atomic
 from pdsac_learner.evaluation.trials import one_line
-from pdsac_learner.imitation import ImitationError, fit
+from pdsac_learner.imitation import ImitationError
+from pdsac_learner.imitation_fit import fit
 
 BLOCK = 1000  # frames per block of the split (about seven flights)
 FIELDS = ("hidden", "parameters", "fit_frames", "heldout_frames", "epochs", "fit_loss",

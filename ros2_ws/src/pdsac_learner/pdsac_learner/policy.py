@@ -8,6 +8,11 @@ API:
         .sample(obs) -> (action, log_prob)             reparameterised, action in (-1, 1)
         .deterministic(obs) -> tanh(mean)              the evaluation action
         .act(obs_np, deterministic=False) -> np.float32 action(s) in [-1, 1], no gradients
+    RecurrentPolicy(obs_dim, act_dim, hidden=128, encoder=256)  a deterministic student with
+        a memory (pdsac_learner.imitation --student gru): encoder MLP -> GRU -> head on the GRU
+        state and the encoding, tanh; .forward(obs[B, T, obs], state) -> (action, state),
+        .reset() at an episode's start, .act(obs_np) one step with the kept state
+    build_policy(architecture) -> the untrained policy of policy_architecture's dict
     policy_architecture(policy) -> dict                what must match for weights to load
     flatten_policy(policy) -> (architecture_json: str, data: np.float32[])
     load_flat(policy, architecture_json, data)         raises ArchitectureMismatch
@@ -82,7 +87,59 @@ class GaussianPolicy(nn.Module):
         return action.numpy()
 
 
-def policy_architecture(policy: GaussianPolicy) -> dict:
+class RecurrentPolicy(nn.Module):
+    """a = tanh(head([GRU(enc(o_1..o_t)), enc(o_t)])): a deterministic policy that remembers what
+    it saw earlier in the episode. The head sees the encoding of this step too, so the memory
+    adds to a reactive policy rather than replacing it. Not a SAC policy (no log-probability);
+    pdsac_learner.imitation fits it to the expert's labels along whole flights."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden: int = 128, encoder: int = 256) -> None:
+        super().__init__()
+        self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
+        self.hidden_size, self.encoder_size = int(hidden), int(encoder)
+        self.encoder = nn.Sequential(nn.Linear(self.obs_dim, self.encoder_size), nn.ReLU(),
+                                     nn.Linear(self.encoder_size, self.hidden_size), nn.ReLU())
+        self.gru = nn.GRU(self.hidden_size, self.hidden_size, batch_first=True)
+        self.head = mlp(2 * self.hidden_size, [self.encoder_size], self.act_dim)
+        self.state: torch.Tensor | None = None  # act()'s memory; None: an episode's start
+
+    def forward(self, obs: torch.Tensor, state: torch.Tensor | None = None
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+        """obs [B, T, obs_dim] (from each sequence's start, or continuing `state` [1, B, hidden])
+        -> (actions [B, T, act_dim] in (-1, 1), the state after step T)."""
+        enc = self.encoder(obs)
+        out, state = self.gru(enc, state)
+        return torch.tanh(self.head(torch.cat([out, enc], dim=-1))), state
+
+    def reset(self) -> None:
+        self.state = None
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """The action for one observation [obs_dim] (or one step of a batch [N, obs_dim]),
+        carrying the state from the step before; reset() between episodes."""
+        obs_t = torch.as_tensor(np.asarray(obs, dtype=np.float32))
+        batch = obs_t.reshape(-1, 1, self.obs_dim)
+        if self.state is not None and self.state.shape[1] != batch.shape[0]:
+            raise ValueError(f"RecurrentPolicy holds the state of {self.state.shape[1]} "
+                             f"episode(s), got {batch.shape[0]} observation(s): reset() first")
+        action, self.state = self(batch, self.state)
+        return action.reshape(*obs_t.shape[:-1], self.act_dim).numpy()
+
+
+def build_policy(arch: dict) -> nn.Module:
+    """The (untrained) policy of an architecture dict (policy_architecture's)."""
+    if arch.get("type", "GaussianPolicy") == "RecurrentPolicy":
+        return RecurrentPolicy(arch["obs_dim"], arch["act_dim"], arch["hidden"], arch["encoder"])
+    return GaussianPolicy(arch["obs_dim"], arch["act_dim"], arch["hidden"], arch["log_std_min"],
+                          arch["log_std_max"])
+
+
+def policy_architecture(policy: GaussianPolicy | RecurrentPolicy) -> dict:
+    if isinstance(policy, RecurrentPolicy):
+        return {"type": "RecurrentPolicy", "obs_dim": policy.obs_dim,
+                "act_dim": policy.act_dim, "hidden": policy.hidden_size,
+                "encoder": policy.encoder_size}
     return {
         "type": "GaussianPolicy",
         "obs_dim": policy.obs_dim,

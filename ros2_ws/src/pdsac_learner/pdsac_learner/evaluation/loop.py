@@ -66,9 +66,12 @@ def run_trial(sim, task, policy: Policy, trial: Trial) -> tuple[TrialResult, Tra
     """One episode: reset to the world's start with the trial's goal and seed, then act until
     the task says the episode ended. Returns the accounting and the trajectory. A privileged
     policy (one with see_frame, evaluation.expert) is shown each frame, the goal and the task
-    before it acts; every other policy sees the observation alone."""
+    before it acts; every other policy sees the observation alone. A policy with reset() (a
+    recurrent one) is reset first."""
     goal = np.asarray(trial.target, dtype=np.float64)
     see_frame = getattr(policy, "see_frame", None)
+    if callable(getattr(policy, "reset", None)):
+        policy.reset()
     frames = [sim.reset(trial)]
     prev_action = np.zeros(task.act_dim, dtype=np.float32)
     actions, cmds, total = [], [], 0.0

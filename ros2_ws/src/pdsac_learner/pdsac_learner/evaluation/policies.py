@@ -1,5 +1,6 @@
-"""What evaluation flies: any callable obs -> action (Policy), or a learner checkpoint's
-deterministic policy (CheckpointPolicy: tanh of the Gaussian mean).
+"""What evaluation flies: any callable obs -> action (Policy; one with reset() is told when an
+episode starts), or a learner checkpoint's deterministic policy (CheckpointPolicy: tanh of the
+Gaussian mean, or a recurrent student's action, its memory reset at each episode's start).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ class CheckpointPolicy:
 
     def __init__(self, path: str | Path, obs_dim: int | None = None, act_dim: int = 3):
         from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
-        from pdsac_learner.policy import GaussianPolicy
+        from pdsac_learner.policy import build_policy
 
         self.path = Path(path)
         try:
@@ -33,8 +34,7 @@ class CheckpointPolicy:
             raise EvaluationError(one_line(err)) from None
         try:
             arch = payload["architecture"]["policy"]
-            self.policy = GaussianPolicy(arch["obs_dim"], arch["act_dim"], arch["hidden"],
-                                         arch["log_std_min"], arch["log_std_max"])
+            self.policy = build_policy(arch)
         except (KeyError, TypeError, ValueError) as err:
             raise EvaluationError(
                 f"checkpoint {self.path} has no usable policy architecture ({one_line(err)})"
@@ -57,6 +57,13 @@ class CheckpointPolicy:
         self.config = payload.get("config", {})
         self.extra = payload.get("extra", {})
         self.updates = int(payload.get("agent", {}).get("updates", 0))
+
+        self.recurrent = hasattr(self.policy, "reset")  # policy.RecurrentPolicy
+
+    def reset(self) -> None:
+        """An episode starts: a recurrent policy forgets (evaluation.loop.run_trial calls it)."""
+        if self.recurrent:
+            self.policy.reset()
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.policy.act(obs, deterministic=True)

@@ -1,0 +1,91 @@
+"""The fits of pdsac_learner.imitation (DAgger): a student to the expert's labels, frame by frame
+(the method's reactive policy) or flight by flight (policy.RecurrentPolicy), and the mirror
+images of the frames. Torch and numpy only.
+
+    fit(policy, observations, labels, epochs, generator, loss="mse") -> last pass's mean loss
+    fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse")
+    fit_batches(lengths, frames, student) -> optimiser steps per pass
+    mirrored(observations, labels, mirror) -> the frames followed by their mirror images
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+LR = 1e-3
+BATCH = 512  # frames per batch of the reactive student's fit
+SEQUENCES = 8  # flights per batch of the recurrent student's fit (about 1500 frames)
+
+LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
+
+
+def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator,
+        loss_name: str = "mse") -> float:
+    """epochs passes of Adam over the aggregate; the last pass's mean loss (LOSSES)."""
+    import torch
+
+    x, y = torch.as_tensor(observations), torch.as_tensor(labels)
+    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    loss_sum = 0.0
+    for _ in range(epochs):
+        order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
+        for first in range(0, len(x), BATCH):
+            idx = order[first:first + BATCH]
+            err = policy.deterministic(x[idx]) - y[idx]
+            loss = (err.abs() if loss_name == "l1" else err.square()).sum(-1).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            loss_sum += float(loss.detach()) * len(idx)
+    return loss_sum / max(len(x), 1)
+
+
+def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
+                  epochs: int, generator, loss_name: str = "mse") -> float:
+    """fit for a recurrent policy: each batch is SEQUENCES whole flights (lengths: their frame
+    counts, in order), padded to the longest and run from the flight's start, the loss averaged
+    over the real frames. The flights are grouped by length (little padding) and the groups
+    shuffled each pass. The last pass's mean loss."""
+    import torch
+
+    ends = np.cumsum(lengths)
+    flights = [(int(e - n), int(n)) for e, n in zip(ends, lengths, strict=True) if n > 0]
+    by_length = sorted(range(len(flights)), key=lambda i: flights[i][1])
+    groups = [by_length[i:i + SEQUENCES] for i in range(0, len(by_length), SEQUENCES)]
+    x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
+    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    loss_sum, frames = 0.0, 0
+    for _ in range(epochs):
+        loss_sum, frames = 0.0, 0
+        for g in torch.randperm(len(groups), generator=generator).tolist():
+            batch = [flights[i] for i in groups[g]]
+            longest = max(n for _, n in batch)
+            x = x_all.new_zeros(len(batch), longest, x_all.shape[1])
+            y = y_all.new_zeros(len(batch), longest, y_all.shape[1])
+            mask = x_all.new_zeros(len(batch), longest)
+            for j, (first, n) in enumerate(batch):
+                x[j, :n], y[j, :n], mask[j, :n] = x_all[first:first + n], y_all[first:first + n], 1
+            err = policy(x)[0] - y
+            per_frame = (err.abs() if loss_name == "l1" else err.square()).sum(-1)
+            n_real = mask.sum()
+            loss = (per_frame * mask).sum() / n_real
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            loss_sum += float(loss.detach()) * float(n_real)
+            frames += int(n_real)
+    return loss_sum / max(frames, 1)
+
+
+def fit_batches(lengths: np.ndarray, frames: int, student: str) -> int:
+    """The optimiser steps of one pass (the agent's update counter)."""
+    if student == "gru":
+        return -(-int((lengths > 0).sum()) // SEQUENCES)
+    return -(-frames // BATCH)
+
+
+def mirrored(observations: np.ndarray, labels: np.ndarray, mirror) -> tuple:
+    """The frames followed by their mirror images (mirror: NavTask.mirror())."""
+    index, obs_sign, act_sign = mirror
+    return (np.concatenate([observations, observations[:, index] * obs_sign]),
+            np.concatenate([labels, labels * act_sign]))
