@@ -250,7 +250,7 @@ def test_a_recurrent_student_remembers_what_a_reactive_one_cannot():
     from pdsac_learner.policy import GaussianPolicy, RecurrentPolicy
 
     rng = np.random.default_rng(0)
-    flights, steps = 64, 20
+    flights, steps = 32, 12  # small: about 8 s here (a loaded CI machine may take 10 x)
     cue = rng.choice([-1.0, 1.0], flights).astype(np.float32)
     x = np.zeros((flights * steps, 26), dtype=np.float32)
     x[::steps, 0] = cue  # the first frame of each flight
@@ -258,11 +258,11 @@ def test_a_recurrent_student_remembers_what_a_reactive_one_cannot():
     y[:, 1] = np.repeat(cue, steps) * 0.9
     lengths = np.full(flights, steps, dtype=np.int64)
     torch.manual_seed(0)
-    gru = RecurrentPolicy(26, 3, hidden=32, encoder=32)
-    loss = imitation_fit.fit_sequences(gru, x, y, lengths, 150, torch.Generator().manual_seed(0))
+    gru = RecurrentPolicy(26, 3, hidden=16, encoder=16)
+    loss = imitation_fit.fit_sequences(gru, x, y, lengths, 100, torch.Generator().manual_seed(0))
     mlp = GaussianPolicy(26, 3, [32, 32])
-    reactive = imitation_fit.fit(mlp, x, y, 150, torch.Generator().manual_seed(0))
-    assert loss < 0.05 and reactive > 0.6, (loss, reactive)  # 0.81 * 19/20: the frames after
+    reactive = imitation_fit.fit(mlp, x, y, 100, torch.Generator().manual_seed(0))
+    assert loss < 0.05 and reactive > 0.6, (loss, reactive)  # 0.81 * 11/12: the frames after
     gru.reset()  # flown step by step, as the suite flies it: the last step turns the cue's way
     turns = [gru.act(x[i])[1] for i in range(steps)]
     assert np.sign(turns[-1]) == cue[0] and abs(turns[-1]) > 0.7, turns
