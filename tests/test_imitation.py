@@ -13,6 +13,18 @@ import pytest
 from pdsac_learner import imitation, imitation_capacity, imitation_fit
 
 
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """As `python -m pdsac_learner.imitation` runs (torch_threads): on a loaded machine two
+    threads per fit contend with the other jobs for the same cores and run several times slower."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
 def _rows(out):
     with (out / "imitation.csv").open() as f:
         return list(csv.DictReader(f))
@@ -278,16 +290,16 @@ def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
     from pdsac_learner.export import ExportError, build_metadata
 
     out = tmp_path / "gru"
-    imitation.train(out, seed=0, n_rooms=2, episodes=2, iterations=2, epochs=1, mirror=True,
+    imitation.train(out, seed=0, n_rooms=2, episodes=1, iterations=2, epochs=1, mirror=True,
                     student="gru", echo=lambda text: None)
     rows = _rows(out)
     with np.load(out / "frames.npz") as data:
         lengths = data["lengths"]
-        assert len(lengths) == 8 and lengths.sum() == int(rows[1]["frames"])
+        assert len(lengths) == 4 and lengths.sum() == int(rows[1]["frames"])
         assert len(data["observations"]) == int(rows[1]["frames"])
     ckpt = load_checkpoint(out / "checkpoints" / "ckpt_1.pt")
     assert ckpt["architecture"]["policy"]["type"] == "RecurrentPolicy"
-    assert ckpt["agent"]["updates"] == -(-2 * 4 // imitation_fit.SEQUENCES) + -(-2 * 8 //
+    assert ckpt["agent"]["updates"] == -(-2 * 2 // imitation_fit.SEQUENCES) + -(-2 * 4 //
                                                                            imitation_fit.SEQUENCES)
     policy = CheckpointPolicy(out / "checkpoints" / "ckpt_1.pt", 26, 3)
     obs = np.full(26, 0.5, dtype=np.float32)
@@ -317,14 +329,14 @@ def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
     import shutil
 
     shutil.copytree(out, again)
-    imitation.train(again, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1, mirror=True,
+    imitation.train(again, seed=0, n_rooms=2, episodes=1, iterations=3, epochs=1, mirror=True,
                     student="gru", echo=lambda text: None)
     whole = tmp_path / "whole"
-    imitation.train(whole, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1, mirror=True,
+    imitation.train(whole, seed=0, n_rooms=2, episodes=1, iterations=3, epochs=1, mirror=True,
                     student="gru", echo=lambda text: None)
     a, b = (load_checkpoint(d / "checkpoints" / "ckpt_2.pt")["agent"]["policy"]
             for d in (whole, again))
     assert all(torch.equal(a[k], b[k]) for k in a)
     with pytest.raises(imitation.ImitationError, match="other arguments"):
-        imitation.train(again, seed=0, n_rooms=2, episodes=2, iterations=3, epochs=1,
+        imitation.train(again, seed=0, n_rooms=2, episodes=1, iterations=3, epochs=1,
                         mirror=True, echo=lambda text: None)  # the mlp student: another run
