@@ -40,6 +40,28 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
     return loss_sum / max(len(x), 1)
 
 
+def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray) -> list:
+    """The flights (lengths: their frame counts, in order) sorted by length into groups of
+    SEQUENCES, each padded to its longest once: [(x [B, T, obs], y [B, T, act], mask [B, T])]."""
+    import torch
+
+    ends = np.cumsum(lengths)
+    flights = sorted(((int(n), int(e - n)) for e, n in zip(ends, lengths, strict=True) if n > 0),
+                     key=lambda flight: flight[0])  # stable: equal lengths keep their order
+    x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
+    groups = []
+    for i in range(0, len(flights), SEQUENCES):
+        batch = flights[i:i + SEQUENCES]
+        longest = batch[-1][0]
+        x = x_all.new_zeros(len(batch), longest, x_all.shape[1])
+        y = y_all.new_zeros(len(batch), longest, y_all.shape[1])
+        mask = x_all.new_zeros(len(batch), longest)
+        for j, (n, first) in enumerate(batch):
+            x[j, :n], y[j, :n], mask[j, :n] = x_all[first:first + n], y_all[first:first + n], 1
+        groups.append((x, y, mask))
+    return groups
+
+
 def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
                   epochs: int, generator, loss_name: str = "mse") -> float:
     """fit for a recurrent policy: each batch is SEQUENCES whole flights (lengths: their frame
@@ -48,23 +70,13 @@ def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths:
     shuffled each pass. The last pass's mean loss."""
     import torch
 
-    ends = np.cumsum(lengths)
-    flights = [(int(e - n), int(n)) for e, n in zip(ends, lengths, strict=True) if n > 0]
-    by_length = sorted(range(len(flights)), key=lambda i: flights[i][1])
-    groups = [by_length[i:i + SEQUENCES] for i in range(0, len(by_length), SEQUENCES)]
-    x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
+    groups = _padded_groups(observations, labels, lengths)
     opt = torch.optim.Adam(policy.parameters(), lr=LR)
     loss_sum, frames = 0.0, 0
     for _ in range(epochs):
         loss_sum, frames = 0.0, 0
         for g in torch.randperm(len(groups), generator=generator).tolist():
-            batch = [flights[i] for i in groups[g]]
-            longest = max(n for _, n in batch)
-            x = x_all.new_zeros(len(batch), longest, x_all.shape[1])
-            y = y_all.new_zeros(len(batch), longest, y_all.shape[1])
-            mask = x_all.new_zeros(len(batch), longest)
-            for j, (first, n) in enumerate(batch):
-                x[j, :n], y[j, :n], mask[j, :n] = x_all[first:first + n], y_all[first:first + n], 1
+            x, y, mask = groups[g]
             err = policy(x)[0] - y
             per_frame = (err.abs() if loss_name == "l1" else err.square()).sum(-1)
             n_real = mask.sum()

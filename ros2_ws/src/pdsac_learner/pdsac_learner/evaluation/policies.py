@@ -25,7 +25,7 @@ class CheckpointPolicy:
 
     def __init__(self, path: str | Path, obs_dim: int | None = None, act_dim: int = 3):
         from pdsac_learner.checkpoint import CheckpointError, load_checkpoint
-        from pdsac_learner.policy import build_policy
+        from pdsac_learner.policy import RecurrentPolicy, build_policy
 
         self.path = Path(path)
         try:
@@ -57,8 +57,7 @@ class CheckpointPolicy:
         self.config = payload.get("config", {})
         self.extra = payload.get("extra", {})
         self.updates = int(payload.get("agent", {}).get("updates", 0))
-
-        self.recurrent = hasattr(self.policy, "reset")  # policy.RecurrentPolicy
+        self.recurrent = isinstance(self.policy, RecurrentPolicy)
 
     def reset(self) -> None:
         """An episode starts: a recurrent policy forgets (evaluation.loop.run_trial calls it)."""
