@@ -283,11 +283,11 @@ def test_a_recurrent_student_remembers_what_a_reactive_one_cannot():
 def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
     """--student gru: frames.npz keeps each flight's length; the checkpoints hold a
     RecurrentPolicy that the suite's CheckpointPolicy flies with a memory, reset between
-    episodes (run_trial); a rerun continues it exactly; export refuses it in one line."""
+    episodes (run_trial); a rerun continues it exactly; export writes its memory."""
     import torch
     from pdsac_learner.checkpoint import load_checkpoint
     from pdsac_learner.evaluation.policies import CheckpointPolicy
-    from pdsac_learner.export import ExportError, build_metadata
+    from pdsac_learner.export import build_metadata
 
     out = tmp_path / "gru"
     imitation.train(out, seed=0, n_rooms=2, episodes=1, iterations=2, epochs=1, mirror=True,
@@ -307,8 +307,8 @@ def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
     assert policy.recurrent and not np.allclose(first, second)  # it remembers the first call
     policy.reset()
     np.testing.assert_array_equal(policy(obs), first)
-    with pytest.raises(ExportError, match="recurrent student"):
-        build_metadata(out / "checkpoints" / "ckpt_1.pt")
+    meta, _ = build_metadata(out / "checkpoints" / "ckpt_1.pt")  # export keeps its memory
+    assert (meta["version"], meta["memory"]["shape"]) == (2, [1, 128])
     # the same suite entry twice: identical (each episode starts from a reset memory)
     from pdsac_learner.evaluation.backends import InProcessSim
     from pdsac_learner.evaluation.loop import run_trial

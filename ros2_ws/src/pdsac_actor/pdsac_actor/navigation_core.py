@@ -4,7 +4,8 @@ API:
     NavigationCore(task, policy, observation, control_rate, stale_timeout=0.5, speed_scale=1.0)
         task: hydrone_sim.task.NavTask of the policy's training (observe, outcome, action_to_cmd:
         the very code the policy was trained and evaluated with, so arrival, collision and
-        timeout cannot disagree with training); policy: obs -> action in [-1, 1]^3;
+        timeout cannot disagree with training); policy: obs -> action in [-1, 1]^3 (one
+        with reset(), such as a recurrent policy, is reset at each goal's start);
         observation: the metadata's "observation" dict (lidar fan of the training).
       check_scan(n, angle_min, angle_increment) raises ScanMismatch (one line)
       on_scan(ranges, stamp, now) / on_odom(position, quaternion, stamp, now) /
@@ -100,6 +101,7 @@ class NavigationCore:
         if not control_rate > 0.0:
             raise ValueError(f"control_rate must be > 0, got {control_rate}")
         self.task, self.policy, self.observation = task, policy, observation
+        self._reset = getattr(policy, "reset", None)
         self.period = 1.0 / control_rate
         self.stale_timeout, self.speed_scale = float(stale_timeout), float(speed_scale)
         self.n_vertical = task.n_ranges - task.n_beams
@@ -188,6 +190,8 @@ class NavigationCore:
         out = self._end_active("aborted", "preempted by a new goal", now)
         goal_id, self._next_id = self._next_id, self._next_id + 1
         self._goal = _Goal(goal_id, target, now, np.zeros(self.task.act_dim, dtype=np.float32))
+        if self._reset is not None:  # a goal is an episode: a memory starts empty, as trained
+            self._reset()
         return goal_id, out
 
     def cancel(self, goal_id: int, now: float) -> Output:

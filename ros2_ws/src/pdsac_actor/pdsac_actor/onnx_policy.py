@@ -5,7 +5,9 @@ API:
     load_policy(path, sim_config=None) -> LoadedPolicy(policy, meta, task, kind)
         path ending in .onnx: OnnxPolicy, meta from the file's metadata; anything else: a
         checkpoint (torch), meta from pdsac_learner.export.build_metadata(path, sim_config).
-    OnnxPolicy(path): __call__(obs float32[obs_dim]) -> float32[act_dim]; .meta (dict).
+    OnnxPolicy(path): __call__(obs float32[obs_dim]) -> float32[act_dim]; .meta (dict);
+        .recurrent: the file has a memory (metadata version 2), carried from call to call;
+        reset() at each episode's (goal's) start zeros it (a feed-forward file: no-op).
     task_from_metadata(meta) -> NavTask: the task the policy was trained with.
     PolicyLoadError(ValueError): one-line reason (missing, corrupt, foreign or wrong version).
 
@@ -20,7 +22,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-from pdsac_learner.export import FORMAT, METADATA_KEY, VERSION
+from pdsac_learner.export import FORMAT, METADATA_KEY, READABLE_VERSIONS
 
 
 class PolicyLoadError(ValueError):
@@ -76,19 +78,45 @@ class OnnxPolicy:
         if not isinstance(self.meta, dict) or self.meta.get("format") != FORMAT:
             raise PolicyLoadError(f"{self.path} has no Hydrone policy metadata (not written by "
                                   "pdsac_learner.export)")
-        if self.meta.get("version") != VERSION:
+        if self.meta.get("version") not in READABLE_VERSIONS:
+            readable = " and ".join(str(v) for v in READABLE_VERSIONS)
             raise PolicyLoadError(f"{self.path} has policy metadata version "
-                                  f"{self.meta.get('version')}, this code reads {VERSION}")
+                                  f"{self.meta.get('version')}, this code reads {readable}")
         self.input = self.session.get_inputs()[0].name
         self.obs_dim, self.act_dim = int(self.meta["obs_dim"]), int(self.meta["act_dim"])
         self._batch = np.zeros((1, self.obs_dim), dtype=np.float32)
+        self.memory = self.meta.get("memory")
+        self.recurrent = bool(self.memory)
+        self._state = None  # the memory's state float32[1, batch, hidden]; None: zeros
+        if self.recurrent:
+            names = {i.name for i in self.session.get_inputs()}
+            if self.memory.get("input") not in names:
+                raise PolicyLoadError(f"{self.path}: its metadata names the state input "
+                                      f"{self.memory.get('input')!r}, the graph has "
+                                      f"{sorted(names)}")
+            self._outputs = ["action", self.memory["output"]]
+
+    def reset(self) -> None:
+        """An episode starts: the memory forgets (zeros, as in training)."""
+        self._state = None
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs, dtype=np.float32)
-        if obs.ndim == 1:
+        single = obs.ndim == 1
+        if single:
             self._batch[0] = obs
-            return self.session.run(None, {self.input: self._batch})[0][0]
-        return self.session.run(None, {self.input: obs})[0]
+            obs = self._batch
+        if not self.recurrent:
+            action = self.session.run(None, {self.input: obs})[0]
+            return action[0] if single else action
+        if self._state is None or self._state.shape[1] != len(obs):
+            if self._state is not None:
+                raise ValueError(f"{self.path} holds the memory of {self._state.shape[1]} "
+                                 f"episode(s), got {len(obs)} observation(s): reset() first")
+            self._state = np.zeros((1, len(obs), self.memory["shape"][1]), dtype=np.float32)
+        action, self._state = self.session.run(
+            self._outputs, {self.input: obs, self.memory["input"]: self._state})
+        return action[0] if single else action
 
 
 class LoadedPolicy(NamedTuple):

@@ -256,6 +256,35 @@ def test_a_new_goal_preempts_the_running_one_and_cancel_stops_the_drone():
         core.set_goal([np.nan, 0.0, 1.0], 0.6)
 
 
+class Remembering:
+    """A policy with a memory: its action grows with the steps since its last reset()."""
+
+    def __init__(self) -> None:
+        self.steps, self.resets = 0, 0
+
+    def reset(self) -> None:
+        self.steps, self.resets = 0, self.resets + 1
+
+    def __call__(self, obs):
+        self.steps += 1
+        return np.array([0.1 * self.steps, 0.0, 0.0], dtype=np.float32)
+
+
+def test_each_goal_starts_a_policy_with_a_memory_from_empty():
+    """A recurrent policy (OnnxPolicy of a version-2 file) is reset at each goal's start, so
+    every goal is flown as the episodes it was trained on, preempted or not."""
+    policy = Remembering()
+    core, _ = make_core(policy)
+    firsts = []
+    for k, t in enumerate((0.0, 1.0, 2.0)):
+        core.set_goal([3.0, 3.0, 1.5], t)
+        _, out = frame(core, t + 0.1, stamp=t + 0.1)
+        firsts.append(out.cmd.copy())
+        frame(core, t + 0.3, stamp=t + 0.3)  # one more step: the memory moves on
+        assert policy.resets == k + 1
+    assert all(np.array_equal(c, firsts[0]) for c in firsts)
+
+
 def test_shutdown_commands_zero_and_aborts():
     core, _ = make_core()
     assert np.array_equal(core.shutdown(0.0).cmd, np.zeros(3))  # even without a goal

@@ -8,11 +8,17 @@ robot needs to feed it inside the file.
 
 The graph: input `obs` float32[batch, obs_dim] -> output `action` float32[batch, act_dim] in
 [-1, 1], order [linear_x, angular_z, linear_z] (hydrone_sim.task), made by torch.onnx's
-TorchScript exporter (dynamo=False: the dynamo exporter needs onnxscript, and an MLP gains
-nothing from it). The metadata is one JSON document in the model's metadata_props under
+TorchScript exporter (dynamo=False: the dynamo exporter needs onnxscript, and these small
+networks gain nothing from it). A recurrent student (imitation --student gru) adds its memory
+as an input and an output: `state` float32[1, batch, hidden] in, `state_out` out; zeros at
+each episode's (goal's) start, then each call's state_out fed back (pdsac_actor.onnx_policy
+does both). The metadata is one JSON document in the model's metadata_props under
 METADATA_KEY (onnxruntime: session.get_modelmeta().custom_metadata_map):
 
-    format, version          "hydrone-policy", 1
+    format, version          "hydrone-policy"; 1, or 2 for a recurrent policy (so a reader
+                             of version 1, which would feed no state, refuses it)
+    memory                   version 2 only: input, output (the state's names), shape
+                             [1, hidden] (per batch row: [1, batch, hidden]), initial "zeros"
     obs_dim, act_dim
     observation              n_beams, fov, angle_min, angle_increment (the lidar fan, as
                              hydrone_sim.physics lays it out), range_min, range_max,
@@ -53,7 +59,10 @@ from pdsac_learner.run_dir import default_sim_config
 
 METADATA_KEY = "hydrone_policy"
 FORMAT = "hydrone-policy"
-VERSION = 1
+VERSION = 1  # feed-forward files
+VERSION_RECURRENT = 2  # files with a memory ("memory" in the metadata)
+READABLE_VERSIONS = (VERSION, VERSION_RECURRENT)
+STATE_INPUT, STATE_OUTPUT = "state", "state_out"
 OPSET = 17
 ACTION_ORDER = ("linear_x", "angular_z", "linear_z")
 
@@ -118,9 +127,6 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
         policy = CheckpointPolicy(checkpoint)
     except EvaluationError as err:
         raise ExportError(str(err)) from None
-    if policy.recurrent:  # the graph and the navigator carry no memory between calls
-        raise ExportError(f"checkpoint {checkpoint} holds a recurrent student (imitation "
-                          f"--student gru): export writes feed-forward policies only")
     source = Path(sim_config).expanduser() if sim_config else default_sim_config(checkpoint)
     world = policy.config.get("world") or policy.extra.get("world") or "env1"
     try:
@@ -137,7 +143,7 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
     extra = policy.extra
     meta = {
         "format": FORMAT,
-        "version": VERSION,
+        "version": VERSION_RECURRENT if policy.recurrent else VERSION,
         "obs_dim": task.obs_dim,
         "act_dim": task.act_dim,
         "observation": {
@@ -170,12 +176,28 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
             "checkpoint_sha256": _sha256(checkpoint),
         },
     }
+    if policy.recurrent:
+        meta["memory"] = {"input": STATE_INPUT, "output": STATE_OUTPUT,
+                          "shape": [1, policy.policy.hidden_size], "initial": "zeros"}
     return meta, policy
 
 
 def deterministic_module(policy):
-    """The torch module obs -> tanh(mean(obs)) (GaussianPolicy.deterministic) to export."""
+    """The torch module obs -> tanh(mean(obs)) (GaussianPolicy.deterministic) to export, or for
+    a RecurrentPolicy (obs, state) -> (action, state_out), one step."""
     from torch import nn
+
+    if hasattr(policy, "gru"):
+        class RecurrentStep(nn.Module):
+            def __init__(self) -> None:
+                super().__init__()
+                self.policy = policy
+
+            def forward(self, obs, state):
+                action, state = self.policy(obs.unsqueeze(1), state)
+                return action.squeeze(1), state
+
+        return RecurrentStep().eval()
 
     class DeterministicActor(nn.Module):
         def __init__(self) -> None:
@@ -196,17 +218,28 @@ def onnx_bytes(policy, meta: dict) -> bytes:
     import torch
 
     actor = deterministic_module(policy)
+    args, names, outputs = (torch.zeros(1, policy.obs_dim),), ["obs"], ["action"]
+    axes = {"obs": {0: "batch"}, "action": {0: "batch"}}
+    memory = meta.get("memory")
+    if memory:
+        args += (torch.zeros(1, 1, memory["shape"][1]),)
+        names.append(STATE_INPUT)
+        outputs.append(STATE_OUTPUT)
+        axes.update({STATE_INPUT: {1: "batch"}, STATE_OUTPUT: {1: "batch"}})
     buf = io.BytesIO()
     with warnings.catch_warnings():  # the TorchScript exporter's deprecation notice
         warnings.simplefilter("ignore")
-        torch.onnx.export(actor, (torch.zeros(1, policy.obs_dim),), buf, dynamo=False,
-                          input_names=["obs"], output_names=["action"], opset_version=OPSET,
-                          dynamic_axes={"obs": {0: "batch"}, "action": {0: "batch"}})
+        torch.onnx.export(actor, args, buf, dynamo=False, input_names=names,
+                          output_names=outputs, opset_version=OPSET, dynamic_axes=axes)
     model = onnx.load_from_string(buf.getvalue())
     model.producer_name = "pdsac_learner.export"
     model.doc_string = ("Hydrone PDSAC deterministic policy: obs float32[batch, obs_dim] -> "
-                        "action float32[batch, act_dim] in [-1, 1]; metadata_props "
-                        f"'{METADATA_KEY}' holds the observation layout and task (JSON).")
+                        "action float32[batch, act_dim] in [-1, 1]"
+                        + (f"; memory {STATE_INPUT} -> {STATE_OUTPUT} float32[1, batch, "
+                           f"{memory['shape'][1]}], zeros at each episode's start"
+                           if memory else "")
+                        + f"; metadata_props '{METADATA_KEY}' holds the observation layout "
+                        "and task (JSON).")
     entry = model.metadata_props.add()
     entry.key, entry.value = METADATA_KEY, json.dumps(meta, sort_keys=True)
     onnx.checker.check_model(model)
@@ -267,7 +300,8 @@ def run(params: dict) -> int:
           f"rad, vertical {str(obs['vertical_rangefinders']).lower()}, prev action "
           f"{str(obs['include_prev_action']).lower()}, altitude "
           f"{str(obs['observe_altitude']).lower()}, scans {obs['scan_history']}), act_dim "
-          f"{meta['act_dim']}, "
+          f"{meta['act_dim']}, " + (f"memory {meta['memory']['shape'][1]}, "
+                                    if "memory" in meta else "") +
           f"{meta['training']['updates']} updates, task from {meta['task_source']}")
     return 0
 

@@ -52,6 +52,48 @@ def test_onnxruntime_matches_torch_on_10000_observations(trained_like, tmp_path)
     assert np.abs(session.run(None, {"obs": obs[:1]})[0] - theirs[:1]).max() < 1e-5
 
 
+def test_a_recurrent_student_exports_its_memory_as_an_input_and_an_output(tmp_path):
+    """imitation --student gru: version 2, the state in and out; onnxruntime step by step (the
+    navigator's OnnxPolicy) gives torch's actions along a whole flight, reset between flights,
+    and a batch of flights at once gives the same as one at a time."""
+    from pdsac_actor.onnx_policy import OnnxPolicy
+    from pdsac_learner.policy import RecurrentPolicy
+
+    torch.manual_seed(4)
+    agent = Agent(load_config("pdsac-p"), 26, 3)
+    agent.policy = RecurrentPolicy(26, 3)
+    with torch.no_grad():  # larger weights: a state that matters and saturated actions
+        for p in agent.policy.parameters():
+            p.mul_(3.0)
+    ckpt = save_checkpoint(tmp_path / "checkpoints" / "ckpt_4.pt", agent, {"method": "dagger"})
+    out, meta = export_policy(ckpt, tmp_path / "gru.onnx")
+    assert meta["version"] == 2
+    assert meta["memory"] == {"input": "state", "output": "state_out", "shape": [1, 128],
+                              "initial": "zeros"}
+    onnx_policy, torch_policy = OnnxPolicy(out), CheckpointPolicy(ckpt)
+    assert onnx_policy.recurrent and torch_policy.recurrent
+    flights = np.random.default_rng(1).uniform(0.0, 1.0, (4, 40, 26)).astype(np.float32)
+    ours, theirs = np.empty((4, 40, 3), np.float32), np.empty((4, 40, 3), np.float32)
+    for f, flight in enumerate(flights):
+        onnx_policy.reset()
+        torch_policy.reset()
+        for t, obs in enumerate(flight):
+            ours[f, t], theirs[f, t] = onnx_policy(obs), torch_policy(obs)
+    assert np.abs(ours - theirs).max() < 1e-5
+    assert np.abs(theirs).max() > 0.99 and np.std(theirs, axis=(0, 1)).min() > 0.01
+    # the memory matters: the same observation twice in a row gives two actions
+    onnx_policy.reset()
+    first, second = onnx_policy(flights[0, 0]), onnx_policy(flights[0, 0])
+    assert np.abs(first - second).max() > 1e-3
+    onnx_policy.reset()
+    assert np.abs(onnx_policy(flights[0, 0]) - first).max() < 1e-6
+    onnx_policy.reset()  # four flights at once, one state row each
+    batched = np.stack([onnx_policy(flights[:, t]) for t in range(40)], axis=1)
+    assert np.abs(batched - theirs).max() < 1e-5
+    with pytest.raises(ValueError, match="reset"):
+        onnx_policy(flights[0, 0])
+
+
 def test_metadata_describes_the_observation_action_and_training(trained_like, tmp_path):
     out, _ = export_policy(trained_like, tmp_path / "policy.onnx")
     model = onnx.load(str(out))
