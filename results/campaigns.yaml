@@ -168,6 +168,28 @@ campaigns:
         python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation-more/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-more/eval/random/dagger/seed$s --label dagger-mirror-80rooms; done
+  - folder: imitation-gru
+    title: "DAgger from the privileged expert with mirror images and a recurrent (GRU) student, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E31)"
+    label: DAgger from the expert + mirror images, GRU student, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --out results/imitation-gru/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru/eval/random/dagger/seed$s --label dagger-mirror-gru; done
+  - folder: imitation-gru-longer
+    title: "DAgger from the privileged expert with mirror images and a GRU student, 6 iterations of 40 rooms x 25 flights: one more than E31 (issue 22; docs/experiments.md E32)"
+    label: DAgger from the expert + mirror images, GRU student, 6 iterations, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --iterations 6 --out results/imitation-gru-longer/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-longer/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
+        --out results/imitation-gru-longer/eval/random/dagger/seed$s --label dagger-mirror-gru-6it; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -267,3 +289,20 @@ comparisons:
     better: {folder: imitation-more, world: random, method: dagger, scored_in: env3, name: DAgger student + mirror images (80 rooms) trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
+  - title: DAgger with mirror images and a GRU student against the MLP student, generated rooms (issue 22)
+    better: {folder: imitation-gru, world: random, method: dagger, name: DAgger GRU student + mirror images}
+    worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
+  - title: DAgger with a GRU student on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + mirror images trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger with a GRU student on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + mirror images trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: DAgger with a GRU student for 6 iterations against 5, generated rooms (issue 22)
+    better: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+    worse: {folder: imitation-gru, world: random, method: dagger, name: DAgger GRU student 5 iterations}
+  - title: DAgger with a GRU student for 6 iterations against the MLP student on 80 rooms, generated rooms (issue 22)
+    better: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+    worse: {folder: imitation-more, world: random, method: dagger, name: DAgger student + mirror images (80 rooms)}
