@@ -187,7 +187,9 @@ def deterministic_module(policy):
     a RecurrentPolicy (obs, state) -> (action, state_out), one step."""
     from torch import nn
 
-    if hasattr(policy, "gru"):
+    from pdsac_learner.policy import RecurrentPolicy
+
+    if isinstance(policy, RecurrentPolicy):  # the test CheckpointPolicy.recurrent makes
         class RecurrentStep(nn.Module):
             def __init__(self) -> None:
                 super().__init__()
