@@ -22,6 +22,8 @@ API:
         randomisation, the protocol's), RUN_FIELDS (the rest: what it repeats of a run).
     episode_params(sim_config, rng=None) -> EpisodeParams(lidar_noise, lidar_dropout,
         cmd_noise, response_lag, drone_scale): one episode's domain randomisation.
+    lidar_fan(sim_config) -> (angle_min, angle_increment, beam angles float64[n]): the lidar's
+        geometry (the sim's and the collision monitor's).
 """
 
 from __future__ import annotations
@@ -155,6 +157,17 @@ def episode_params(cfg: SimConfig, rng: np.random.Generator | None = None) -> Ep
         cfg.response_lag + u[3] * cfg.randomize_response_lag,
         1.0 + (2.0 * u[4] - 1.0) * cfg.randomize_drone_size,
     )
+
+
+def lidar_fan(cfg: SimConfig) -> tuple[float, float, np.ndarray]:
+    """(angle_min, angle_increment, beam angles float64[n_beams]) in rad, counter-clockwise
+    from the body's +x (REP-103), centred on the heading; a full circle (fov = 2 pi) spaces
+    n_beams by fov / n, a fan by fov / (n - 1) so that both edges are beams."""
+    n = cfg.n_beams
+    full_circle = cfg.fov >= 2 * math.pi - 1e-9
+    increment = cfg.fov / n if full_circle else cfg.fov / max(n - 1, 1)
+    angle_min = -increment * (n - 1) / 2
+    return angle_min, increment, angle_min + increment * np.arange(n)
 
 
 def _field_table(cls: type) -> dict[str, tuple[type, str]]:

@@ -68,7 +68,7 @@ import math
 import numpy as np
 import pybullet as pb
 
-from hydrone_sim.config import EpisodeParams, SimConfig, episode_params
+from hydrone_sim.config import EpisodeParams, SimConfig, episode_params, lidar_fan
 from hydrone_sim.world import Box, World, rotation_from_quaternion
 
 Pose = tuple[np.ndarray, np.ndarray]
@@ -152,12 +152,8 @@ class DroneSim:
         self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
         self.reseed(seed)  # the drone's body and this episode's parameters
 
-        n = config.n_beams
-        full_circle = config.fov >= 2 * math.pi - 1e-9
-        self.angle_increment = config.fov / n if full_circle else config.fov / max(n - 1, 1)
-        self.angle_min = -self.angle_increment * (n - 1) / 2
-        self.angle_max = self.angle_min + self.angle_increment * (n - 1)
-        self.beam_angles = self.angle_min + self.angle_increment * np.arange(n)
+        self.angle_min, self.angle_increment, self.beam_angles = lidar_fan(config)
+        self.angle_max = float(self.beam_angles[-1])
         self._beam_ends = [  # body-frame (x, y) of each beam's end at range_max
             (math.cos(a) * config.range_max, math.sin(a) * config.range_max)
             for a in self.beam_angles.tolist()

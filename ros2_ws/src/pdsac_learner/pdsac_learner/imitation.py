@@ -6,7 +6,7 @@ the map. ROS-free and in process.
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
         [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
-        [--loss mse|l1] [--student mlp|gru]
+        [--loss mse|l1] [--student mlp|gru] [--monitor MARGIN]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -40,6 +40,11 @@ forward only; a turn proportional to the heading error), docs/worlds.md has what
 reset at each episode's start), fit along whole flights (batches of SEQUENCES flights, the loss
 averaged over their frames) instead of shuffled frames; the reactive student (mlp, the method's
 policy) stalls where its turn changes sign with its heading (docs/experiments.md E29).
+--monitor MARGIN (m): the student's flights go through hydrone_sim.monitor.CollisionMonitor (its
+forward command limited where the scan's outline would come nearer than collision_range +
+MARGIN), so a flight that would end at a collision goes on from the wall and the teacher
+labels how to get away from it; the labels stay the teacher's, unlimited. Score such a student
+with the same monitor (generalization --monitor MARGIN).
 `python -m pdsac_learner.imitation_capacity --out DIR 256,256 512,512,512` fits fresh students of
 those sizes to DIR/frames.npz and scores them on held-out flights (DIR/capacity.csv).
 Bad input: one line, exit 2. Score a checkpoint with
@@ -175,7 +180,7 @@ def _resume(out: Path, config: dict, agent):
         raise ImitationError(f"{cfg_path} is unreadable") from None
     # written before --world and the expert's options existed
     old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
-           "loss": "mse", "student": "mlp", **old}
+           "loss": "mse", "student": "mlp", "monitor": None, **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
@@ -204,7 +209,8 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           iterations: int = 5, epochs: int = 10, method: str = "pdsac-p",
           sim_params: dict | None = None, echo=print, world: str = "random",
           expert_reverse: bool = True, expert_turn_scale: float = 0.0,
-          mirror: bool = False, loss: str = "mse", student: str = "mlp") -> list[dict]:
+          mirror: bool = False, loss: str = "mse", student: str = "mlp",
+          monitor: float | None = None) -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
     from hydrone_sim.config import load_sim_params, write_params_file
@@ -236,11 +242,18 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
               "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
-              "mirror": mirror, "loss": loss, "student": student}
+              "mirror": mirror, "loss": loss, "student": student, "monitor": monitor}
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
     except EvaluationError as err:
         raise ImitationError(str(err)) from None
+    if monitor is not None:
+        from hydrone_sim.monitor import CollisionMonitor
+
+        try:
+            limiter = CollisionMonitor(task, margin=monitor)
+        except ValueError as err:
+            raise ImitationError(f"--monitor: {err}") from None
     torch.manual_seed(seed)
     agent = Agent(cfg, task.obs_dim, task.act_dim)
     if student == "gru":  # the agent carries it (checkpoints, evaluation); its critics idle
@@ -266,6 +279,10 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         began = time.monotonic()
         rng = np.random.default_rng([seed, it])
         flyer = None if it == 0 else agent.policy
+        if flyer is not None and monitor is not None:
+            from hydrone_sim.monitor import Monitored
+
+            flyer = Monitored(flyer, limiter)
         flown, outcomes = [], []
         for world in worlds:
             o, y, res, n = fly(world, flyer, expert, episodes, rng, sim_params)
@@ -330,13 +347,16 @@ def main(argv: list[str] | None = None) -> int:
                    "squared (the labels' mean) or absolute (their median)")
     p.add_argument("--student", default="mlp", choices=STUDENTS, help="the method's policy "
                    "(mlp) or a recurrent one (gru: a memory of the flight so far)")
+    p.add_argument("--monitor", type=float, default=None, metavar="MARGIN", help="fly the "
+                   "student through the collision monitor with this margin (m)")
     args = p.parse_args(argv)
     try:
         torch_threads()
         train(args.out, args.seed, args.rooms, args.episodes, args.iterations, args.epochs,
               args.method, parse_sim_params(args.sim_param), world=args.world,
               expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
-              mirror=args.mirror, loss=args.loss, student=args.student)
+              mirror=args.mirror, loss=args.loss, student=args.student,
+              monitor=args.monitor)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2

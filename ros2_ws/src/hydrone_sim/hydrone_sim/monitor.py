@@ -1,0 +1,98 @@
+"""A collision monitor: the policy's forward command limited by what the scan shows ahead, as
+nav2's collision_monitor slows a robot before its footprint meets a return (not in the paper).
+
+API:
+    CollisionMonitor(task, margin=0.05, horizon=0.4): for a NavTask (its sim's lidar fan,
+        range_max and max_linear, its collision_range).
+      clearance(obs, shifts float64[k]) -> float64[k]: the nearest distance (m) from the body
+          moved `shift` m along its x axis to the scan's outline (the returns and the segments
+          between neighbouring returns: a wall between two beams is where they say it is).
+      limit(obs, action) -> float32[3]: action with linear_x scaled down so that, flown for
+          `horizon` s, the clearance (checked at SAMPLES points on the way) stays at least
+          collision_range + margin, or, already nearer, does not shrink; the turn and the
+          climb pass unchanged (turning on the spot moves no return nearer).
+      interventions: how many limit() calls scaled the command.
+    Monitored(policy, monitor): a Policy (obs -> action) whose actions go through
+        monitor.limit; reset() and act(obs, deterministic) pass through (evaluation, DAgger's
+        flights and the navigator fly it like the bare policy).
+
+The observation's first n_beams values are the scan (NavTask.observe: range / range_max,
+clipped to 1; 1 is no return). A return between beams is unseen: the outline is the best the
+scan knows. The monitor never turns: a blocked policy must turn away itself (DAgger with
+`imitation --monitor` teaches it there, docs/experiments.md E33).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hydrone_sim.config import lidar_fan
+
+SAMPLES = 5  # points checked along the horizon's way
+_SLACK = 1e-3  # m: a clearance this much below the bound still passes (float noise)
+
+
+class CollisionMonitor:
+    def __init__(self, task, margin: float = 0.05, horizon: float = 0.4) -> None:
+        if not (np.isfinite(margin) and margin >= 0):
+            raise ValueError(f"the collision monitor's margin must be >= 0 m, got {margin}")
+        if not (np.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"the collision monitor's horizon must be > 0 s, got {horizon}")
+        sim = task.sim_config
+        self.n = sim.n_beams
+        _, _, angles = lidar_fan(sim)
+        self._cos, self._sin = np.cos(angles), np.sin(angles)
+        self._closed = sim.fov >= 2 * np.pi - 1e-9  # the last beam neighbours the first
+        self.range_max, self.max_linear = sim.range_max, sim.max_linear
+        self.bound = task.config.collision_range + margin
+        self.margin, self.horizon = margin, horizon
+        self._fractions = np.linspace(0.0, 1.0, SAMPLES + 1)
+        self.interventions = 0
+
+    def clearance(self, obs, shifts) -> np.ndarray:
+        scan = np.asarray(obs, dtype=np.float64)[: self.n]
+        seen = scan < 1.0
+        r = scan * self.range_max
+        ax, ay = r * self._cos, r * self._sin
+        bx, by, pair = np.roll(ax, -1), np.roll(ay, -1), seen & np.roll(seen, -1)
+        if not self._closed:
+            pair[-1] = False
+        q = np.asarray(shifts, dtype=np.float64)[:, None]  # the body's x after each shift
+        ex, ey = bx - ax, by - ay
+        t = np.clip(((q - ax) * ex - ay * ey) / np.maximum(ex * ex + ey * ey, 1e-12), 0.0, 1.0)
+        segment = np.where(pair, np.hypot(ax + t * ex - q, ay + t * ey), np.inf)
+        point = np.where(seen, np.hypot(ax - q, ay), np.inf)
+        return np.minimum(segment.min(axis=1), point.min(axis=1))
+
+    def limit(self, obs, action) -> np.ndarray:
+        action = np.array(action, dtype=np.float32).reshape(-1)
+        way = float(action[0]) * self.max_linear * self.horizon
+        if way == 0.0:
+            return action
+        clearance = self.clearance(obs, self._fractions * way)
+        floor = min(self.bound, clearance[0]) - _SLACK
+        short = np.flatnonzero(clearance[1:] < floor)
+        if len(short):
+            action[0] *= self._fractions[short[0]]  # the last point of the way still clear
+            self.interventions += 1
+        return action
+
+
+class Monitored:
+    """A policy flown through a CollisionMonitor (module docstring)."""
+
+    def __init__(self, policy, monitor: CollisionMonitor) -> None:
+        self.policy, self.monitor = policy, monitor
+        act = getattr(policy, "act", None)
+        self._act = (lambda obs: act(obs, deterministic=True)) if callable(act) else policy
+        self.recurrent = bool(getattr(policy, "recurrent", False))
+
+    def reset(self) -> None:
+        if callable(getattr(self.policy, "reset", None)):
+            self.policy.reset()
+
+    def act(self, obs, deterministic: bool = True) -> np.ndarray:
+        return self.monitor.limit(obs, self._act(obs))
+
+    def __call__(self, obs) -> np.ndarray:
+        return self.act(obs)
