@@ -96,8 +96,9 @@ def test_suite_lists_the_papers_rooms_the_moved_one_and_the_held_out_ones():
     assert [e["world"] for e in summary["per_room"]] == ["heldout/room00", "heldout/room01"]
 
 
-def _climbing_checkpoint(path) -> str:
-    """A small PDSAC-P policy that climbs into the ceiling: every episode a quick collision."""
+def _climbing_checkpoint(path, mean=(0.0, 0.0, 5.0)) -> str:
+    """A small PDSAC-P policy that climbs into the ceiling: every episode a quick collision
+    (mean: the pre-tanh action it always takes; (5, 0, 0) flies straight ahead)."""
     import torch
     from pdsac_learner.checkpoint import save_checkpoint
     from pdsac_learner.config import load_config
@@ -108,7 +109,7 @@ def _climbing_checkpoint(path) -> str:
     agent = Agent(cfg, make_task("env1").obs_dim, 3)
     with torch.no_grad():
         agent.policy.net[-1].weight.zero_()
-        agent.policy.net[-1].bias.copy_(torch.tensor([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
+        agent.policy.net[-1].bias.copy_(torch.tensor([*mean, 0.0, 0.0, 0.0]))
     save_checkpoint(path, agent)
     return str(path)
 
@@ -199,7 +200,24 @@ def test_timeouts_are_stalled_or_wandering_by_the_last_20_s():
     assert outcomes.format_counts({"stalled": 3, "wandering": 4}) == "stalled 3, wandering 4 of 7"
 
 
-@pytest.mark.parametrize("case", ["missing", "rooms", "trials", "run-settings"])
+def test_monitor_flies_the_suite_through_the_collision_monitor(tmp_path, monkeypatch):
+    """A policy that flies straight ahead hits env1's walls; through the monitor it stops
+    short of them (timeouts), and the JSON says which margin flew."""
+    monkeypatch.setattr(gen, "SUITE_WORLDS", ("env1",))
+    monkeypatch.setattr(gen, "PROTOCOLS", ("paper",))
+    ckpt = _climbing_checkpoint(tmp_path / "c.pt", mean=(5.0, 0.0, 0.0))
+    docs = {}
+    for name, extra in (("bare", []), ("monitored", ["--monitor", "0.05"])):
+        assert gen.main(["--checkpoint", ckpt, "--out", str(tmp_path / name), "--rooms", "0",
+                         "--trials-per-target", "1", *extra]) == 0
+        docs[name] = json.loads((tmp_path / name / "generalization.json").read_text())
+    bare, monitored = docs["bare"]["results"][0], docs["monitored"]["results"][0]
+    assert bare["collision_causes"]["scan"] >= 3 and monitored["collision_causes"]["scan"] == 0
+    assert monitored["timeouts"] >= 3
+    assert docs["bare"]["monitor"] is None and docs["monitored"]["monitor"] == 0.05
+
+
+@pytest.mark.parametrize("case", ["missing", "rooms", "trials", "run-settings", "monitor"])
 def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
     from hydrone_sim.config import write_params_file
 
@@ -209,11 +227,13 @@ def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
     args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt")],
             "rooms": ["--checkpoint", ckpt, "--rooms", "21"],
             "trials": ["--checkpoint", ckpt, "--trials-per-target", "0"],
-            "run-settings": ["--checkpoint", ckpt]}[case]  # 27 inputs: not this policy's 26
+            "run-settings": ["--checkpoint", ckpt],  # 27 inputs: not this policy's 26
+            "monitor": ["--checkpoint", ckpt, "--monitor", "-0.1"]}[case]
     assert gen.main([*args, "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") <= 2 and err.startswith(("generalization: ", "settings of the run"))
     assert {"missing": "does not exist", "rooms": "--rooms must be between 0 and 20, got 21",
             "trials": "--trials-per-target must be >= 1, got 0",
-            "run-settings": "obs_dim 26"}[case] in err
+            "run-settings": "obs_dim 26",
+            "monitor": "--monitor: the collision monitor's margin must be >= 0 m"}[case] in err
     assert not (tmp_path / "out").exists()

@@ -340,3 +340,22 @@ def test_a_gru_run_keeps_its_flights_and_scores_with_its_memory(tmp_path):
     with pytest.raises(imitation.ImitationError, match="other arguments"):
         imitation.train(again, seed=0, n_rooms=2, episodes=1, iterations=3, epochs=1,
                         mirror=True, echo=lambda text: None)  # the mlp student: another run
+
+
+def test_monitor_flies_the_student_through_the_collision_monitor(tmp_path):
+    """--monitor: the untrained student's flights that end at a wall without it go on (as
+    timeouts) with it; the run's config says so, and a run made without it is not continued."""
+    runs = {m: imitation.train(tmp_path / f"m{m}", seed=0, n_rooms=2, episodes=4, iterations=2,
+                               epochs=1, echo=lambda text: None, monitor=m)
+            for m in (None, 0.05)}
+    bare, monitored = runs[None][1], runs[0.05][1]
+    assert bare["collisions"] == 8  # every flight of the untrained student
+    assert monitored["collisions"] < bare["collisions"] and monitored["timeouts"] > 0
+    same = lambda row: {k: v for k, v in row.items() if k != "seconds"}  # noqa: E731
+    assert same(runs[None][0]) == same(runs[0.05][0])  # the expert's iteration 0: unmonitored
+    assert json.loads((tmp_path / "m0.05" / "config.json").read_text())["monitor"] == 0.05
+    with pytest.raises(imitation.ImitationError, match="other arguments"):
+        imitation.train(tmp_path / "mNone", seed=0, n_rooms=2, episodes=4, iterations=3,
+                        epochs=1, echo=lambda text: None, monitor=0.05)
+    with pytest.raises(imitation.ImitationError, match="margin must be >= 0"):
+        imitation.train(tmp_path / "bad", monitor=-1.0)

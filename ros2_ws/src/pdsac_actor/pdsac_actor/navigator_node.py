@@ -4,6 +4,7 @@ action or a topic. A thin shell over pdsac_actor.navigation_core (every decision
     ros2 run pdsac_actor navigator --ros-args -p policy:=policy.onnx \
         [-r __ns:=/hydrone] [-r scan:=/lidar/scan] [-r goal:=/clicked_point] \
         [-p speed_scale:=0.5] [-p control_rate:=5.0] [-p stale_timeout:=0.5]
+        [-p monitor_margin:=0.05]  (the collision monitor, off by default)
 
 Topics (relative, so namespaces and remapping work):
     scan        sensor_msgs/LaserScan, sensor-data QoS; its beam count and field of view must
@@ -66,6 +67,9 @@ PARAMS = {
                     (1e-3, 1.0)),
     "max_steps": (0, "control steps before a goal times out; 0: the policy's episode length",
                   (0, 10**9)),
+    "monitor_margin": (-1.0, "m: limit the forward command where the scan's outline would come "
+                       "nearer than the collision range + this (hydrone_sim.monitor); < 0: off",
+                       (-1.0, 10.0)),
 }
 RESULT_CODES = {"arrived": NavigateToPoint.Result.ARRIVED,
                 "collision": NavigateToPoint.Result.COLLISION,
@@ -114,7 +118,12 @@ class NavigatorNode(Node):
             task = type(task)(None, config, task.sim_config)
         meta = loaded.meta
         rate = p["control_rate"] or 1.0 / meta["control_period"]
-        self.core = NavigationCore(task, loaded.policy, meta["observation"], rate,
+        policy = loaded.policy
+        if p["monitor_margin"] >= 0:
+            from hydrone_sim.monitor import CollisionMonitor, Monitored
+
+            policy = Monitored(policy, CollisionMonitor(task, margin=p["monitor_margin"]))
+        self.core = NavigationCore(task, policy, meta["observation"], rate,
                                    p["stale_timeout"], p["speed_scale"])
         self.fatal = ""
         self.odom_frame = "odom"

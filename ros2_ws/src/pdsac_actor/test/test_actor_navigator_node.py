@@ -203,6 +203,24 @@ def test_stale_scan_stops_the_drone_and_aborts(policy_files, procs, ros_env, rob
     assert len(repeats) >= 3
 
 
+def test_monitor_margin_holds_the_drone_short_of_a_wall_ahead(policy_files, procs, ros_env,
+                                                           robot):
+    """-p monitor_margin: a wall 0.68 m ahead (inside collision_range 0.65 + 0.05) stops the
+    forward command of a policy that flies at its goal; once the way is clear it flies."""
+    start_navigator(procs, ros_env, policy_files[0], "monitor_margin:=0.05")
+    n = len(robot.scan.ranges)
+    angles = [robot.scan.angle_min + i * robot.scan.angle_increment for i in range(n)]
+    robot.scan.ranges = [0.68 / math.cos(a) if math.cos(a) > 0.1 else math.inf for a in angles]
+    robot.spin_until(lambda: robot.raw.server_is_ready(), 30, "the navigator's action server")
+    handle, feedback = robot.send((3.0, 0.0, 2.5))
+    assert handle.accepted
+    robot.spin_until(lambda: len(feedback) >= 5, 10, "five control steps")
+    assert robot.cmds and all(c[0] == 0.0 for _, c in robot.cmds)  # held at the wall
+    robot.scan.ranges = [math.inf] * n
+    robot.spin_until(lambda: robot.cmds[-1][1][0] > 0.2, 10, "forward flight once clear")
+    assert robot.cmds[-1][1][0] == pytest.approx(0.25 * math.tanh(3.0))
+
+
 def test_sigint_commands_zero_and_aborts_the_goal(policy_files, procs, ros_env, robot):
     nav = start_navigator(procs, ros_env, policy_files[1])  # the checkpoint works too (torch)
     robot.spin_until(lambda: robot.raw.server_is_ready(), 60, "the navigator's action server")

@@ -3,14 +3,15 @@ in and rooms it has never seen.
 
     python -m pdsac_learner.evaluation.generalization --checkpoint CKPT [--out DIR]
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
-        [--sim-config FILE] [--sim-param KEY:=VALUE ...]
+        [--sim-config FILE] [--sim-param KEY:=VALUE ...] [--monitor MARGIN]
     python -m pdsac_learner.evaluation.generalization --expert --out DIR [...]: the same
         suite flown by the privileged expert (pdsac_learner.evaluation.expert), which knows
         the map and the pose: what the drone's limits allow, not a mapless policy
 
 Every evaluation repeats the run's drone, sensors, limits and observation (its sim_params.yaml,
 --sim-config FILE, or none: config/sim.yaml; evaluation.loop.training_settings); --sim-param
-goes over them.
+goes over them. --monitor MARGIN (m) flies the policy through hydrone_sim.monitor's collision
+monitor (as `imitation --monitor` flew its student).
 
 The suite (SUITE_WORLDS; each entry one in-process evaluation through
 pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
@@ -20,8 +21,8 @@ pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
     heldout/room00..19 the held-out rooms (hydrone_sim.heldout; for scoring only), the
                        navigation protocol (100 committed episodes each); --rooms N: the first N
 Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomically:
-    checkpoint, updates, method, label, seed, trials_per_target, rooms, sim_params,
-    wall_seconds, steps,
+    checkpoint, updates, method, label, seed, trials_per_target, rooms, sim_params, monitor
+    (the margin, m, or null), wall_seconds, steps,
     results: [{world, protocol, trials, success_rate, collision_rate, timeout_rate,
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
                steps, seconds}, ...]  (rates in %, one entry per world and protocol)
@@ -147,16 +148,6 @@ def score(policy, rooms: int | None = None, seed: int = 0, trials_per_target: in
         if echo:
             echo(entries[-1])
     return {"results": entries, "heldout": heldout_summary(entries)}
-
-
-def _json_safe(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_json_safe(v) for v in value]
-    return value
 
 
 HEADER = (f"{'world':<16} {'protocol':<10} {'trials':>6} {'success %':>9} {'collision %':>11} "
@@ -334,11 +325,14 @@ def main(argv: list[str] | None = None) -> int:
                         help="simulator setting (repeatable) over the run's own")
     parser.add_argument("--sim-config", default="", help="the run's sim_params.yaml (default: "
                         "the one of the checkpoint's run when present)")
+    parser.add_argument("--monitor", type=float, default=None, metavar="MARGIN",
+                        help="fly through the collision monitor with this margin (m)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         from pdsac_learner.atomic import write_text_atomic
         from pdsac_learner.evaluation.loop import make_task, parse_sim_params, training_settings
         from pdsac_learner.evaluation.policies import CheckpointPolicy
+        from pdsac_learner.evaluation.results import json_safe
 
         if args.expert and not args.out:
             raise EvaluationError("--expert needs --out (the folder of its generalization.json)")
@@ -362,6 +356,13 @@ def main(argv: list[str] | None = None) -> int:
             # so in its extra; the learner's name their method in their config
             method = policy.extra.get("method") or policy.config.get("method", "")
             updates = policy.updates
+        if args.monitor is not None:
+            from hydrone_sim.monitor import CollisionMonitor, Monitored
+
+            try:
+                policy = Monitored(policy, CollisionMonitor(task, margin=args.monitor))
+            except ValueError as err:
+                raise EvaluationError(f"--monitor: {err}") from None
         out = args.out or checkpoint.parent / "eval"
         print(HEADER, flush=True)
         started = time.monotonic()
@@ -372,10 +373,10 @@ def main(argv: list[str] | None = None) -> int:
         doc = {"checkpoint": str(checkpoint), "updates": updates,
                "method": method, "label": args.label or ("expert" if args.expert else ""),
                "seed": args.seed, "trials_per_target": args.trials_per_target,
-               "rooms": held["rooms"], "sim_params": sim_params,
+               "rooms": held["rooms"], "sim_params": sim_params, "monitor": args.monitor,
                "wall_seconds": round(seconds, 1),
                "steps": sum(e["steps"] for e in scored["results"]), **scored}
-        path = write_text_atomic(out / FILE_NAME, json.dumps(_json_safe(doc), indent=1) + "\n")
+        path = write_text_atomic(out / FILE_NAME, json.dumps(json_safe(doc), indent=1) + "\n")
     except (EvaluationError, OSError) as err:
         print(f"generalization: {one_line(err)}", file=sys.stderr)
         return 2

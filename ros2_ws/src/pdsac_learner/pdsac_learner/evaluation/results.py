@@ -1,5 +1,6 @@
 """Result files of an evaluation, written atomically: eval_<world>.json / .csv (summary and
-one row per trial) and trajectories_<world>.npz (save_trajectories / load_trajectories).
+one row per trial) and trajectories_<world>.npz (save_trajectories / load_trajectories);
+json_safe(value): NaN and infinities as null, for every JSON result file.
 """
 
 from __future__ import annotations
@@ -16,13 +17,14 @@ from pdsac_learner.atomic import write_atomic, write_csv_atomic
 from pdsac_learner.evaluation.loop import Evaluation, Trajectory
 
 
-def _json_safe(value):
+def json_safe(value):
+    """value with every non-finite float replaced by None (JSON has no NaN), recursively."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
     if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
+        return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_json_safe(v) for v in value]
+        return [json_safe(v) for v in value]
     return value
 
 
@@ -81,7 +83,7 @@ def write_results(ev: Evaluation, out_dir: str | Path, extra: dict | None = None
     }
     paths = {"json": out / f"{json_stem}.json", "csv": out / f"{json_stem}.csv",
              "trajectories": out / f"trajectories_{stem}.npz"}
-    text = json.dumps(_json_safe(doc), indent=1)
+    text = json.dumps(json_safe(doc), indent=1)
     write_atomic(paths["json"], lambda f: f.write(text.encode()))
     names = list(asdict(ev.results[0]).keys()) if ev.results else []
     write_csv_atomic(paths["csv"], names, (asdict(r) for r in ev.results))
