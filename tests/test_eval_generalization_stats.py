@@ -250,9 +250,14 @@ def test_a_comparison_in_one_room_of_runs_trained_elsewhere_with_a_loss_bound(tm
                                            "points to env2: paper holds, navigation refuted.")
     few = {"title": "One seed", "relation": "a > b",
            "variants": {"heldout": {"verdict": "too few seeds"}}}
-    block = headline.headline([], [r, few, few])
+    open_ = {"title": "Open", "relation": "a > b",
+             "variants": {"heldout": {"verdict": "inconclusive"},
+                          "paper": {"verdict": "too few seeds"}}}
+    block = headline.headline([], [r, few, open_, few])
     assert "- Generated rooms in env 2: generated loses at most 5 points" in block
-    assert "One seed" not in block
+    assert "One seed" not in block and "Open" not in block
+    assert "- 1 more inconclusive (their intervals allow either order): docs/results.md." \
+        in block
     assert "- 2 more with too few seeds for a verdict (anecdotes): docs/results.md." in block
 
 

@@ -9,8 +9,10 @@
         tells folders apart in the verdict lines, doc["campaign"] (optional, set by
         campaigns: the folder's name in campaigns.yaml) makes a first column of the table.
     headline(docs, comparisons): also one line per comparison across campaigns
-        (campaigns.compare's results: a setting against the default), its verdict per protocol;
-        those with too few seeds on every protocol only counted, in one last line.
+        (campaigns.compare's results: a setting against the default), its verdict per protocol,
+        for those that hold or are refuted somewhere (or have no runs yet); those only
+        inconclusive and those with too few seeds on every protocol are counted, a line each
+        (docs/results.md has them all).
     replace_headline(text, block, name) -> text with the lines between HEADLINE_BEGIN and
         HEADLINE_END replaced by block (ValueError without the markers).
 """
@@ -88,16 +90,22 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
             md.append(f"Rooms never seen (issue 22{label}): " + "; ".join(
                 f"{c['claim']}: {c['verdict']}" for c in claims) + ".")
     if comparisons:
-        # A front door: the comparisons with a verdict; those of too few seeds are counted.
-        judged = [r for r in comparisons if not r["variants"] or any(
-            e.get("verdict") != "too few seeds" for e in r["variants"].values())]
+        # A front door: the comparisons decided somewhere (holds or refuted) or not run yet;
+        # those only inconclusive and those of too few seeds are counted (docs/results.md).
+        shown = {"holds", "refuted", "no runs yet", None}
+        verdicts = [{e.get("verdict") for e in r["variants"].values()} for r in comparisons]
+        decided = [r for r, v in zip(comparisons, verdicts, strict=True) if not v or v & shown]
+        open_ = sum(1 for v in verdicts if v and not v & shown and "inconclusive" in v)
         md += ["", "Comparisons across campaigns (a setting against the default, or one way of "
                "training against another; "
                "[docs/results.md](docs/results.md#comparisons-across-campaigns)):", ""]
-        md += [f"- {comparison_line(r)}" for r in judged]
-        if len(judged) < len(comparisons):
-            md.append(f"- {len(comparisons) - len(judged)} more with too few seeds for a "
-                      f"verdict (anecdotes): docs/results.md.")
+        md += [f"- {comparison_line(r)}" for r in decided]
+        if open_:
+            md.append(f"- {open_} more inconclusive (their intervals allow either order): "
+                      f"docs/results.md.")
+        if len(decided) + open_ < len(comparisons):
+            md.append(f"- {len(comparisons) - len(decided) - open_} more with too few seeds "
+                      f"for a verdict (anecdotes): docs/results.md.")
     sources = "; ".join(d.get("source", "-") for d in docs)
     md += ["", f"Source: {sources}; tables, intervals and figures: "
            "[docs/results.md](docs/results.md)."]
