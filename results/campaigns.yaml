@@ -190,6 +190,38 @@ campaigns:
         python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation-gru-longer/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
         --out results/imitation-gru-longer/eval/random/dagger/seed$s --label dagger-mirror-gru-6it; done
+  - folder: imitation-monitor
+    title: "DAgger from the privileged expert with mirror images, the student's flights and its scoring through the collision monitor (0.05 m), 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E33)"
+    label: DAgger from the expert + mirror images through the collision monitor, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --monitor 0.05
+        --out results/imitation-monitor/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-monitor/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --monitor 0.05 --out results/imitation-monitor/eval/random/dagger/seed$s
+        --label dagger-mirror-monitor; done
+  - folder: imitation-monitor-bare
+    title: "The students of E33 (trained through the collision monitor) scored without it (issue 22; docs/experiments.md E33)"
+    label: DAgger through the collision monitor, scored without it, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-monitor/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-monitor-bare/eval/random/dagger/seed$s
+        --label dagger-mirror-monitor-trained; done
+  - folder: imitation-gru-monitored
+    title: "E32's GRU students (6 iterations) scored through the collision monitor (0.05 m) (issue 22; docs/experiments.md E33)"
+    label: DAgger GRU student, 6 iterations, scored through the collision monitor, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-longer/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
+        --monitor 0.05 --out results/imitation-gru-monitored/eval/random/dagger/seed$s
+        --label dagger-mirror-gru-6it-monitored; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -306,3 +338,12 @@ comparisons:
   - title: DAgger with a GRU student for 6 iterations against the MLP student on 80 rooms, generated rooms (issue 22)
     better: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
     worse: {folder: imitation-more, world: random, method: dagger, name: DAgger student + mirror images (80 rooms)}
+  - title: DAgger through the collision monitor against DAgger, generated rooms (issue 22)
+    better: {folder: imitation-monitor, world: random, method: dagger, name: DAgger student + mirror images through the monitor}
+    worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
+  - title: DAgger trained through the collision monitor and scored without it against DAgger, generated rooms (issue 22)
+    better: {folder: imitation-monitor-bare, world: random, method: dagger, name: DAgger student trained through the monitor}
+    worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
+  - title: The GRU student through the collision monitor against without it, generated rooms (issue 22)
+    better: {folder: imitation-gru-monitored, world: random, method: dagger, name: DAgger GRU student 6 iterations through the monitor}
+    worse: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
