@@ -84,7 +84,7 @@ class Monitored:
     def __init__(self, policy, monitor: CollisionMonitor) -> None:
         self.policy, self.monitor = policy, monitor
         act = getattr(policy, "act", None)
-        self._act = (lambda obs: act(obs, deterministic=True)) if callable(act) else policy
+        self._act = act if callable(act) else (lambda obs, deterministic=True: policy(obs))
         self.recurrent = bool(getattr(policy, "recurrent", False))
 
     def reset(self) -> None:
@@ -92,7 +92,7 @@ class Monitored:
             self.policy.reset()
 
     def act(self, obs, deterministic: bool = True) -> np.ndarray:
-        return self.monitor.limit(obs, self._act(obs))
+        return self.monitor.limit(obs, self._act(obs, deterministic=deterministic))
 
     def __call__(self, obs) -> np.ndarray:
         return self.act(obs)
