@@ -22,8 +22,8 @@ API:
         randomisation, the protocol's), RUN_FIELDS (the rest: what it repeats of a run).
     episode_params(sim_config, rng=None) -> EpisodeParams(lidar_noise, lidar_dropout,
         cmd_noise, response_lag, drone_scale): one episode's domain randomisation.
-    lidar_fan(sim_config) -> (angle_min, angle_increment, beam angles float64[n]): the lidar's
-        geometry (the sim's and the collision monitor's).
+    lidar_fan(n_beams, fov) -> (angle_min, angle_increment) in rad, full_circle(fov) -> bool: the
+        lidar's geometry, one definition for the sim, the export's metadata and the monitor.
 """
 
 from __future__ import annotations
@@ -159,15 +159,17 @@ def episode_params(cfg: SimConfig, rng: np.random.Generator | None = None) -> Ep
     )
 
 
-def lidar_fan(cfg: SimConfig) -> tuple[float, float, np.ndarray]:
-    """(angle_min, angle_increment, beam angles float64[n_beams]) in rad, counter-clockwise
-    from the body's +x (REP-103), centred on the heading; a full circle (fov = 2 pi) spaces
-    n_beams by fov / n, a fan by fov / (n - 1) so that both edges are beams."""
-    n = cfg.n_beams
-    full_circle = cfg.fov >= 2 * math.pi - 1e-9
-    increment = cfg.fov / n if full_circle else cfg.fov / max(n - 1, 1)
-    angle_min = -increment * (n - 1) / 2
-    return angle_min, increment, angle_min + increment * np.arange(n)
+def full_circle(fov: float) -> bool:
+    """Whether a fan of fov rad closes on itself (its last beam neighbours its first)."""
+    return fov >= 2 * math.pi - 1e-9
+
+
+def lidar_fan(n_beams: int, fov: float) -> tuple[float, float]:
+    """(angle_min, angle_increment) in rad of the fan DroneSim casts, counter-clockwise from the
+    body's +x (REP-103), centred on the heading: beam i at angle_min + i * angle_increment; a
+    full circle spaces n beams by fov / n, a partial fan by fov / (n - 1) (both edges beams)."""
+    increment = fov / n_beams if full_circle(fov) else fov / max(n_beams - 1, 1)
+    return -increment * (n_beams - 1) / 2, increment
 
 
 def _field_table(cls: type) -> dict[str, tuple[type, str]]:

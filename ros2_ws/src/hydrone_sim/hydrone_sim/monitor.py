@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrone_sim.config import lidar_fan
+from hydrone_sim.config import full_circle, lidar_fan
 
 SAMPLES = 5  # points checked along the horizon's way
 _SLACK = 1e-3  # m: a clearance this much below the bound still passes (float noise)
@@ -40,9 +40,10 @@ class CollisionMonitor:
             raise ValueError(f"the collision monitor's horizon must be > 0 s, got {horizon}")
         sim = task.sim_config
         self.n = sim.n_beams
-        _, _, angles = lidar_fan(sim)
+        angle_min, increment = lidar_fan(self.n, sim.fov)
+        angles = angle_min + increment * np.arange(self.n)
         self._cos, self._sin = np.cos(angles), np.sin(angles)
-        self._closed = sim.fov >= 2 * np.pi - 1e-9  # the last beam neighbours the first
+        self._closed = full_circle(sim.fov)  # the last beam neighbours the first
         self.range_max, self.max_linear = sim.range_max, sim.max_linear
         self.bound = task.config.collision_range + margin
         self.margin, self.horizon = margin, horizon
@@ -85,7 +86,6 @@ class Monitored:
         self.policy, self.monitor = policy, monitor
         act = getattr(policy, "act", None)
         self._act = act if callable(act) else (lambda obs, deterministic=True: policy(obs))
-        self.recurrent = bool(getattr(policy, "recurrent", False))
 
     def reset(self) -> None:
         if callable(getattr(self.policy, "reset", None)):

@@ -152,8 +152,10 @@ class DroneSim:
         self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
         self.reseed(seed)  # the drone's body and this episode's parameters
 
-        self.angle_min, self.angle_increment, self.beam_angles = lidar_fan(config)
-        self.angle_max = float(self.beam_angles[-1])
+        n = config.n_beams
+        self.angle_min, self.angle_increment = lidar_fan(n, config.fov)
+        self.angle_max = self.angle_min + self.angle_increment * (n - 1)
+        self.beam_angles = self.angle_min + self.angle_increment * np.arange(n)
         self._beam_ends = [  # body-frame (x, y) of each beam's end at range_max
             (math.cos(a) * config.range_max, math.sin(a) * config.range_max)
             for a in self.beam_angles.tolist()

@@ -40,7 +40,8 @@ the default is that file when it sits in the checkpoint's run folder, else confi
 The observation size they give must equal the policy's input size, or the export refuses.
 
 Library API: build_metadata(checkpoint, sim_config=None) -> (metadata dict, CheckpointPolicy);
-export_policy(checkpoint, out, sim_config=None) -> (Path, metadata); lidar_fan(n_beams, fov);
+export_policy(checkpoint, out, sim_config=None) -> (Path, metadata); lidar_fan(n_beams, fov)
+(hydrone_sim.config's, the sim's fan);
 ExportError. The reader is pdsac_actor.onnx_policy (onnxruntime, no torch). The file is written atomically (pdsac_learner.atomic).
 """
 
@@ -51,9 +52,10 @@ import dataclasses
 import hashlib
 import io
 import json
-import math
 import sys
 from pathlib import Path
+
+from hydrone_sim.config import lidar_fan
 
 from pdsac_learner.run_dir import default_sim_config
 
@@ -81,14 +83,6 @@ def _sha256(path: Path) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def lidar_fan(n_beams: int, fov: float) -> tuple[float, float]:
-    """(angle_min, angle_increment) of the fan hydrone_sim.physics.DroneSim casts: centred on
-    the heading; a full circle spaces n beams by fov / n, a partial fan by fov / (n - 1)."""
-    full = fov >= 2 * math.pi - 1e-9
-    increment = fov / n_beams if full else fov / max(n_beams - 1, 1)
-    return -increment * (n_beams - 1) / 2, increment
 
 
 def observation_layout(task) -> list[dict]:

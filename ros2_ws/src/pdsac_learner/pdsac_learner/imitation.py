@@ -248,7 +248,7 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     except EvaluationError as err:
         raise ImitationError(str(err)) from None
     if monitor is not None:
-        from hydrone_sim.monitor import CollisionMonitor
+        from hydrone_sim.monitor import CollisionMonitor, Monitored
 
         try:
             limiter = CollisionMonitor(task, margin=monitor)
@@ -280,8 +280,6 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         rng = np.random.default_rng([seed, it])
         flyer = None if it == 0 else agent.policy
         if flyer is not None and monitor is not None:
-            from hydrone_sim.monitor import Monitored
-
             flyer = Monitored(flyer, limiter)
         flown, outcomes = [], []
         for world in worlds:
