@@ -38,13 +38,40 @@ def _worker_index() -> int:
     return int(worker[2:]) if worker.startswith("gw") else 0
 
 
+_GROUPED = "HYDRONE_TEST_DOMAINS_ON_ONE_WORKER"  # set for the workers by pytest_configure
+
+
 def allocate_domain_block() -> int:
     """First id of a block of DOMAIN_BLOCK domain ids not used by any other live test."""
-    workers = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    if os.environ.get(_GROUPED) == "1":  # one worker runs every test that takes a domain
+        workers, index = 1, 0
+    else:
+        workers = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+        index = _worker_index()
     per_worker = max(1, _BLOCKS // workers)
-    block = _worker_index() * per_worker + _counter["n"] % per_worker
+    block = index * per_worker + _counter["n"] % per_worker
     _counter["n"] += 1
     return _DOMAIN_FIRST + block * DOMAIN_BLOCK
+
+
+def pytest_configure(config) -> None:
+    """Under --dist loadgroup the workers (started after this) learn that all the domain
+    tests share one worker, which then cycles through every block, as a run without xdist
+    does: a block comes back only after 15 others, time enough for a finished test's DDS
+    participants (an in-process rclpy context's go when it is collected) to be gone."""
+    if getattr(config.option, "dist", "no") == "loadgroup" and not hasattr(config, "workerinput"):
+        os.environ[_GROUPED] = "1"
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Under pytest-xdist's --dist loadgroup (make test), every `ros` test (and any test that
+    takes a ROS domain) runs on one worker, one after another as without xdist: their node
+    graphs and timing checks never meet each other, while the ROS-free tests share both."""
+    domain_fixtures = {"ros_domain", "ros_env", "ros_domain_env"}
+    for item in items:
+        if (item.get_closest_marker("ros") is not None
+                or domain_fixtures & set(getattr(item, "fixturenames", ()))):
+            item.add_marker(pytest.mark.xdist_group("ros"))
 
 
 @pytest.fixture

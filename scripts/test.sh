@@ -14,6 +14,9 @@ if [ "${1:-}" = "--fast" ]; then
   echo "== pytest (fast lane: not ros, not slow)"
   exec python -m pytest -m "not ros and not slow" -n 2 -q "$@"
 fi
-echo "== pytest"
+echo "== pytest (two xdist workers; the ros tests one after another on one of them)"
+# Two workers: a test mostly waits on its child processes and the suite used one core of two.
+# --dist loadgroup keeps every `ros` test on one worker in turn (conftest.py), so no two node
+# graphs or timing checks run at once; ARGS="-n 0" runs it all in one process as before.
 # The 20 slowest tests close the log: the suite's budget is 15 minutes, and they are where it goes.
-exec python -m pytest --durations=20 "$@"
+exec python -m pytest -n 2 --dist loadgroup --durations=20 "$@"
