@@ -222,6 +222,18 @@ campaigns:
         --checkpoint results/imitation-gru-longer/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
         --monitor 0.05 --out results/imitation-gru-monitored/eval/random/dagger/seed$s
         --label dagger-mirror-gru-6it-monitored; done
+  - folder: imitation-forward
+    title: "DAgger from the privileged expert flying forward only (no flights backward), with mirror images, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E35)"
+    label: DAgger from the forward-only expert + mirror images, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror
+        --no-expert-reverse --out results/imitation-forward/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-forward/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-forward/eval/random/dagger/seed$s
+        --label dagger-mirror-forward; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -347,3 +359,6 @@ comparisons:
   - title: The GRU student through the collision monitor against without it, generated rooms (issue 22)
     better: {folder: imitation-gru-monitored, world: random, method: dagger, name: DAgger GRU student 6 iterations through the monitor}
     worse: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+  - title: DAgger from the forward-only expert against the default expert, generated rooms (issue 22)
+    better: {folder: imitation-forward, world: random, method: dagger, name: DAgger student of the forward-only expert}
+    worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
