@@ -22,8 +22,9 @@ API:
         randomisation, the protocol's), RUN_FIELDS (the rest: what it repeats of a run).
     episode_params(sim_config, rng=None) -> EpisodeParams(lidar_noise, lidar_dropout,
         cmd_noise, response_lag, drone_scale): one episode's domain randomisation.
-    lidar_fan(n_beams, fov) -> (angle_min, angle_increment) in rad, full_circle(fov) -> bool: the
-        lidar's geometry, one definition for the sim, the export's metadata and the monitor.
+    lidar_fan(n_beams, fov) -> (angle_min, angle_increment) in rad, beam_angles(n_beams, fov) ->
+        float64[n_beams], full_circle(fov) -> bool: the lidar's geometry, one definition for
+        the sim, the export's metadata and the monitor.
 """
 
 from __future__ import annotations
@@ -170,6 +171,12 @@ def lidar_fan(n_beams: int, fov: float) -> tuple[float, float]:
     full circle spaces n beams by fov / n, a partial fan by fov / (n - 1) (both edges beams)."""
     increment = fov / n_beams if full_circle(fov) else fov / max(n_beams - 1, 1)
     return -increment * (n_beams - 1) / 2, increment
+
+
+def beam_angles(n_beams: int, fov: float) -> np.ndarray:
+    """Each beam's angle (rad, float64[n_beams]) in lidar_fan's fan."""
+    angle_min, increment = lidar_fan(n_beams, fov)
+    return angle_min + increment * np.arange(n_beams)
 
 
 def _field_table(cls: type) -> dict[str, tuple[type, str]]:

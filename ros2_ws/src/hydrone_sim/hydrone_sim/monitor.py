@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrone_sim.config import full_circle, lidar_fan
+from hydrone_sim.config import beam_angles, full_circle
 
 SAMPLES = 5  # points checked along the horizon's way
 _SLACK = 1e-3  # m: a clearance this much below the bound still passes (float noise)
@@ -40,8 +40,7 @@ class CollisionMonitor:
             raise ValueError(f"the collision monitor's horizon must be > 0 s, got {horizon}")
         sim = task.sim_config
         self.n = sim.n_beams
-        angle_min, increment = lidar_fan(self.n, sim.fov)
-        angles = angle_min + increment * np.arange(self.n)
+        angles = beam_angles(self.n, sim.fov)
         self._cos, self._sin = np.cos(angles), np.sin(angles)
         self._closed = full_circle(sim.fov)  # the last beam neighbours the first
         self.range_max, self.max_linear = sim.range_max, sim.max_linear

@@ -68,7 +68,7 @@ import math
 import numpy as np
 import pybullet as pb
 
-from hydrone_sim.config import EpisodeParams, SimConfig, episode_params, lidar_fan
+from hydrone_sim.config import EpisodeParams, SimConfig, beam_angles, episode_params, lidar_fan
 from hydrone_sim.world import Box, World, rotation_from_quaternion
 
 Pose = tuple[np.ndarray, np.ndarray]
@@ -152,10 +152,9 @@ class DroneSim:
         self._substeps = max(1, math.ceil(top_speed * config.control_period / config.max_substep))
         self.reseed(seed)  # the drone's body and this episode's parameters
 
-        n = config.n_beams
-        self.angle_min, self.angle_increment = lidar_fan(n, config.fov)
-        self.angle_max = self.angle_min + self.angle_increment * (n - 1)
-        self.beam_angles = self.angle_min + self.angle_increment * np.arange(n)
+        self.angle_min, self.angle_increment = lidar_fan(config.n_beams, config.fov)
+        self.beam_angles = beam_angles(config.n_beams, config.fov)
+        self.angle_max = float(self.beam_angles[-1])
         self._beam_ends = [  # body-frame (x, y) of each beam's end at range_max
             (math.cos(a) * config.range_max, math.sin(a) * config.range_max)
             for a in self.beam_angles.tolist()

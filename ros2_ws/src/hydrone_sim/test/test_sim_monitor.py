@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hydrone_sim.config import SimConfig, TaskConfig, lidar_fan
+from hydrone_sim.config import SimConfig, TaskConfig, beam_angles
 from hydrone_sim.monitor import CollisionMonitor, Monitored
 from hydrone_sim.physics import DroneSim
 from hydrone_sim.task import NavTask
@@ -18,8 +18,7 @@ BOUND = TaskConfig().collision_range + 0.05  # the default margin
 def scan_of_walls(ahead=np.inf, left=np.inf) -> np.ndarray:
     """The observation of a drone with a flat wall `ahead` m in front (x = ahead) and one
     `left` m to its left (y = left), the goal anywhere."""
-    angle_min, increment = lidar_fan(TASK.sim_config.n_beams, TASK.sim_config.fov)
-    angles = angle_min + increment * np.arange(TASK.sim_config.n_beams)
+    angles = beam_angles(TASK.sim_config.n_beams, TASK.sim_config.fov)
     c, s = np.cos(angles), np.sin(angles)
     with np.errstate(divide="ignore"):
         r = np.minimum(np.where(c > 1e-9, ahead / c, np.inf), np.where(s > 1e-9, left / s, np.inf))
