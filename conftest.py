@@ -143,6 +143,20 @@ class ProcessGroup:
 
 
 @pytest.fixture
+def one_torch_thread() -> Iterator[None]:
+    """One torch thread for the test, as `python -m pdsac_learner.imitation` and train_local run on
+    this 2-core machine: two threads per fit on shared, busy cores crawl (make bench-learner). A
+    module that fits or updates networks takes it with
+    `pytestmark = pytest.mark.usefixtures("one_torch_thread")`."""
+    import torch
+
+    previous = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(previous)
+
+
+@pytest.fixture
 def procs() -> Iterator[ProcessGroup]:
     group = ProcessGroup()
     try:

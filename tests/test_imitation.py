@@ -12,17 +12,7 @@ import numpy as np
 import pytest
 from pdsac_learner import imitation, imitation_capacity, imitation_fit
 
-
-@pytest.fixture(autouse=True)
-def _one_torch_thread():
-    """As `python -m pdsac_learner.imitation` runs (torch_threads): on a loaded machine two
-    threads per fit contend with the other jobs for the same cores and run several times slower."""
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def _rows(out):

@@ -17,13 +17,7 @@ from pdsac_learner.sac import Agent
 OBS, ACT = 8, 3
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    """Two torch threads on two shared, busy cores crawl (make bench-learner): tests use one."""
-    previous = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(previous)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def make_agent(critic="categorical", hidden=(32, 32), **overrides):

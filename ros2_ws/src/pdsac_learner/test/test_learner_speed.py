@@ -12,12 +12,7 @@ from pdsac_learner.sac import Agent
 OBS, ACT = 6, 3
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    previous = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(previous)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def make_agent(critic="categorical", cls=Agent, hidden=(32, 32), log=None, **overrides):

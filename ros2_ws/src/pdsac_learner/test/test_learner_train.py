@@ -27,13 +27,7 @@ PENDULUM = {
 CATEGORICAL_SUPPORT = {"v_min": -800.0, "v_max": 100.0}
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    """Two torch threads on two shared, busy cores crawl (make bench-learner): tests use one."""
-    previous = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(previous)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 @pytest.mark.slow
