@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from pdsac_learner.evaluation import campaigns, generalization, headline, outcomes, report, stats
@@ -92,6 +93,22 @@ def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
                                "rooms: held-out success >= 90%: holds;") for line in lines)
     doc["label"] = "100k updates"  # tells campaigns apart, as in the verdict lines
     assert "Rooms never seen (issue 22, 100k updates): PDSAC-P trained" in headline.headline(doc)
+
+
+def test_a_comparison_with_generated_rooms_is_judged_on_the_held_out_rooms_alone():
+    """A run trained on generated rooms has no room of its own (no paper or navigation protocol
+    to compare): not "no runs yet" there, only the held-out rooms."""
+    def side(world, scored_in=""):
+        return campaigns.Side(Path("f"), world, "pdsac-p", world, scored_in)
+
+    assert campaigns.Comparison("t", side("random"), side("env3"), True).variants == (
+        campaigns.HELDOUT,)
+    assert campaigns.Comparison("t", side("env2"), side("random"), True).variants == (
+        campaigns.HELDOUT,)
+    assert campaigns.Comparison("t", side("env2"), side("env3"), True).variants == (
+        *report.TABLE_VARIANTS, campaigns.HELDOUT)
+    assert campaigns.Comparison("t", side("random", "env3"), side("env3"), True,
+                                5.0).variants == generalization.PROTOCOLS
 
 
 def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed, method="sac"):

@@ -24,7 +24,7 @@ The campaigns file (results/campaigns.yaml; YAML):
                                (stats.mean_difference, stats.bound_verdict)
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
-      runs have a generalization.json; written to comparisons.json beside the file, into
+      runs have a generalization.json (a side trained on world random: on HELDOUT alone); written to comparisons.json beside the file, into
       docs/results.md, and as one verdict line each under the README's table.
       A side may add `scored_in: R` (a paper room): its runs, trained in W, are scored by
       their generalisation suite's entries for R (generalization.json; paper and navigation
@@ -135,9 +135,12 @@ class Comparison:
     @property
     def variants(self) -> tuple[str, ...]:
         """What it is judged on: every protocol and the held-out rooms, or, with a side
-        scored_in a room, the protocols of the generalisation suite."""
+        scored_in a room, the protocols of the generalisation suite; a side trained on generated
+        rooms has no room of its own to run the protocols in: the held-out rooms alone."""
         if self.better.scored_in or self.worse.scored_in:
             return generalization.PROTOCOLS
+        if "random" in (self.better.world, self.worse.world):
+            return (HELDOUT,)
         return (*report.TABLE_VARIANTS, HELDOUT)
 
 
