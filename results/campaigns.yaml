@@ -41,7 +41,7 @@ campaigns:
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --sim-param vertical_rangefinders:=true --commit-results --out results/medium-paced2-vertical
   - folder: random-30k
-    title: "Generated rooms, the default settings, 30k updates, paced: PDSAC-P's baseline of the settings below (three seeds), and the other three methods (issue 22; docs/experiments.md E14, E20)"
+    title: "Generated rooms, the default settings, 30k updates, paced: PDSAC-P's baseline of the settings below (three seeds), the other three methods, and PDSAC-P trained in env 3 and in env 2 alone on the same suite (issue 22; docs/experiments.md E14, E20, E36)"
     label: generated rooms, 30k updates
     commands:
       - >-
@@ -50,6 +50,10 @@ campaigns:
         --generalization --commit-results --out results/random-30k
       - >-
         scripts/reproduce.sh --worlds random --seeds 0 --updates 30000 --methods sac-p,pdsac,sac
+        --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
+        --generalization --commit-results --out results/random-30k
+      - >-
+        scripts/reproduce.sh --worlds env3,env2 --seeds 0,1,2 --updates 30000 --methods pdsac-p
         --explorer-steps-per-update 2 --train-arg --param --train-arg keep_checkpoints:=50
         --generalization --commit-results --out results/random-30k
   - folder: random-altitude
@@ -182,7 +186,6 @@ campaigns:
   - folder: imitation-gru-longer
     title: "DAgger from the privileged expert with mirror images and a GRU student, 6 iterations of 40 rooms x 25 flights: one more than E31 (issue 22; docs/experiments.md E32)"
     label: DAgger from the expert + mirror images, GRU student, 6 iterations, generated rooms
-    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
@@ -289,6 +292,12 @@ comparisons:
   - title: A curriculum of narrow ways, generated rooms (issue 22)
     better: {folder: random-narrow, world: random, method: pdsac-p, name: PDSAC-P + narrow-way curriculum}
     worse: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P}
+  - title: Generated rooms against env 3 alone, on the rooms never seen (issue 22)
+    better: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P trained on generated rooms}
+    worse: {folder: random-30k, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+  - title: Generated rooms against env 2 alone, on the rooms never seen (issue 22)
+    better: {folder: random-30k, world: random, method: pdsac-p, name: PDSAC-P trained on generated rooms}
+    worse: {folder: random-30k, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
   - title: Generated rooms against the room itself, env 2 (issue 22)
     better: {folder: random-30k, world: random, method: pdsac-p, scored_in: env2, name: PDSAC-P trained on generated rooms}
     worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
