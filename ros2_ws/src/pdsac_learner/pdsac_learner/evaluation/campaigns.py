@@ -24,8 +24,9 @@ The campaigns file (results/campaigns.yaml; YAML):
                                (stats.mean_difference, stats.bound_verdict)
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
-      runs have a generalization.json (a side trained on world random: on HELDOUT alone); written to comparisons.json beside the file, into
-      docs/results.md, and as one verdict line each under the README's table.
+      runs have a generalization.json (a side trained on world random: on HELDOUT alone);
+      written to comparisons.json beside the file, into docs/results.md, and as one verdict
+      line each under the README's table.
       A side may add `scored_in: R` (a paper room): its runs, trained in W, are scored by
       their generalisation suite's entries for R (generalization.json; paper and navigation
       protocols), and the comparison is made in R alone (e.g. runs trained on generated rooms
@@ -139,7 +140,7 @@ class Comparison:
         rooms has no room of its own to run the protocols in: the held-out rooms alone."""
         if self.better.scored_in or self.worse.scored_in:
             return generalization.PROTOCOLS
-        if "random" in (self.better.world, self.worse.world):
+        if generalization.GENERATED in (self.better.world, self.worse.world):
             return (HELDOUT,)
         return (*report.TABLE_VARIANTS, HELDOUT)
 
