@@ -165,7 +165,7 @@ def procs() -> Iterator[ProcessGroup]:
         group.stop_all()
 
 
-def wait_for(predicate, timeout: float, interval: float = 0.05, what: str = "condition"):
+def wait_for(predicate, timeout: float, what: str = "condition", interval: float = 0.05):
     """Polls predicate() until it returns a truthy value; fails the test after timeout s."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:

@@ -7,12 +7,12 @@ import json
 import pytest
 from pdsac_learner import auth
 from pdsac_learner.rogue import batch
-from test_graph_common import FAST_PARAMS, executable, metrics, peer, wait_until
+from test_graph_common import FAST_PARAMS, executable, metrics, peer
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
-def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, tmp_path):
+def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, tmp_path, wait_for):
     from hydrone_msgs.msg import PolicyWeights, TransitionBatch
     from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -26,7 +26,7 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
         args += ["-p", param]
     env = dict(ros_env, HYDRONE_AUTH_KEY_FILE=str(key_path))  # the environment's key file
     learner = procs.start(args, env=env)
-    wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
+    wait_for(lambda: metrics(run_dir), 60, "the learner's first metrics row")
 
     with peer(ros_domain) as (node, spin, latched):
         announced = []
@@ -55,8 +55,8 @@ def test_learner_takes_only_signed_fresh_experience(procs, ros_env, ros_domain, 
         actor.sign(impossible, weights.auth_nonce)
         for msg in (good, batch("valid"), wrong_key, stale, good, impossible):
             pub.publish(msg)  # good twice: the second is a replay
-        wait_until(lambda: int(metrics(run_dir)[-1]["rejected_batches"]) >= 5, 30,
-                   "five rejections")
+        wait_for(lambda: int(metrics(run_dir)[-1]["rejected_batches"]) >= 5, 30,
+                 "five rejections")
         last = metrics(run_dir)[-1]
         assert int(last["accepted_batches"]) == 1 and int(last["replay_size"]) == 4
         assert int(last["rejected_batches"]) == 5

@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import os
 import signal
-import time
 from pathlib import Path
 
 from pdsac_learner.rogue import peer  # noqa: F401  (the tests import it from here)
@@ -134,16 +133,6 @@ def starts(out: Path, name: str) -> int:
                if line.startswith("=== ") and " start: " in line)
 
 
-def wait_until(predicate, timeout: float, what: str, interval: float = 0.2):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
-
-
 def test_read_csv_skips_a_partial_last_line(tmp_path):
     path = tmp_path / "m.csv"
     path.write_text("a,b\n1,2\n3,4\n5")  # a writer killed mid-row
@@ -151,13 +140,13 @@ def test_read_csv_skips_a_partial_last_line(tmp_path):
     assert read_csv(tmp_path / "missing.csv") == []
 
 
-def test_run_processes_finds_marked_children(tmp_path):
+def test_run_processes_finds_marked_children(tmp_path, wait_for):
     import subprocess
 
     env = dict(os.environ, HYDRONE_RUN_DIR=str(tmp_path))
     child = subprocess.Popen(["sleep", "30"], env=env)
     try:
-        wait_until(lambda: child.pid in run_processes(tmp_path), 5, "the marked child")
+        wait_for(lambda: child.pid in run_processes(tmp_path), 5, "the marked child")
     finally:
         child.kill()
         child.wait()

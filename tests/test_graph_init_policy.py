@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 import torch
-from test_graph_common import FAST_PARAMS, executable, metrics, peer, wait_until
+from test_graph_common import FAST_PARAMS, executable, metrics, peer
 
 pytestmark = pytest.mark.ros
 
@@ -37,7 +37,8 @@ def _args(*params):
     return args
 
 
-def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain, tmp_path):
+def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain, tmp_path,
+                                                      wait_for):
     from hydrone_msgs.msg import PolicyWeights
     from pdsac_learner.policy import flatten_policy
 
@@ -46,7 +47,7 @@ def test_learner_publishes_the_initial_policy_at_once(procs, ros_env, ros_domain
     learner = procs.start(_args(*FAST_PARAMS, f"run_dir:={run_dir}", "min_replay:=100000",
                                 f"init_policy:={tmp_path / 'student.pt'}",
                                 "critic_warmup:=500"), env=ros_env)
-    wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
+    wait_for(lambda: metrics(run_dir), 60, "the learner's first metrics row")
     got = []
     with peer(ros_domain) as (node, spin, latched):
         node.create_subscription(PolicyWeights, "/pdsac/policy", got.append, latched)

@@ -4,12 +4,13 @@ the learner stays up and counts every one; a valid batch afterwards is accepted.
 
 import pytest
 from pdsac_learner.rogue import KINDS, batch
-from test_graph_common import FAST_PARAMS, alive, executable, metrics, wait_until
+from test_graph_common import FAST_PARAMS, alive, executable, metrics
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
-def test_malformed_experience_is_counted_and_dropped(procs, ros_env, ros_domain, tmp_path):
+def test_malformed_experience_is_counted_and_dropped(procs, ros_env, ros_domain, tmp_path,
+                                                     wait_for):
     import rclpy
     from hydrone_msgs.msg import TransitionBatch
     from rclpy.context import Context
@@ -23,7 +24,7 @@ def test_malformed_experience_is_counted_and_dropped(procs, ros_env, ros_domain,
     for param in params:
         args += ["-p", param]
     learner = procs.start(args, env=ros_env)
-    wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
+    wait_for(lambda: metrics(run_dir), 60, "the learner's first metrics row")
 
     context = Context()
     rclpy.init(context=context, domain_id=ros_domain)
@@ -32,22 +33,22 @@ def test_malformed_experience_is_counted_and_dropped(procs, ros_env, ros_domain,
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                          reliability=ReliabilityPolicy.RELIABLE)
         pub = node.create_publisher(TransitionBatch, "/pdsac/experience", qos)
-        wait_until(lambda: pub.get_subscription_count() > 0, 30, "the learner's subscription")
+        wait_for(lambda: pub.get_subscription_count() > 0, 30, "the learner's subscription")
         messages = [batch(KINDS[i % len(KINDS)]) for i in range(1000)]
         # In rounds of 100 (the QoS depth), each delivered before the next is sent.
         for start in range(0, 1000, 100):
             for msg in messages[start:start + 100]:
                 pub.publish(msg)
-            wait_until(lambda s=start: int(metrics(run_dir)[-1]["rejected_batches"]) >= s + 100,
-                       30, f"{start + 100} rejections")
+            wait_for(lambda s=start: int(metrics(run_dir)[-1]["rejected_batches"]) >= s + 100,
+                     30, f"{start + 100} rejections")
         last = metrics(run_dir)[-1]
         assert int(last["rejected_batches"]) == 1000
         assert int(last["accepted_batches"]) == 0 and int(last["replay_size"]) == 0
         assert learner.poll() is None and alive(learner.pid)
 
         pub.publish(batch("valid"))
-        wait_until(lambda: int(metrics(run_dir)[-1]["accepted_batches"]) == 1, 30,
-                   "the valid batch")
+        wait_for(lambda: int(metrics(run_dir)[-1]["accepted_batches"]) == 1, 30,
+                 "the valid batch")
         last = metrics(run_dir)[-1]
         assert int(last["replay_size"]) == 4 and int(last["rejected_batches"]) == 1000
     finally:

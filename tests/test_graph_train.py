@@ -19,7 +19,6 @@ from test_graph_common import (
     run_processes,
     starts,
     train_args,
-    wait_until,
 )
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -117,7 +116,8 @@ def test_short_run_to_max_updates(procs, ros_env, ros_domain, run_dir):
         assert "-p seed:=3" in (logs / f"actor{i}.log").read_text().splitlines()[0]
 
 
-def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domain, run_dir):
+def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domain, run_dir,
+                                                       wait_for):
     """The issue's broken run: vertical rangefinders on, single-env actors (the evaluator and
     an explorer), a few hundred updates. Every actor builds the 25-range observation the gym
     env builds (range/up, range/down through ROS), so no batch is rejected and both train."""
@@ -129,8 +129,8 @@ def test_vertical_rangefinders_train_through_the_graph(procs, ros_env, ros_domai
     def roles() -> set:
         return {r["role"] for r in read_csv(run_dir / "episodes.csv")}
 
-    wait_until(lambda: last_metric(run_dir, "updates") >= 300 and "evaluate" in roles(), 150,
-               "300 updates and an evaluator episode")
+    wait_for(lambda: last_metric(run_dir, "updates") >= 300 and "evaluate" in roles(), 150,
+             "300 updates and an evaluator episode")
     procs.signal_group(train, signal.SIGINT)
     output, _ = train.communicate(timeout=60)
     assert train.returncode == 130, output[-3000:]
@@ -175,48 +175,48 @@ def test_paced_explorer_gives_its_steps_per_update(procs, ros_env, ros_domain, r
         logs / "learner.log").read_text()
 
 
-def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir):
+def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir, wait_for):
     """The explorer runs 2 batched envs, the evaluator the single-env topics."""
     train = procs.start(train_args(run_dir, ros_domain, 2, 1_000_000, "--envs-per-actor", "2"),
                         env=ros_env)
-    wait_until(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
+    wait_for(lambda: last_metric(run_dir, "updates") >= 100, 150, "100 updates")
     # The batched explorer plays with the learner's weights: an episode of it ends with a
     # version >= 1 (the version it held when the episode ended; 0 = random actions).
-    wait_until(lambda: any(r["role"] == "explore" and int(r["policy_version"]) >= 1
-                           for r in read_csv(run_dir / "episodes.csv")), 120,
-               "an explorer episode played with the learner's weights")
+    wait_for(lambda: any(r["role"] == "explore" and int(r["policy_version"]) >= 1
+                         for r in read_csv(run_dir / "episodes.csv")), 120,
+             "an explorer episode played with the learner's weights")
 
     # kill -9 of the exploring actor and of the evaluator's sim: both come back, the evaluator
     # (whose sim vanished) keeps running in the same process, and training goes on.
     actor1, sim0, actor0 = (pid_of(run_dir, n) for n in ("actor1", "sim0", "actor0"))
     os.kill(actor1, signal.SIGKILL)
     os.kill(sim0, signal.SIGKILL)
-    wait_until(lambda: starts(run_dir, "actor1") == 2 and starts(run_dir, "sim0") == 2, 30,
-               "train.sh to restart actor1 and sim0")
+    wait_for(lambda: starts(run_dir, "actor1") == 2 and starts(run_dir, "sim0") == 2, 30,
+             "train.sh to restart actor1 and sim0")
     accepted = last_metric(run_dir, "accepted_batches")
-    wait_until(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 60,
-               "experience from the restarted actor")
+    wait_for(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 60,
+             "experience from the restarted actor")
     eval_rows = len([r for r in read_csv(run_dir / "episodes.csv") if r["actor_id"] == "0"])
-    wait_until(lambda: len([r for r in read_csv(run_dir / "episodes.csv")
-                            if r["actor_id"] == "0"]) > eval_rows, 90,
-               "an evaluator episode on the restarted sim")
+    wait_for(lambda: len([r for r in read_csv(run_dir / "episodes.csv")
+                          if r["actor_id"] == "0"]) > eval_rows, 90,
+             "an evaluator episode on the restarted sim")
     assert pid_of(run_dir, "actor0") == actor0 and alive(actor0)
 
     # kill -9 of the learner: restarted with resume:=true, the update counter continues from
     # the newest checkpoint, and the actors reconnect without being restarted.
-    wait_until(lambda: (run_dir / "checkpoints").is_dir()
-               and any((run_dir / "checkpoints").iterdir()), 60, "a checkpoint")
+    wait_for(lambda: (run_dir / "checkpoints").is_dir()
+             and any((run_dir / "checkpoints").iterdir()), 60, "a checkpoint")
     learner = pid_of(run_dir, "learner")
     newest = max(int(p.name[5:14]) for p in (run_dir / "checkpoints").glob("ckpt_*.pt"))
     os.kill(learner, signal.SIGKILL)
     log = run_dir / "logs" / "learner.log"
-    wait_until(lambda: "resumed from ckpt_" in log.read_text(errors="replace"), 60,
-               "the learner to resume")
+    wait_for(lambda: "resumed from ckpt_" in log.read_text(errors="replace"), 60,
+             "the learner to resume")
     resumed_line = next(line for line in log.read_text().splitlines() if "resumed from" in line)
     resumed_at = int(resumed_line.split(": ")[-1].split(" updates")[0])
     assert resumed_at >= newest and resumed_at % 50 == 0  # a checkpoint_every multiple
-    wait_until(lambda: last_metric(run_dir, "updates") > resumed_at + 50, 120,
-               "updates after the resume")
+    wait_for(lambda: last_metric(run_dir, "updates") > resumed_at + 50, 120,
+             "updates after the resume")
     assert starts(run_dir, "learner") == 2
     assert starts(run_dir, "actor1") == 2 and starts(run_dir, "actor0") == 1
     assert int(metrics(run_dir)[-1]["replay_size"]) > 0  # refilled by the same actors
@@ -225,10 +225,10 @@ def test_kill_actor_sim_learner_then_ctrl_c(procs, ros_env, ros_domain, run_dir)
     # finds the restarted sim with backoff and sends experience again.
     actor1 = pid_of(run_dir, "actor1")
     os.kill(pid_of(run_dir, "sim1"), signal.SIGKILL)
-    wait_until(lambda: starts(run_dir, "sim1") == 2, 30, "train.sh to restart sim1")
+    wait_for(lambda: starts(run_dir, "sim1") == 2, 30, "train.sh to restart sim1")
     accepted = last_metric(run_dir, "accepted_batches")
-    wait_until(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 90,
-               "experience from the batched explorer on its restarted sim")
+    wait_for(lambda: last_metric(run_dir, "accepted_batches") > accepted + 5, 90,
+             "experience from the batched explorer on its restarted sim")
     assert pid_of(run_dir, "actor1") == actor1 and alive(actor1)
     assert "episodes aborted" in (run_dir / "logs" / "actor1.log").read_text()
 

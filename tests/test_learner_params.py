@@ -6,7 +6,7 @@ import subprocess
 
 import pytest
 from pdsac_learner.config import default_config_path
-from test_graph_common import FAST_PARAMS, executable, metrics, wait_until
+from test_graph_common import FAST_PARAMS, executable, metrics
 
 pytestmark = pytest.mark.ros
 
@@ -31,10 +31,10 @@ def test_undeclared_parameter_is_one_line(ros_env, tmp_path, param, message):
     assert not (tmp_path / "run").exists()
 
 
-def test_pdsac_yaml_as_params_file_is_accepted(procs, ros_env, tmp_path):
+def test_pdsac_yaml_as_params_file_is_accepted(procs, ros_env, tmp_path, wait_for):
     run_dir = tmp_path / "run"
     learner = procs.start(_learner(*FAST_PARAMS, f"run_dir:={run_dir}",
                                    extra=("--params-file", str(default_config_path()))),
                           env=ros_env)
-    wait_until(lambda: metrics(run_dir), 60, "the learner's first metrics row")
+    wait_for(lambda: metrics(run_dir), 60, "the learner's first metrics row")
     assert learner.poll() is None
