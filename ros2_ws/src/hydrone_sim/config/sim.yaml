@@ -42,6 +42,9 @@
     include_prev_action: false
     observe_altitude: false    # not in the paper: (z - z_min) / (z_max - z_min) joins the input
     scan_history: 1            # scans in the input, newest first; 1: the paper's (not in it: > 1)
+    scan_grid: 0               # cells per side of a scan-outline clearance grid in the input; 0: off
+    scan_grid_extent: 1.5      # m, the grid spans +-this around the drone (body frame)
+    scan_grid_range: 0.6       # m, a clearance of this or more reads 1 (free)
     clearance_penalty: 0.0     # per step and m inside clearance_margin; off in every reported number
     clearance_margin: 1.0      # m, nearest horizontal return below this costs clearance_penalty
     goal_clearance: 0.8        # m

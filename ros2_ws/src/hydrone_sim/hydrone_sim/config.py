@@ -107,6 +107,13 @@ class TaskConfig:
         1, "scans in the observation: this step's and the scan_history - 1 before it, newest "
         "first (at a reset the first scan repeated); 1: the paper's, a reactive policy"
     )
+    scan_grid: int = _f(
+        0, "cells per side of a square egocentric grid appended to the observation: each "
+        "cell's clearance to the scan's outline / scan_grid_range, clipped to 1 (0: off; not "
+        "in the paper)"
+    )
+    scan_grid_extent: float = _f(1.5, "m, the scan grid spans +-this around the drone (body frame)")
+    scan_grid_range: float = _f(0.6, "m, the clearance at which a scan grid cell reads 1 (free)")
     clearance_penalty: float = _f(
         0.0, "reward per step and per m the nearest horizontal return lies inside "
         "clearance_margin (training shaping; 0: off)"
@@ -225,12 +232,16 @@ FIELD_BOUNDS: dict[str, tuple[str, float, float, bool]] = {
     "narrow_width": ("> 0.7 (REACH_CLEARANCE)", 0.7, math.inf, True),
     "clearance_penalty": _NON_NEGATIVE,
     "scan_history": _AT_LEAST_ONE,
+    "scan_grid": ("an integer >= 0", 0, math.inf, False),
+    "scan_grid_extent": _POSITIVE,
+    "scan_grid_range": _POSITIVE,
     "clearance_margin": _NON_NEGATIVE,
 }
 
 # The task fields that shape the observation, so a policy's evaluation must repeat its
 # training's values (the others are the protocol's, which evaluation keeps fixed).
-OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude", "scan_history")
+OBSERVATION_FIELDS = ("include_prev_action", "observe_altitude", "scan_history", "scan_grid",
+                      "scan_grid_extent", "scan_grid_range")
 # What an evaluation may set (the world is its own argument).
 EVALUATION_FIELDS = tuple(k for k in SIM_FIELDS if k != "world") + OBSERVATION_FIELDS
 # The settings an evaluation protocol owns: the noise and the domain randomisation (clean by

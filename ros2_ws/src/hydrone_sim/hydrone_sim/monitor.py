@@ -5,8 +5,9 @@ API:
     CollisionMonitor(task, margin=0.05, horizon=0.4): for a NavTask (its sim's lidar fan,
         range_max and max_linear, its collision_range).
       clearance(obs, shifts float64[k]) -> float64[k]: the nearest distance (m) from the body
-          moved `shift` m along its x axis to the scan's outline (the returns and the segments
-          between neighbouring returns: a wall between two beams is where they say it is).
+          moved `shift` m along its x axis to the scan's outline (hydrone_sim.outline: the
+          returns and the segments between neighbouring returns: a wall between two beams is
+          where they say it is).
       limit(obs, action) -> float32[3]: action with linear_x scaled down so that, flown for
           `horizon` s, the clearance (checked at SAMPLES points on the way) stays at least
           collision_range + margin, or, already nearer, does not shrink; the turn and the
@@ -26,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrone_sim.config import beam_angles, full_circle
+from hydrone_sim.outline import Outline
 
 SAMPLES = 5  # points checked along the horizon's way
 _SLACK = 1e-3  # m: a clearance this much below the bound still passes (float noise)
@@ -39,10 +40,7 @@ class CollisionMonitor:
         if not (np.isfinite(horizon) and horizon > 0):
             raise ValueError(f"the collision monitor's horizon must be > 0 s, got {horizon}")
         sim = task.sim_config
-        self.n = sim.n_beams
-        angles = beam_angles(self.n, sim.fov)
-        self._cos, self._sin = np.cos(angles), np.sin(angles)
-        self._closed = full_circle(sim.fov)  # the last beam neighbours the first
+        self._outline = Outline(sim.n_beams, sim.fov, sim.range_max)
         self.range_max, self.max_linear = sim.range_max, sim.max_linear
         self.bound = task.config.collision_range + margin
         self.margin, self.horizon = margin, horizon
@@ -50,19 +48,8 @@ class CollisionMonitor:
         self.interventions = 0
 
     def clearance(self, obs, shifts) -> np.ndarray:
-        scan = np.asarray(obs, dtype=np.float64)[: self.n]
-        seen = scan < 1.0
-        r = scan * self.range_max
-        ax, ay = r * self._cos, r * self._sin
-        bx, by, pair = np.roll(ax, -1), np.roll(ay, -1), seen & np.roll(seen, -1)
-        if not self._closed:
-            pair[-1] = False
-        q = np.asarray(shifts, dtype=np.float64)[:, None]  # the body's x after each shift
-        ex, ey = bx - ax, by - ay
-        t = np.clip(((q - ax) * ex - ay * ey) / np.maximum(ex * ex + ey * ey, 1e-12), 0.0, 1.0)
-        segment = np.where(pair, np.hypot(ax + t * ex - q, ay + t * ey), np.inf)
-        point = np.where(seen, np.hypot(ax - q, ay), np.inf)
-        return np.minimum(segment.min(axis=1), point.min(axis=1))
+        x = np.asarray(shifts, dtype=np.float64).reshape(-1)
+        return self._outline.clearance(obs, np.stack([x, np.zeros_like(x)], axis=1))
 
     def limit(self, obs, action) -> np.ndarray:
         action = np.array(action, dtype=np.float32).reshape(-1)

@@ -8,8 +8,8 @@ API:
           navigator): observe / outcome / action_to_cmd / check_state work, goal sampling and
           eval targets do not, and positions and goals are only checked to be finite.
       obs_dim = n_ranges + 3 (+ 1 with observe_altitude, + 3 with include_prev_action,
-          + (scan_history - 1) * n_ranges); act_dim = 3; n_ranges = n_beams (+ 2 with
-          vertical_rangefinders)
+          + (scan_history - 1) * n_ranges, + scan_grid ** 2); act_dim = 3; n_ranges = n_beams
+          (+ 2 with vertical_rangefinders)
       eval_targets -> float64[n, 3]: the world's fixed evaluation targets.
       action_to_cmd(action) -> float64[3]: action in [-1, 1]^3, order [linear_x, angular_z,
           linear_z] (clipped), scaled by the limits to (m/s, rad/s, m/s).
@@ -55,6 +55,14 @@ Observation (float32), in this order:
                                             reset, without prev_obs, this scan repeated): a
                                             short memory for a policy that is otherwise
                                             reactive (not in the paper)
+    scan grid (scan_grid ** 2)              only with scan_grid > 0: this scan's outline
+                                            (hydrone_sim.outline) seen from the points of
+                                            a scan_grid x scan_grid grid spanning
+                                            +-scan_grid_extent m around the drone, body frame
+                                            (x-major: outline.grid_points): each point's
+                                            clearance / scan_grid_range, clipped to [0, 1];
+                                            nothing the scan does not show, in the shape of
+                                            the room around the drone (not in the paper)
 
 Outcome of a step (`step` = control steps since the reset, this one included):
     collision  min horizontal range < collision_range (NaN counts as range_min), z < z_min,
@@ -91,6 +99,7 @@ import numpy as np
 
 from hydrone_sim.config import SimConfig, TaskConfig
 from hydrone_sim.narrow import NarrowGrid, sample_narrow
+from hydrone_sim.outline import Outline, grid_mirror, grid_points
 from hydrone_sim.world import World, quaternion_from_rpy
 
 OUTCOMES = ("running", "arrived", "collision", "timeout")
@@ -151,7 +160,12 @@ class NavTask:
         self._prev = self.n_ranges + 3 + (1 if cfg.observe_altitude else 0)
         # Where the earlier scans start (scan_history - 1 blocks of n_ranges; none at 1).
         self._history = self._prev + (3 if cfg.include_prev_action else 0)
-        self.obs_dim = self._history + (cfg.scan_history - 1) * self.n_ranges
+        # Where the scan grid starts (scan_grid ** 2 cells; none at 0).
+        self._grid = self._history + (cfg.scan_history - 1) * self.n_ranges
+        self.obs_dim = self._grid + cfg.scan_grid**2
+        if cfg.scan_grid:
+            self._outline = Outline(sim.n_beams, sim.fov, sim.range_max)
+            self._grid_points = grid_points(cfg.scan_grid, cfg.scan_grid_extent)
         self._band = (cfg.z_min, 1.0 / (cfg.z_max - cfg.z_min))
         self._limits = np.array([sim.max_linear, sim.max_angular, sim.max_vertical])
         self._range_min, self._range_max = sim.range_min, sim.range_max
@@ -200,16 +214,20 @@ class NavTask:
             obs[self._prev : self._history] = (
                 0.0 if prev_action is None else np.minimum(np.maximum(prev_action, -1), 1)
             )
-        if self.obs_dim > self._history:
-            h = self._history
+        if self._grid > self._history:
+            h, g = self._history, self._grid
             if prev_obs is None:  # a reset: no earlier scan, as if it had hovered
-                obs[h:] = np.tile(obs[:n], self.config.scan_history - 1)
+                obs[h:g] = np.tile(obs[:n], self.config.scan_history - 1)
             else:
                 if np.shape(prev_obs) != (self.obs_dim,):
                     raise ValueError(f"expected a previous observation of {self.obs_dim} "
                                      f"values, got shape {np.shape(prev_obs)}")
                 obs[h : h + n] = prev_obs[:n]  # its scan, then all but its oldest
-                obs[h + n :] = prev_obs[h : self.obs_dim - n]
+                obs[h + n : g] = prev_obs[h : g - n]
+        if self.obs_dim > self._grid:
+            clearance = self._outline.clearance(obs[: self.n_beams], self._grid_points)
+            np.minimum(clearance * (1.0 / self.config.scan_grid_range), 1.0, out=obs[self._grid :],
+                       casting="unsafe")
         return obs
 
     def outcome(
@@ -331,8 +349,10 @@ class NavTask:
         act_sign = np.array([1.0, -1.0, 1.0], dtype=np.float32)  # [linear, angular, vertical]
         if self.config.include_prev_action:
             obs_sign[self._prev : self._history] = act_sign
-        for start in range(self._history, self.obs_dim, n):  # each earlier scan, as the first
+        for start in range(self._history, self._grid, n):  # each earlier scan, as the first
             index[start : start + b] = index[start : start + b][::-1]
+        if self.obs_dim > self._grid:  # the scan grid's columns of y, reversed
+            index[self._grid :] = self._grid + grid_mirror(self.config.scan_grid)
         return Mirror(index, obs_sign, act_sign)
 
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:

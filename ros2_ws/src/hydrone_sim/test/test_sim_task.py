@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pybullet as pb
 import pytest
-from hydrone_sim.config import SimConfig, TaskConfig, make_configs
+from hydrone_sim.config import SimConfig, TaskConfig, beam_angles, make_configs
 from hydrone_sim.task import NavTask
 from hydrone_sim.world import available_worlds, load_world, quaternion_from_rpy, reachable
 
@@ -110,7 +110,8 @@ def test_clearance_penalty_costs_each_m_inside_the_margin_and_is_off_by_default(
 
 
 def test_observation_bounds_hold_the_observations():
-    task = make_task("env3", include_prev_action=True, observe_altitude=True, scan_history=2)
+    task = make_task("env3", include_prev_action=True, observe_altitude=True, scan_history=2,
+                     scan_grid=5)
     low, high = task.observation_bounds()
     rng = np.random.default_rng(0)
     obs = None
@@ -145,6 +146,36 @@ def test_scan_history_appends_the_earlier_scans_newest_first():
         task.observe(scans[0], np.zeros(3), IDENTITY, goal, act, plain)
     with pytest.raises(ValueError, match="scan_history must be an integer >= 1"):
         make_configs(task={"scan_history": 0})
+
+
+def test_scan_grid_is_the_outlines_clearance_around_the_drone():
+    """A wall 1 m ahead, seen by three beams: the grid's cells read their distance to it / 0.6
+    m (clipped to 1), x-major from behind-right to ahead-left; the blocks before stay."""
+    task = make_task(include_prev_action=True, scan_history=2, scan_grid=11)
+    n, n_grid = task.n_ranges, 11
+    assert task.obs_dim == n + 3 + 3 + n + 121
+    angles = beam_angles(23, 2 * math.pi)  # beam 11 straight ahead
+    ranges = FAR.copy()
+    for i in (10, 11, 12):  # the beams ahead: a wall across x = 1 m
+        ranges[i] = 1.0 / math.cos(angles[i])
+    obs = task.observe(ranges, np.zeros(3), IDENTITY, [3.0, 0, 0])
+    grid = obs[2 * n + 6:].reshape(n_grid, n_grid)  # [x index, y index], 0.3 m apart
+    axis = np.linspace(-1.5, 1.5, n_grid)
+    wall_y = math.tan(angles[12])  # the outline spans y in [-wall_y, wall_y] at x = 1
+    for i, x in enumerate(axis):
+        for j, y in enumerate(axis):
+            d = math.hypot(x - 1.0, max(abs(y) - wall_y, 0.0))
+            assert grid[i, j] == pytest.approx(min(d / 0.6, 1.0), abs=1e-5), (x, y)
+    assert grid[8, 5] == pytest.approx(0.1 / 0.6, abs=1e-5)  # 0.9 m ahead: 0.1 m from it
+    assert grid[:6].min() == 1.0  # nothing behind or beside within 0.6 m
+    plain = make_task(include_prev_action=True, scan_history=2).observe(
+        ranges, np.zeros(3), IDENTITY, [3.0, 0, 0])
+    np.testing.assert_array_equal(obs[:2 * n + 6], plain)
+    assert (task.observe(FAR, np.zeros(3), IDENTITY, [3.0, 0, 0])[2 * n + 6:] == 1.0).all()
+    with pytest.raises(ValueError, match="scan_grid must be an integer >= 0"):
+        make_configs(task={"scan_grid": -1})
+    with pytest.raises(ValueError, match="scan_grid_range must be > 0"):
+        make_configs(task={"scan_grid_range": 0.0})
 
 
 def test_action_to_cmd_scales_in_the_pinned_order():
@@ -341,6 +372,7 @@ def test_start_radius_puts_random_starts_near_the_goal():
     ({"vertical_rangefinders": True, "n_beams": 16, "fov": 3.0}, {"include_prev_action": True}),
     ({}, {"observe_altitude": True, "include_prev_action": True}),
     ({"vertical_rangefinders": True}, {"include_prev_action": True, "scan_history": 3}),
+    ({}, {"scan_history": 2, "scan_grid": 7}),
 ])
 def test_mirror_maps_a_state_to_its_mirror_image_in_a_symmetric_world(sim_kw, task_kw):
     """env2 is symmetric under y -> -y: the mirrored observation of a pose must be what the

@@ -101,6 +101,11 @@ def observation_layout(task) -> list[dict]:
         blocks.append(("earlier_scans", (task.config.scan_history - 1) * task.n_ranges,
                        "the ranges (and vertical) of the steps before, newest first; at the "
                        "first step this step's repeated"))
+    if task.config.scan_grid:
+        k = task.config.scan_grid
+        blocks.append(("scan_grid", k * k, f"{k} x {k} points over +-scan_grid_extent m, body "
+                       "frame, x-major: clearance to the scan's outline / scan_grid_range, "
+                       "clipped to [0, 1] (hydrone_sim.outline)"))
     out, start = [], 0
     for name, size, doc in blocks:
         out.append({"name": name, "start": start, "size": size, "doc": doc})
@@ -148,6 +153,8 @@ def build_metadata(checkpoint: str | Path, sim_config: str | Path | None = None)
             "include_prev_action": task_cfg.include_prev_action,
             "observe_altitude": task_cfg.observe_altitude,
             "scan_history": task_cfg.scan_history,
+            "scan_grid": task_cfg.scan_grid, "scan_grid_extent": task_cfg.scan_grid_extent,
+            "scan_grid_range": task_cfg.scan_grid_range,
             "layout": observation_layout(task),
         },
         "action": {

@@ -132,8 +132,9 @@ def test_the_runs_sim_params_become_the_task_settings(tmp_path):
     run = tmp_path / "run"
     (run / "checkpoints").mkdir(parents=True)
     write_params_file(run / "sim_params.yaml", ["include_prev_action:=true", "shaping:=10.0",
-                                                "observe_altitude:=true", "scan_history:=2"])
-    agent = Agent(load_config("sac", overrides={"actor_hidden": [16]}), 53, 3)
+                                                "observe_altitude:=true", "scan_history:=2",
+                                                "scan_grid:=3"])
+    agent = Agent(load_config("sac", overrides={"actor_hidden": [16]}), 62, 3)
     ckpt = save_checkpoint(run / "checkpoints" / "ckpt_000000010.pt", agent)
     _, meta = export_policy(ckpt, tmp_path / "p.onnx")
     assert meta["task_source"] == str(run / "sim_params.yaml")
@@ -141,9 +142,11 @@ def test_the_runs_sim_params_become_the_task_settings(tmp_path):
     assert meta["task_config"]["shaping"] == 10.0
     assert meta["observation"]["observe_altitude"] is True
     assert meta["observation"]["scan_history"] == 2
-    assert [(b["name"], b["start"], b["size"]) for b in meta["observation"]["layout"][-3:]] == [
-        ("altitude", 26, 1), ("prev_action", 27, 3), ("earlier_scans", 30, 23)]
-    (run / "sim_params.yaml").unlink()  # defaults: 26 inputs, the policy takes 53
+    assert meta["observation"]["scan_grid"] == 3
+    assert [(b["name"], b["start"], b["size"]) for b in meta["observation"]["layout"][-4:]] == [
+        ("altitude", 26, 1), ("prev_action", 27, 3), ("earlier_scans", 30, 23),
+        ("scan_grid", 53, 9)]
+    (run / "sim_params.yaml").unlink()  # defaults: 26 inputs, the policy takes 62
     rc = main(["export", "--checkpoint", str(ckpt), "--out", str(tmp_path / "q.onnx")])
     assert rc == 2 and not (tmp_path / "q.onnx").exists()
 
