@@ -146,6 +146,9 @@ def test_the_runs_sim_params_become_the_task_settings(tmp_path):
     assert [(b["name"], b["start"], b["size"]) for b in meta["observation"]["layout"][-4:]] == [
         ("altitude", 26, 1), ("prev_action", 27, 3), ("earlier_scans", 30, 23),
         ("scan_grid", 53, 9)]
+    from pdsac_actor.onnx_policy import task_from_metadata
+
+    assert task_from_metadata(meta).obs_dim == 62  # the navigator builds the same input
     (run / "sim_params.yaml").unlink()  # defaults: 26 inputs, the policy takes 62
     rc = main(["export", "--checkpoint", str(ckpt), "--out", str(tmp_path / "q.onnx")])
     assert rc == 2 and not (tmp_path / "q.onnx").exists()
