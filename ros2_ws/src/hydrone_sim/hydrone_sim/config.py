@@ -107,11 +107,7 @@ class TaskConfig:
         1, "scans in the observation: this step's and the scan_history - 1 before it, newest "
         "first (at a reset the first scan repeated); 1: the paper's, a reactive policy"
     )
-    scan_grid: int = _f(
-        0, "cells per side of a square egocentric grid appended to the observation: each "
-        "cell's clearance to the scan's outline / scan_grid_range, clipped to 1 (0: off; not "
-        "in the paper)"
-    )
+    scan_grid: int = _f(0, "cells per side of the scan grid in the observation (NavTask; 0: off)")
     scan_grid_extent: float = _f(1.5, "m, the scan grid spans +-this around the drone (body frame)")
     scan_grid_range: float = _f(0.6, "m, the clearance at which a scan grid cell reads 1 (free)")
     clearance_penalty: float = _f(

@@ -55,14 +55,10 @@ Observation (float32), in this order:
                                             reset, without prev_obs, this scan repeated): a
                                             short memory for a policy that is otherwise
                                             reactive (not in the paper)
-    scan grid (scan_grid ** 2)              only with scan_grid > 0: this scan's outline
-                                            (hydrone_sim.outline) seen from the points of
-                                            a scan_grid x scan_grid grid spanning
-                                            +-scan_grid_extent m around the drone, body frame
-                                            (x-major: outline.grid_points): each point's
-                                            clearance / scan_grid_range, clipped to [0, 1];
-                                            nothing the scan does not show, in the shape of
-                                            the room around the drone (not in the paper)
+    scan grid (scan_grid ** 2)              only with scan_grid > 0: the clearance of each
+                                            point of outline.grid_points(scan_grid,
+                                            scan_grid_extent) to this scan's outline
+                                            / scan_grid_range, clipped to 1 (not in the paper)
 
 Outcome of a step (`step` = control steps since the reset, this one included):
     collision  min horizontal range < collision_range (NaN counts as range_min), z < z_min,
