@@ -155,6 +155,7 @@ campaigns:
   - folder: imitation-mirror
     title: "DAgger from the privileged expert with every frame's mirror image in the fit, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E27)"
     label: DAgger from the expert + mirror images, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror
@@ -165,6 +166,7 @@ campaigns:
   - folder: imitation-more
     title: "DAgger from the privileged expert with mirror images, 5 iterations of 80 rooms x 25 flights: twice E27's rooms (issue 22; docs/experiments.md E29)"
     label: DAgger from the expert + mirror images, 80 rooms, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --rooms 80
@@ -237,6 +239,18 @@ campaigns:
         --checkpoint results/imitation-forward/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-forward/eval/random/dagger/seed$s
         --label dagger-mirror-forward; done
+  - folder: imitation-scan-grid
+    title: "DAgger from the forward-only expert with mirror images and the scan grid (11 x 11, the scan outline's clearance around the drone) in the student's input, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E38)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror
+        --no-expert-reverse --sim-param scan_grid:=11
+        --out results/imitation-scan-grid/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-scan-grid/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-scan-grid/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-scan-grid; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -371,3 +385,17 @@ comparisons:
   - title: DAgger from the forward-only expert against the default expert, generated rooms (issue 22)
     better: {folder: imitation-forward, world: random, method: dagger, name: DAgger student of the forward-only expert}
     worse: {folder: imitation-mirror, world: random, method: dagger, name: DAgger student + mirror images}
+  - title: The scan grid in the student's input against without it, DAgger from the forward-only expert, generated rooms (issue 22)
+    better: {folder: imitation-scan-grid, world: random, method: dagger, name: DAgger student of the forward-only expert + the scan grid}
+    worse: {folder: imitation-forward, world: random, method: dagger, name: DAgger student of the forward-only expert}
+  - title: The scan grid's MLP student against the GRU student, generated rooms (issue 22)
+    better: {folder: imitation-scan-grid, world: random, method: dagger, name: DAgger student + the scan grid}
+    worse: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+  - title: DAgger with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-scan-grid, world: random, method: dagger, scored_in: env2, name: DAgger student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-scan-grid, world: random, method: dagger, scored_in: env3, name: DAgger student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
