@@ -41,7 +41,7 @@ class CollisionMonitor:
             raise ValueError(f"the collision monitor's horizon must be > 0 s, got {horizon}")
         sim = task.sim_config
         self._outline = Outline(sim.n_beams, sim.fov, sim.range_max)
-        self.range_max, self.max_linear = sim.range_max, sim.max_linear
+        self.max_linear = sim.max_linear
         self.bound = task.config.collision_range + margin
         self.margin, self.horizon = margin, horizon
         self._fractions = np.linspace(0.0, 1.0, SAMPLES + 1)
