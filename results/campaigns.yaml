@@ -188,6 +188,7 @@ campaigns:
   - folder: imitation-gru-longer
     title: "DAgger from the privileged expert with mirror images and a GRU student, 6 iterations of 40 rooms x 25 flights: one more than E31 (issue 22; docs/experiments.md E32)"
     label: DAgger from the expert + mirror images, GRU student, 6 iterations, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
@@ -251,6 +252,18 @@ campaigns:
         --checkpoint results/imitation-scan-grid/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-scan-grid/eval/random/dagger/seed$s
         --label dagger-mirror-forward-scan-grid; done
+  - folder: imitation-gru-scan-grid
+    title: "DAgger from the forward-only expert with mirror images, a GRU student and the scan grid (11 x 11) in its input, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E39)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11
+        --out results/imitation-gru-scan-grid/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru-scan-grid/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -391,6 +404,20 @@ comparisons:
   - title: The scan grid's MLP student against the GRU student, generated rooms (issue 22)
     better: {folder: imitation-scan-grid, world: random, method: dagger, name: DAgger student + the scan grid}
     worse: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+  - title: The scan grid's GRU student against its MLP student, DAgger from the forward-only expert, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid}
+    worse: {folder: imitation-scan-grid, world: random, method: dagger, name: DAgger MLP student + the scan grid}
+  - title: The scan grid in the GRU student's input against the GRU student without it, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid}
+    worse: {folder: imitation-gru-longer, world: random, method: dagger, name: DAgger GRU student 6 iterations}
+  - title: DAgger's GRU student with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
   - title: DAgger with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
     better: {folder: imitation-scan-grid, world: random, method: dagger, scored_in: env2, name: DAgger student + the scan grid trained on generated rooms}
     worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
