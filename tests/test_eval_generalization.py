@@ -13,12 +13,16 @@ from pdsac_learner.evaluation import generalization as gen
 from pdsac_learner.evaluation import navigation as nav
 from pdsac_learner.evaluation import outcomes
 from pdsac_learner.evaluation.protocols import protocol_spec
+from pdsac_learner.evaluation.trials import EvaluationError
 
 HELDOUT = [f"heldout/room{i:02d}" for i in range(20)]
-NEW_WORLDS = ["env2_moved", *HELDOUT]
+CONFIRM = [f"confirm/room{i:02d}" for i in range(20)]
+NEW_WORLDS = ["env2_moved", *HELDOUT, *CONFIRM]
 # Regenerating a room's 100 episodes takes ~1 s on the 2-core machine: the test regenerates
-# env2_moved and three held-out rooms (first, a middle one, last); validity is checked for all.
-REGENERATED = ["env2_moved", "heldout/room00", "heldout/room07", "heldout/room19"]
+# env2_moved and three held-out rooms (first, a middle one, last) and two confirmation rooms;
+# validity is checked for every held-out room and every fifth confirmation room.
+REGENERATED = ["env2_moved", "heldout/room00", "heldout/room07", "heldout/room19",
+               "confirm/room00", "confirm/room19"]
 
 
 def test_every_new_world_has_its_packaged_episode_file():
@@ -34,8 +38,8 @@ def test_every_new_world_has_its_packaged_episode_file():
     assert nav.world_key("env2") == "env2"
 
 
-@pytest.mark.parametrize("key", NEW_WORLDS)
-@pytest.mark.slow  # a flood fill per room: ~3 s of CPU each, 21 rooms
+@pytest.mark.parametrize("key", ["env2_moved", *HELDOUT, *CONFIRM[::5]])
+@pytest.mark.slow  # a flood fill per room: ~3 s of CPU each, 25 rooms
 def test_new_episode_files_are_valid(key):
     header, episodes = nav.load_episodes(key)
     assert header["world"] == key and header["seed"] == nav.NAV_SEED
@@ -84,6 +88,12 @@ def test_suite_lists_the_papers_rooms_the_moved_one_and_the_held_out_ones():
                             ("env2_moved", "paper"), ("env2_moved", "navigation"),
                             ("heldout/room00", "navigation"), ("heldout/room01", "navigation")]
     assert [w for w, _ in gen.suite()[8:]] == HELDOUT
+    # The confirmation set in the held-out rooms' place, with or without the four worlds.
+    assert [w for w, _ in gen.suite(None, "confirm")[8:]] == CONFIRM
+    assert gen.suite(2, "confirm", worlds=False) == [("confirm/room00", "navigation"),
+                                                     ("confirm/room01", "navigation")]
+    with pytest.raises(EvaluationError, match="--room-set must be one of heldout, confirm"):
+        gen.heldout_keys(2, "train")
     summary = gen.heldout_summary([
         {"world": "env2", "success_rate": 0.0, "collision_rate": 100.0, "timeout_rate": 0.0},
         {"world": "heldout/room00", "success_rate": 90.0, "collision_rate": 10.0,
@@ -94,6 +104,9 @@ def test_suite_lists_the_papers_rooms_the_moved_one_and_the_held_out_ones():
     assert summary["collision_rate_mean"] == 15.0 and summary["timeout_rate_mean"] == 5.0
     assert summary["success_rate_min"] == 70.0
     assert [e["world"] for e in summary["per_room"]] == ["heldout/room00", "heldout/room01"]
+    confirm = gen.heldout_summary([{"world": "confirm/room03", "success_rate": 60.0,
+                                    "collision_rate": 40.0, "timeout_rate": 0.0}])
+    assert confirm["rooms"] == 1 and confirm["success_rate_mean"] == 60.0
 
 
 def _climbing_checkpoint(path, mean=(0.0, 0.0, 5.0)) -> str:
@@ -217,7 +230,21 @@ def test_monitor_flies_the_suite_through_the_collision_monitor(tmp_path, monkeyp
     assert docs["bare"]["monitor"] is None and docs["monitored"]["monitor"] == 0.05
 
 
-@pytest.mark.parametrize("case", ["missing", "rooms", "trials", "run-settings", "monitor"])
+@pytest.mark.slow  # one evaluation: ~3 s of CPU
+def test_suite_command_scores_the_confirmation_rooms_alone(tmp_path, capsys):
+    ckpt = _climbing_checkpoint(tmp_path / "c.pt")
+    assert gen.main(["--checkpoint", ckpt, "--out", str(tmp_path), "--rooms", "1",
+                     "--room-set", "confirm", "--rooms-only"]) == 0
+    doc = json.loads((tmp_path / "generalization.json").read_text())
+    assert [(e["world"], e["protocol"], e["trials"]) for e in doc["results"]] == [
+        ("confirm/room00", "navigation", 100)]
+    assert doc["room_set"] == "confirm" and doc["heldout"]["rooms"] == 1
+    assert doc["heldout"]["collision_rate_mean"] == 100.0  # it climbs into the ceiling
+    assert "confirmation rooms (1): success 0.0 % (min 0.0), collision 100.0 %" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("case", ["missing", "rooms", "room-set", "trials", "run-settings",
+                                  "monitor"])
 def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
     from hydrone_sim.config import write_params_file
 
@@ -226,6 +253,7 @@ def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
         write_params_file(tmp_path / "sim_params.yaml", ["observe_altitude:=true"])
     args = {"missing": ["--checkpoint", str(tmp_path / "nope.pt")],
             "rooms": ["--checkpoint", ckpt, "--rooms", "21"],
+            "room-set": ["--checkpoint", ckpt, "--room-set", "heldout/room00"],
             "trials": ["--checkpoint", ckpt, "--trials-per-target", "0"],
             "run-settings": ["--checkpoint", ckpt],  # 27 inputs: not this policy's 26
             "monitor": ["--checkpoint", ckpt, "--monitor", "-0.1"]}[case]
@@ -233,6 +261,7 @@ def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") <= 2 and err.startswith(("generalization: ", "settings of the run"))
     assert {"missing": "does not exist", "rooms": "--rooms must be between 0 and 20, got 21",
+            "room-set": "--room-set must be one of heldout, confirm, got 'heldout/room00'",
             "trials": "--trials-per-target must be >= 1, got 0",
             "run-settings": "obs_dim 26",
             "monitor": "--monitor: the collision monitor's margin must be >= 0 m"}[case] in err

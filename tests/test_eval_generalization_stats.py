@@ -5,12 +5,21 @@ docs/results.md made from several campaigns (pdsac_learner.evaluation.campaigns)
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from pdsac_learner.evaluation import campaigns, generalization, headline, outcomes, report, stats
+from pdsac_learner.evaluation import (
+    campaigns,
+    generalization,
+    generalization_md,
+    headline,
+    outcomes,
+    report,
+    stats,
+)
 from pdsac_learner.evaluation.stats import Interval
 
 REPS = 300
@@ -73,12 +82,24 @@ def test_statistics_and_claims_from_the_suite_of_each_run(tmp_path):
                  "against env2 itself"]
     assert nav["interval"]["point"] == pytest.approx(0.23) and nav["verdict"] == "refuted"
     assert len(claims) == 3  # env1 / env3: no run trained there, so no comparison
-    md = "\n".join(generalization.markdown(doc))
+    md = "\n".join(generalization_md.markdown(doc))
     assert "| trained on | method | seeds | env2, paper | env2, navigation | held-out rooms " \
            "(mean) |" in md
     assert "| random | PDSAC-P | 0, 1, 2 | 100.0 [100.0, 100.0] | 12.0 [10.0, 14.0] | " \
            "94.0 [92.0, 96.0] |" in md
     assert "| loss 23.0 [" in md and "| refuted |" in md
+    # Runs scored on the confirmation rooms say so in the claim and the table.
+    for seed in range(3):
+        path = tmp_path / "eval" / "random" / "pdsac-p" / f"seed{seed}" / "generalization.json"
+        path.write_text(json.dumps({**json.loads(path.read_text()), "room_set": "confirm"}))
+    doc = generalization.statistics(tmp_path, REPS)
+    assert doc["table"]["random"]["pdsac-p"]["room_set"] == "confirm"
+    assert doc["table"]["env2"]["pdsac-p"]["room_set"] == "heldout"
+    assert [c["verdict"] for c in doc["claims"] if c["claim"] == "PDSAC-P trained on generated "
+            "rooms: confirmation-room success >= 90%"] == ["holds"]
+    shutil.rmtree(tmp_path / "eval" / "env2")
+    md = "\n".join(generalization_md.markdown(generalization.statistics(tmp_path, REPS)))
+    assert "| confirmation rooms (mean) |" in md and "the 20 confirmation rooms" in md
 
 
 def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
@@ -359,7 +380,7 @@ def test_outcomes_by_start_goal_distance_are_binned_pooled_and_tabled(tmp_path):
     pooled = stats_doc["table"]["random"]["pdsac-p"]["heldout_by_distance"]
     assert [b["episodes"] for b in pooled] == [6, 2, 0, 2, 2]
     assert stats_doc["table"]["env2"]["pdsac-p"]["heldout_by_distance"] == []
-    md = "\n".join(generalization.markdown(stats_doc))
+    md = "\n".join(generalization_md.markdown(stats_doc))
     assert stats_doc["table"]["random"]["pdsac-p"]["heldout_collision_causes"] == {
         "altitude": 2, "scan": 5, "contact": 0}
     assert ("| trained on | method | 3-4 m | 4-5 m | 5-6 m | 6-7 m | >= 7 m | collisions: "

@@ -8,7 +8,8 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
-    package_data={package_name: ["worlds/*.yaml", "worlds/generators/*.yaml", "worlds/heldout/*.yaml"]},
+    package_data={package_name: ["worlds/*.yaml", "worlds/generators/*.yaml", "worlds/heldout/*.yaml",
+                                "worlds/confirm/*.yaml"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -16,6 +17,7 @@ setup(
         ("share/" + package_name + "/worlds", glob(package_name + "/worlds/*.yaml")),
         ("share/" + package_name + "/worlds/generators", glob(package_name + "/worlds/generators/*.yaml")),
         ("share/" + package_name + "/worlds/heldout", glob(package_name + "/worlds/heldout/*.yaml")),
+        ("share/" + package_name + "/worlds/confirm", glob(package_name + "/worlds/confirm/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

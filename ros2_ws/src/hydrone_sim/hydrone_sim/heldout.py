@@ -1,13 +1,18 @@
 """The held-out rooms (for scoring only) and the generator's command line.
 
 API:
-    HELDOUT_SEED, HELDOUT_COUNT (20), HELDOUT_DIR (hydrone_sim/worlds/heldout).
-    heldout_world(i, spec=None) -> World: room i, generate(spec or "random", default_rng(
-        [HELDOUT_SEED, i])), named room<ii>; load_world("heldout/room<ii>") reads the committed one.
-    write_heldout(folder=HELDOUT_DIR) -> list[Path]: rooms 00..19 as world files (atomic).
+    HELDOUT_SEED, HELDOUT_COUNT (20), SETS: {"heldout": its folder, "confirm": its folder}.
+    heldout_world(i, spec=None, room_set="heldout") -> World: room i of a set, generate(spec or
+        "random", default_rng([HELDOUT_SEED, i + offset])) (offset 0 for heldout, 20 for
+        confirm), named room<ii>; load_world("<set>/room<ii>") reads the committed one.
+    write_heldout(folder=None, room_set="heldout") -> list[Path]: a set's rooms 00..19 as
+        world files (atomic; default: the set's bundled folder).
+The confirmation set (worlds/confirm) is scored once per final method, never while choosing
+one: the held-out set has served that choice since E29 (docs/worlds.md).
     bench_reset(n=50) -> dict: what a generated room per episode costs (ms, medians).
 CLI (one-line errors, exit 2):
     python -m hydrone_sim.heldout write [FOLDER]         the held-out set (default: the bundled)
+    python -m hydrone_sim.heldout write-confirm [FOLDER] the confirmation set, the same way
     python -m hydrone_sim.heldout sample SPEC SEED PATH  one room of a spec as a world file
     python -m hydrone_sim.heldout preview WORLD PATH     a spec's preview room (WorldSource's
         initial) as a world file, exit 0; exit 1 (nothing written) when WORLD is no spec:
@@ -40,20 +45,28 @@ from hydrone_sim.world import WORLDS_DIR, World, WorldError, write_world
 
 HELDOUT_DIR = WORLDS_DIR / "heldout"
 HELDOUT_SEED = 22_000_022  # issue 22; no training seed: docs/worlds.md
-HELDOUT_COUNT = 20
+HELDOUT_COUNT = 20  # rooms per set
+SETS = {"heldout": HELDOUT_DIR, "confirm": WORLDS_DIR / "confirm"}
+_OFFSET = {"heldout": 0, "confirm": HELDOUT_COUNT}  # the confirmation rooms: draws 20..39
+_HEADER = {"heldout": ("Held-out room, for scoring only (docs/worlds.md); regenerate: "
+                       "python -m hydrone_sim.heldout write"),
+           "confirm": ("Confirmation room, scored once per final method (docs/worlds.md); "
+                       "regenerate: python -m hydrone_sim.heldout write-confirm")}
 
 
-def heldout_world(i: int, spec: GeneratorSpec | None = None) -> World:
+def heldout_world(i: int, spec: GeneratorSpec | None = None,
+                  room_set: str = "heldout") -> World:
     spec = spec or load_spec("random")
-    rng = np.random.default_rng([HELDOUT_SEED, i])
-    return generate(spec, rng, f"room{i:02d}", f"held-out room {i} (seed [{HELDOUT_SEED}, {i}])")
+    draw = i + _OFFSET[room_set]
+    rng = np.random.default_rng([HELDOUT_SEED, draw])
+    kind = "held-out" if room_set == "heldout" else "confirmation"
+    return generate(spec, rng, f"room{i:02d}", f"{kind} room {i} (seed [{HELDOUT_SEED}, {draw}])")
 
 
-def write_heldout(folder: str | Path = HELDOUT_DIR) -> list[Path]:
-    header = ("Held-out room, for scoring only (docs/worlds.md); regenerate: "
-              "python -m hydrone_sim.heldout write")  # fmt: skip
-    return [write_world(heldout_world(i), Path(folder) / f"room{i:02d}.yaml", header)
-            for i in range(HELDOUT_COUNT)]  # fmt: skip
+def write_heldout(folder: str | Path | None = None, room_set: str = "heldout") -> list[Path]:
+    folder = Path(folder) if folder else SETS[room_set]
+    return [write_world(heldout_world(i, room_set=room_set), folder / f"room{i:02d}.yaml",
+                        _HEADER[room_set]) for i in range(HELDOUT_COUNT)]
 
 
 def _median_ms(fn, n: int) -> float:
@@ -100,8 +113,9 @@ def bench_reset(n: int = 50) -> dict:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     try:
-        if args[:1] == ["write"] and len(args) <= 2:
-            for path in write_heldout(*args[1:]):
+        if args[:1] in (["write"], ["write-confirm"]) and len(args) <= 2:
+            room_set = "heldout" if args[0] == "write" else "confirm"
+            for path in write_heldout(*args[1:], room_set=room_set):
                 print(path)
             return 0
         if args[:1] == ["sample"] and len(args) == 4 and args[2].isdigit():
@@ -120,8 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     except (WorldError, OSError) as err:
         print(f"hydrone_sim.heldout: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
-    print("usage: python -m hydrone_sim.heldout write [FOLDER] | sample SPEC SEED PATH | "
-          "preview WORLD PATH | bench [N]", file=sys.stderr)  # fmt: skip
+    print("usage: python -m hydrone_sim.heldout write [FOLDER] | write-confirm [FOLDER] | "
+          "sample SPEC SEED PATH | preview WORLD PATH | bench [N]", file=sys.stderr)  # fmt: skip
     return 2
 
 

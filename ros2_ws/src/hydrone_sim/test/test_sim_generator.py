@@ -17,7 +17,7 @@ from hydrone_sim.generator import (
     load_spec,
     world_source,
 )
-from hydrone_sim.heldout import HELDOUT_COUNT, HELDOUT_DIR, write_heldout
+from hydrone_sim.heldout import HELDOUT_COUNT, SETS, write_heldout
 from hydrone_sim.physics import DroneSim
 from hydrone_sim.task import NavTask
 from hydrone_sim.vector import VectorSim, env_seed
@@ -130,10 +130,11 @@ def test_a_spec_is_not_a_world_and_a_crowded_spec_gives_up(tmp_path):
 
 
 @pytest.mark.slow  # regenerates the 20 held-out rooms
-def test_heldout_files_equal_a_regeneration_and_load_by_name(tmp_path):
-    committed = sorted(HELDOUT_DIR.glob("room*.yaml"))
+@pytest.mark.parametrize("room_set", ["heldout", "confirm"])
+def test_heldout_files_equal_a_regeneration_and_load_by_name(tmp_path, room_set):
+    committed = sorted(SETS[room_set].glob("room*.yaml"))
     assert len(committed) == HELDOUT_COUNT == 20
-    fresh = write_heldout(tmp_path)
+    fresh = write_heldout(tmp_path, room_set)
     assert [p.name for p in fresh] == [p.name for p in committed]
     for new, old in zip(fresh, committed, strict=True):
         assert new.read_text() == old.read_text(), old.name
@@ -143,9 +144,12 @@ def test_heldout_files_equal_a_regeneration_and_load_by_name(tmp_path):
         for point in [world.start_position, *world.eval_targets]:
             index = tuple(int(round((point[i] - axes[i][0]) / 0.1)) for i in range(3))
             assert reached[index], f"{path.name}: {point} cannot be reached"
-    room = load_world("heldout/room07")
-    assert room.name == "room07" and room.path == HELDOUT_DIR / "room07.yaml"
-    assert_worlds_equal(room, load_world(HELDOUT_DIR / "room07.yaml"))
+    room = load_world(f"{room_set}/room07")
+    assert room.name == "room07" and room.path == SETS[room_set] / "room07.yaml"
+    assert_worlds_equal(room, load_world(SETS[room_set] / "room07.yaml"))
+    # The two sets share no room: the confirmation set is the generator's draws 20..39.
+    other = load_world(("confirm" if room_set == "heldout" else "heldout") + "/room07")
+    assert repr(other.obstacles) != repr(room.obstacles)
 
 
 def test_set_world_equals_a_sim_built_in_that_world():

@@ -4,6 +4,7 @@ in and rooms it has never seen.
     python -m pdsac_learner.evaluation.generalization --checkpoint CKPT [--out DIR]
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
         [--sim-config FILE] [--sim-param KEY:=VALUE ...] [--monitor MARGIN]
+        [--room-set heldout|confirm] [--rooms-only]
     python -m pdsac_learner.evaluation.generalization --expert --out DIR [...]: the same
         suite flown by the privileged expert (pdsac_learner.evaluation.expert), which knows
         the map and the pose: what the drone's limits allow, not a mapless policy
@@ -20,9 +21,10 @@ pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
                        both protocols
     heldout/room00..19 the held-out rooms (hydrone_sim.heldout; for scoring only), the
                        navigation protocol (100 committed episodes each); --rooms N: the first N
-Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomically:
-    checkpoint, updates, method, label, seed, trials_per_target, rooms, sim_params, monitor
-    (the margin, m, or null), wall_seconds, steps,
+--room-set confirm scores the confirmation rooms (confirm/room00..19, hydrone_sim.heldout.SETS)
+in their place, --rooms-only skips the four worlds. Writes DIR/generalization.json (default
+DIR: <checkpoint folder>/eval), atomically: checkpoint, updates, method, label, seed,
+    trials_per_target, rooms, room_set, sim_params, monitor (m or null), wall_seconds, steps,
     results: [{world, protocol, trials, success_rate, collision_rate, timeout_rate,
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
                steps, seconds}, ...]  (rates in %, one entry per world and protocol)
@@ -38,9 +40,9 @@ Writes DIR/generalization.json (default DIR: <checkpoint folder>/eval), atomical
 (heldout.success_rate_mean is the "rooms never seen" figure: the mean over rooms, each 100
 episodes, so also the rate over all of them), and prints a table. Bad input: one line, exit 2.
 
-API: SUITE_WORLDS, heldout_keys(n), suite(rooms) -> [(world, protocol)],
-     score(policy, rooms=20, seed=0, trials_per_target=25, echo=None, sim_params=None) -> dict
-     (the JSON's results and heldout), main(argv).
+API: SUITE_WORLDS, heldout_keys(n, room_set), suite(rooms, room_set, worlds=True) -> [(world,
+     protocol)], score(policy, rooms=20, seed=0, trials_per_target=25, echo=None,
+     sim_params=None, room_set="heldout", worlds=True) -> dict (results, heldout), main(argv).
 
 Over training seeds (a reproduce.sh results folder scored with --generalization; the report's
 "rooms never seen" section, pdsac_learner.evaluation.report):
@@ -53,7 +55,7 @@ Over training seeds (a reproduce.sh results folder scored with --generalization;
          stats.bound_verdict: the held-out mean >= HELDOUT_GOAL (90 %), and on each paper room
          r it has runs trained in r for, the loss (r-trained mean - random-trained mean, both on
          r; stats.mean_difference) <= MAX_LOSS (5 points), on each protocol.
-     markdown(statistics) -> list of lines (the section of docs/results.md).
+     (evaluation.generalization_md.markdown(statistics): the section of docs/results.md)
 """
 
 from __future__ import annotations
@@ -67,7 +69,6 @@ from pathlib import Path
 
 from pdsac_learner.evaluation import outcomes
 from pdsac_learner.evaluation.outcomes import (
-    bin_name,
     distance_bins,
     format_bins,
     merge_bins,
@@ -89,22 +90,26 @@ HELDOUT = "heldout"  # the item of the held-out rooms' mean
 ITEMS = tuple(f"{w}/{p}" for p in PROTOCOLS for w in SUITE_WORLDS) + (HELDOUT,)
 HELDOUT_GOAL = 0.90  # issue 22: a policy trained on generated rooms reaches >= 90 % held out
 MAX_LOSS = 0.05  # ... and loses at most 5 points on the paper's rooms against one trained there
+ROOM_SET_NAMES = {HELDOUT: "held-out", "confirm": "confirmation-room"}
 
 
-def heldout_keys(n: int | None = None) -> list[str]:
-    """The world keys of the first n held-out rooms (all 20 when n is None)."""
-    from hydrone_sim.heldout import HELDOUT_COUNT
+def heldout_keys(n: int | None = None, room_set: str = HELDOUT) -> list[str]:
+    """The world keys of a room set's first n rooms (all 20 when n is None)."""
+    from hydrone_sim.heldout import HELDOUT_COUNT, SETS
 
     n = HELDOUT_COUNT if n is None else n
     if not 0 <= n <= HELDOUT_COUNT:
         raise EvaluationError(f"--rooms must be between 0 and {HELDOUT_COUNT}, got {n}")
-    return [f"heldout/room{i:02d}" for i in range(n)]
+    if room_set not in SETS:
+        raise EvaluationError(f"--room-set must be one of {', '.join(SETS)}, got {room_set!r}")
+    return [f"{room_set}/room{i:02d}" for i in range(n)]
 
 
-def suite(rooms: int | None = None) -> list[tuple[str, str]]:
+def suite(rooms: int | None = None, room_set: str = HELDOUT,
+          worlds: bool = True) -> list[tuple[str, str]]:
     """(world key, protocol) of every evaluation, in the order they run."""
-    return ([(w, p) for w in SUITE_WORLDS for p in PROTOCOLS]
-            + [(w, "navigation") for w in heldout_keys(rooms)])
+    return ([(w, p) for w in SUITE_WORLDS for p in PROTOCOLS if worlds]
+            + [(w, "navigation") for w in heldout_keys(rooms, room_set)])
 
 
 def _entry(world: str, protocol: str, ev, seconds: float) -> dict:
@@ -122,7 +127,9 @@ def _entry(world: str, protocol: str, ev, seconds: float) -> dict:
 def heldout_summary(entries: list[dict]) -> dict:
     """The held-out rooms' mean rates, their outcomes by start-goal distance (pooled over the
     rooms) and their per-room list (NaN means with no rooms)."""
-    rooms = [e for e in entries if e["world"].startswith("heldout/")]
+    from hydrone_sim.heldout import SETS
+
+    rooms = [e for e in entries if e["world"].split("/")[0] in SETS]
     mean = lambda k: (sum(e[k] for e in rooms) / len(rooms)) if rooms else math.nan  # noqa: E731
     return {"rooms": len(rooms), **{f"{k}_mean": mean(k) for k in RATES},
             "success_rate_min": min((e["success_rate"] for e in rooms), default=math.nan),
@@ -135,13 +142,14 @@ def heldout_summary(entries: list[dict]) -> dict:
 
 
 def score(policy, rooms: int | None = None, seed: int = 0, trials_per_target: int = 25,
-          echo=None, sim_params: dict | None = None) -> dict:
+          echo=None, sim_params: dict | None = None, room_set: str = HELDOUT,
+          worlds: bool = True) -> dict:
     """Runs the suite on a policy: {results: [...], heldout: {...}} (module docstring);
     echo(entry) is called as each evaluation is done."""
     from pdsac_learner.evaluation.sweep import evaluate_variant
 
     entries = []
-    for world, protocol in suite(rooms):
+    for world, protocol in suite(rooms, room_set, worlds):
         started = time.monotonic()
         ev = evaluate_variant(policy, world, protocol, trials_per_target, seed, sim_params)
         entries.append(_entry(world, protocol, ev, time.monotonic() - started))
@@ -210,6 +218,8 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
             table.setdefault(world, {})[method] = {
                 "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
                                                      scores.items()}, "means": means,
+                "room_set": "+".join(sorted({d.get("room_set", HELDOUT)
+                                             for d in by_seed.values()})),
                 **{f"heldout_{key}": merge_bins(b) if b else [] for key, b in bins.items()},
                 "heldout_collision_causes": merge_causes(causes) if causes else {}}
     claims = []
@@ -219,7 +229,8 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
         if held:
             interval = stats.Interval(**entry["means"][HELDOUT])
             claims.append({"method": method, "claim": f"{name} trained on generated rooms: "
-                           f"held-out success >= {HELDOUT_GOAL:.0%}", "quantity": "mean",
+                           f"{ROOM_SET_NAMES.get(entry['room_set'], entry['room_set'])} "
+                           f"success >= {HELDOUT_GOAL:.0%}", "quantity": "mean",
                            "interval": interval._asdict(), "seeds": [len(held)],
                            "verdict": stats.bound_verdict(interval, HELDOUT_GOAL, False,
                                                           (len(held),))})
@@ -240,73 +251,6 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
     return {"table": table, "claims": claims}
 
 
-def markdown(statistics: dict, heading: str = "##") -> list[str]:
-    """The "rooms never seen" section (a markdown heading of level `heading`): every suite
-    item per training world and method, then the claims."""
-    from pdsac_learner.evaluation.stats import NAMES
-    from pdsac_learner.evaluation.stats import percent as _cell
-
-    worlds_first = (*PAPER_WORLDS, GENERATED)
-    by_world = lambda w: (worlds_first.index(w) if w in worlds_first else 9, w)  # noqa: E731
-    by_method = lambda m: (list(NAMES).index(m) if m in NAMES else 9, m)  # noqa: E731
-
-    table = statistics.get("table", {})
-    if not table:
-        return []
-    items = [i for i in ITEMS if any(i in e["means"] for ms in table.values()
-                                     for e in ms.values())]
-    heads = [("held-out rooms (mean)" if i == HELDOUT else i.replace("/", ", ")) for i in items]
-    md = [f"{heading} Rooms never seen: the generalisation suite (issue 22)", "",
-          "Each run's final policy on the paper's rooms, env 2 with its pillars moved "
-          "(env2_moved) and the 20 held-out rooms (navigation protocol, 100 episodes each); "
-          "mean success % over training seeds [95 % CI] (docs/worlds.md). \"trained on "
-          f"{GENERATED}\": a fresh generated room per episode.", "",
-          "| trained on | method | seeds | " + " | ".join(heads) + " |",
-          "|---|---|---|" + "---:|" * len(items)]
-    for world in sorted(table, key=by_world):
-        for method in sorted(table[world], key=by_method):
-            e = table[world][method]
-            cells = [_cell(e["means"].get(i), len(e["scores"].get(i, []))) for i in items]
-            md.append(f"| {world} | {NAMES.get(method, method)} | "
-                      f"{', '.join(map(str, e['seeds']))} | " + " | ".join(cells) + " |")
-    tables = (
-        ("heldout_by_distance", outcomes.CAUSES, "Held-out success by the straight start-goal "
-         "distance, success % (episodes), and the held-out collisions by cause, % of the "
-         "collisions (altitude: outside [z_min, z_max]; scan: an obstacle in the horizontal "
-         "scan; contact: a shape the scan does not see); pooled over the 20 rooms and the seeds."),
-        ("heldout_by_passage", (), "Held-out success by the widest passage of the episode's "
-         "way, success % (episodes): the largest clearance (m) at which start and goal connect "
-         "through cells that far from every obstacle (navigation.widest_passage; a drone nearer "
-         "than 0.65 m to an obstacle has collided, so 0.7-0.9 m is a gap of 1.4-1.8 m); pooled "
-         "over the 20 rooms and the seeds that were scored with it."))
-    for key, causes_too, text in tables:
-        rows = [(w, m, table[w][m]) for w in sorted(table, key=by_world)
-                for m in sorted(table[w], key=by_method) if table[w][m].get(key)]
-        if not rows:
-            continue
-        names = ([bin_name(b) for b in rows[0][2][key]]
-                 + [f"collisions: {c}" for c in causes_too])
-        md += ["", text, "", "| trained on | method | " + " | ".join(names) + " |",
-               "|---|---|" + "---:|" * len(names)]
-        for world, method, e in rows:
-            cells = [f"{b['success_rate']:.1f} ({b['episodes']})" if b["episodes"] else "-"
-                     for b in e[key]]
-            causes = e.get("heldout_collision_causes") or {}
-            total = sum(causes.values())
-            cells += [f"{100.0 * causes[c] / total:.0f} ({causes[c]})" if total else "-"
-                      for c in causes_too]
-            md.append(f"| {world} | {NAMES.get(method, method)} | " + " | ".join(cells) + " |")
-    if statistics.get("claims"):
-        md += ["", "Issue 22's claims (holds: the whole 95 % CI meets the bound; refuted: none "
-               "of it; docs/statistics.md):", "",
-               "| claim | seeds | estimate % [95 % CI] | verdict |", "|---|---|---:|---|"]
-        for c in statistics["claims"]:
-            seeds = " vs ".join(map(str, c["seeds"]))
-            md.append(f"| {c['claim']} | {seeds} | {c['quantity']} "
-                      f"{_cell(c['interval'], min(c['seeds']))} | {c['verdict']} |")
-    return md
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="generalization", description=__doc__.split("\n\n")[0])
     flown = parser.add_mutually_exclusive_group(required=True)
@@ -317,6 +261,9 @@ def main(argv: list[str] | None = None) -> int:
                         "<checkpoint folder>/eval; with --expert required)")
     parser.add_argument("--rooms", type=int, default=None, help="score only the first N "
                         "held-out rooms (default: all 20)")
+    parser.add_argument("--room-set", default=HELDOUT, help="heldout (default) | confirm: "
+                        "the confirmation rooms, scored once per final method")
+    parser.add_argument("--rooms-only", action="store_true", help="skip env1-3 and env2_moved")
     parser.add_argument("--seed", type=int, default=0, help="evaluation seed (per-trial seeds)")
     parser.add_argument("--trials-per-target", type=int, default=25,
                         help="the paper protocol's trials per target")
@@ -339,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
         sim_params = {**(training_settings(args.checkpoint, args.sim_config)
                          if args.checkpoint else {}), **parse_sim_params(args.sim_param)}
 
-        heldout_keys(args.rooms)  # bad --rooms before any work
+        heldout_keys(args.rooms, args.room_set)  # bad --rooms / --room-set before any work
         if args.trials_per_target < 1:
             raise EvaluationError(f"--trials-per-target must be >= 1, got "
                                   f"{args.trials_per_target}")
@@ -367,13 +314,15 @@ def main(argv: list[str] | None = None) -> int:
         print(HEADER, flush=True)
         started = time.monotonic()
         scored = score(policy, args.rooms, args.seed, args.trials_per_target,
-                       echo=lambda e: print(format_entry(e), flush=True), sim_params=sim_params)
+                       echo=lambda e: print(format_entry(e), flush=True), sim_params=sim_params,
+                       room_set=args.room_set, worlds=not args.rooms_only)
         seconds = time.monotonic() - started
         held = scored["heldout"]
         doc = {"checkpoint": str(checkpoint), "updates": updates,
                "method": method, "label": args.label or ("expert" if args.expert else ""),
                "seed": args.seed, "trials_per_target": args.trials_per_target,
-               "rooms": held["rooms"], "sim_params": sim_params, "monitor": args.monitor,
+               "rooms": held["rooms"], "room_set": args.room_set, "sim_params": sim_params,
+               "monitor": args.monitor,
                "wall_seconds": round(seconds, 1),
                "steps": sum(e["steps"] for e in scored["results"]), **scored}
         path = write_text_atomic(out / FILE_NAME, json.dumps(json_safe(doc), indent=1) + "\n")
@@ -384,7 +333,8 @@ def main(argv: list[str] | None = None) -> int:
         print("generalization: interrupted (nothing written)", file=sys.stderr)
         return 130
     if held["rooms"]:
-        print(f"held-out rooms ({held['rooms']}): success {held['success_rate_mean']:.1f} % "
+        kind = "held-out" if args.room_set == HELDOUT else "confirmation"
+        print(f"{kind} rooms ({held['rooms']}): success {held['success_rate_mean']:.1f} % "
               f"(min {held['success_rate_min']:.1f}), collision "
               f"{held['collision_rate_mean']:.1f} %, timeout {held['timeout_rate_mean']:.1f} %")
         print(f"held-out rooms by start-goal distance: {format_bins(held['by_distance'])}")

@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from pdsac_learner.atomic import write_text_atomic
-from pdsac_learner.evaluation import cache, generalization, stats, timing
+from pdsac_learner.evaluation import cache, generalization, generalization_md, stats, timing
 from pdsac_learner.evaluation.headline import (  # noqa: F401 (HEADLINE_*: the markers)
     HEADLINE_BEGIN,
     HEADLINE_END,
@@ -277,7 +277,7 @@ def markdown(doc: dict, command: str = "", figures: list[Path] | None = None,
         "lidar noise 0.02 m: mean % [CI] | noise: IQM % [CI] |",
         "|---|---|---|---:|---:|---:|---:|"], rows)
     if doc.get("generalization", {}).get("table"):
-        md += [*generalization.markdown(doc["generalization"], h), ""]
+        md += [*generalization_md.markdown(doc["generalization"], h), ""]
     rows = []
     for variant in TABLE_VARIANTS:
         for world in sorted_worlds(v.get(variant, {})):
