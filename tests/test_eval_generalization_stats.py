@@ -114,6 +114,12 @@ def test_headline_has_a_row_for_generated_rooms_and_the_claims(tmp_path):
                                "rooms: held-out success >= 90%: holds;") for line in lines)
     doc["label"] = "100k updates"  # tells campaigns apart, as in the verdict lines
     assert "Rooms never seen (issue 22, 100k updates): PDSAC-P trained" in headline.headline(doc)
+    for seed in range(3):  # scored on the confirmation rooms: the cell says so
+        path = tmp_path / "eval" / "random" / "pdsac-p" / f"seed{seed}" / "generalization.json"
+        path.write_text(json.dumps({**json.loads(path.read_text()), "room_set": "confirm"}))
+    doc = report.build(tmp_path, REPS)
+    assert ("| random | PDSAC-P | 100k | - | - | - | 94.0 [92.0, 96.0] (confirmation rooms) | "
+            "3 (0, 1, 2) |") in headline.headline(doc).splitlines()
 
 
 def test_a_comparison_with_generated_rooms_is_judged_on_the_held_out_rooms_alone():

@@ -4,7 +4,7 @@
     headline(doc | [doc, ...]) -> str: per results folder, world and method: the paper's
         success, ours on the paper's and on the navigation protocol (mean over seeds with its
         95 % CI), on the held-out rooms where runs were scored on them (a "rooms never seen"
-        column), the seeds; then each folder's verdicts on the navigation protocol and issue
+        column; "(confirmation rooms)" where they were the confirmation set), the seeds; then each folder's verdicts on the navigation protocol and issue
         22's claims; doc["source"] names the folder and its command, doc["label"] (optional)
         tells folders apart in the verdict lines, doc["campaign"] (optional, set by
         campaigns: the folder's name in campaigns.yaml) makes a first column of the table.
@@ -44,6 +44,10 @@ def _rows(doc: dict, unseen_column: bool, campaign_column: bool):
                 method_seeds = entry.get("seeds", {}).get(method, [])
                 seeds = seeds or method_seeds
                 cells.append(percent(agg["mean"], len(method_seeds)) if agg else "-")
+            room_set = doc.get("generalization", {}).get("table", {}).get(world, {}).get(
+                method, {}).get("room_set")
+            if unseen_column and room_set == "confirm" and cells[-1] != "-":
+                cells[-1] += " (confirmation rooms)"  # not the held-out set: docs/worlds.md
             updates = doc.get("updates", {}).get(world, {}).get(method, [])
             campaign = f"| `{doc['campaign']}` " if doc.get("campaign") else "| - "
             yield ((campaign if campaign_column else "")
