@@ -243,6 +243,7 @@ campaigns:
   - folder: imitation-scan-grid
     title: "DAgger from the forward-only expert with mirror images and the scan grid (11 x 11, the scan outline's clearance around the drone) in the student's input, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E38)"
     label: DAgger from the forward-only expert + mirror images + the scan grid, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror
@@ -264,6 +265,40 @@ campaigns:
         --checkpoint results/imitation-gru-scan-grid/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-gru-scan-grid/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid; done
+  - folder: imitation-gru-scan-grid-6
+    title: "DAgger from the forward-only expert with mirror images, a GRU student and the scan grid (11 x 11), 6 iterations of 40 rooms x 25 flights: one more than E39 (issue 22; docs/experiments.md E40)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, 6 iterations, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11 --iterations 6
+        --out results/imitation-gru-scan-grid-6/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-6/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
+        --out results/imitation-gru-scan-grid-6/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-6; done
+  - folder: imitation-gru-scan-grid-confirm
+    title: "E39's policies (DAgger GRU student + the scan grid, 5 iterations) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E40)"
+    label: E39 on the confirmation rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --room-set confirm --rooms-only
+        --out results/imitation-gru-scan-grid-confirm/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid; done
+  - folder: imitation-gru-scan-grid-6-confirm
+    title: "E40's policies (6 iterations) on the 20 confirmation rooms: not the held-out rooms' choice, reported beside it (issue 22; docs/experiments.md E40)"
+    label: E40 (6 iterations) on the confirmation rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-6/runs/random/dagger/seed$s/checkpoints/ckpt_5.pt
+        --room-set confirm --rooms-only
+        --out results/imitation-gru-scan-grid-6-confirm/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-6; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -416,6 +451,17 @@ comparisons:
     max_loss: 5
   - title: DAgger's GRU student with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-gru-scan-grid, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-6, world: random, method: dagger, name: DAgger GRU student + the scan grid 6 iterations}
+    worse: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid 5 iterations}
+  - title: DAgger's GRU student with the scan grid, 6 iterations, on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-6, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid 6 iterations trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid, 6 iterations, on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-6, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid 6 iterations trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: DAgger with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
