@@ -138,6 +138,21 @@ def test_a_comparison_with_generated_rooms_is_judged_on_the_held_out_rooms_alone
                                 5.0).variants == generalization.PROTOCOLS
 
 
+def test_a_comparison_across_room_sets_is_refused_in_one_line(tmp_path):
+    """Held-out rooms against confirmation rooms are two measures: no verdict, an error."""
+    for name in ("a", "b"):
+        _fake_suite(tmp_path / name)
+    side = lambda name: campaigns.Side(tmp_path / name, "random", "pdsac-p", name)  # noqa: E731
+    same = campaigns.compare(campaigns.Comparison("t", side("a"), side("b"), True), REPS)
+    assert same["variants"][campaigns.HELDOUT]["verdict"] == "inconclusive"  # equal scores
+    for seed in range(3):
+        path = tmp_path / "b" / "eval" / "random" / "pdsac-p" / f"seed{seed}" / "generalization.json"
+        path.write_text(json.dumps({**json.loads(path.read_text()), "room_set": "confirm"}))
+    with pytest.raises(ValueError, match=r"comparison 't': its sides were scored on other room "
+                                         r"sets \(heldout / confirm\)"):
+        campaigns.compare(campaigns.Comparison("t", side("a"), side("b"), True), REPS)
+
+
 def _campaign_folder(root, world_seeds, success=lambda seed: 25.0 * seed, method="sac"):
     for seed in world_seeds:
         folder = root / "eval" / "env2" / method / f"seed{seed}"
