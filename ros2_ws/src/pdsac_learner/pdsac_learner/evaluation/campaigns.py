@@ -223,11 +223,11 @@ def compare(c: Comparison, reps: int) -> dict:
         if not any(scores):
             continue  # neither side scored on it (e.g. no generalisation suite): no row
         if variant == HELDOUT and all(scores):
-            sets = [{d.get("room_set", HELDOUT) for d in generalization.collect(s.folder).get(
-                s.world, {}).get(s.method, {}).values()} for s in (c.better, c.worse)]
+            sets = [generalization.room_set_of(generalization.collect(s.folder).get(
+                s.world, {}).get(s.method, {})) for s in (c.better, c.worse)]
             if sets[0] != sets[1]:  # held-out against confirmation rooms: not one measure
                 raise ValueError(f"comparison {c.title!r}: its sides were scored on other "
-                                 f"room sets ({' / '.join('+'.join(sorted(x)) for x in sets)})")
+                                 f"room sets ({' / '.join(sets)})")
         entry: dict = {"seeds": [sorted(x) for x in scores]}
         if all(scores):
             a, b = (np.array([v for _, v in sorted(x.items())]) for x in scores)

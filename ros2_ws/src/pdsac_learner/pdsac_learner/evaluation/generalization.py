@@ -46,6 +46,7 @@ API: SUITE_WORLDS, heldout_keys(n, room_set), suite(rooms, room_set, worlds=True
 
 Over training seeds (a reproduce.sh results folder scored with --generalization; the report's
 "rooms never seen" section, pdsac_learner.evaluation.report):
+     room_set_of(runs) -> the room set of a method's runs (statistics' room_set).
      collect(root) -> {trained on: {method: {seed: generalization.json}}} (eval/<world>/<method>/
          seed<N>/generalization.json; world "random" = trained on generated rooms)
      statistics(root, reps) -> {"table": {trained on: {method: {seeds, scores, means}}},
@@ -195,6 +196,11 @@ def _scores(runs: dict[int, dict], item: str) -> dict[int, float]:
             if (v := item_score(doc, item)) is not None}
 
 
+def room_set_of(runs: dict[int, dict]) -> str:
+    """The room set a method's runs were scored on ("heldout", "confirm"; "confirm+heldout")."""
+    return "+".join(sorted({d.get("room_set", HELDOUT) for d in runs.values()}))
+
+
 def statistics(root: str | Path, reps: int | None = None) -> dict:
     """The table and the claims of the module docstring, JSON-ready (intervals as dicts)."""
     import numpy as np
@@ -218,8 +224,7 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
             table.setdefault(world, {})[method] = {
                 "seeds": sorted(by_seed), "scores": {i: list(v.values()) for i, v in
                                                      scores.items()}, "means": means,
-                "room_set": "+".join(sorted({d.get("room_set", HELDOUT)
-                                             for d in by_seed.values()})),
+                "room_set": room_set_of(by_seed),
                 **{f"heldout_{key}": merge_bins(b) if b else [] for key, b in bins.items()},
                 "heldout_collision_causes": merge_causes(causes) if causes else {}}
     claims = []

@@ -4,8 +4,9 @@
     headline(doc | [doc, ...]) -> str: per results folder, world and method: the paper's
         success, ours on the paper's and on the navigation protocol (mean over seeds with its
         95 % CI), on the held-out rooms where runs were scored on them (a "rooms never seen"
-        column; "(confirmation rooms)" where they were the confirmation set), the seeds; then each folder's verdicts on the navigation protocol and issue
-        22's claims; doc["source"] names the folder and its command, doc["label"] (optional)
+        column; "(confirmation rooms)" where they were the confirmation set), the seeds; then
+        each folder's verdicts on the navigation protocol and issue 22's claims;
+        doc["source"] names the folder and its command, doc["label"] (optional)
         tells folders apart in the verdict lines, doc["campaign"] (optional, set by
         campaigns: the folder's name in campaigns.yaml) makes a first column of the table.
     headline(docs, comparisons): also one line per comparison across campaigns
