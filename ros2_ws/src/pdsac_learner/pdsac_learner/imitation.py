@@ -46,7 +46,9 @@ MARGIN), so a flight that would end at a collision goes on from the wall and the
 labels how to get away from it; the labels stay the teacher's, unlimited. Score such a student
 with the same monitor (generalization --monitor MARGIN).
 `python -m pdsac_learner.imitation_capacity --out DIR 256,256 512,512,512` fits fresh students of
-those sizes to DIR/frames.npz and scores them on held-out flights (DIR/capacity.csv).
+those sizes to DIR/frames.npz and scores them on held-out flights (DIR/capacity.csv);
+`python -m pdsac_learner.imitation_anneal --out DIR` fits DIR's last student further at a
+falling rate (DIR/checkpoints/annealed_<n>.pt).
 Bad input: one line, exit 2. Score a checkpoint with
 `python -m pdsac_learner.evaluation.generalization --checkpoint DIR/checkpoints/ckpt_4.pt`.
 """
@@ -213,15 +215,12 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           monitor: float | None = None) -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
-    from hydrone_sim.config import load_sim_params, write_params_file
-    from hydrone_sim.task import NavTask
+    from hydrone_sim.config import write_params_file
 
     from pdsac_learner.atomic import write_csv_atomic, write_text_atomic
     from pdsac_learner.checkpoint import save_checkpoint
-    from pdsac_learner.config import DEFAULT_PROFILE, load_config
     from pdsac_learner.evaluation.expert import Expert
     from pdsac_learner.evaluation.trials import EvaluationError
-    from pdsac_learner.sac import Agent
 
     for name, value, low in (("rooms", n_rooms, 1), ("episodes", episodes, 1),
                              ("iterations", iterations, 1), ("epochs", epochs, 1)):
@@ -233,16 +232,11 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         raise ImitationError(f"--student must be one of {', '.join(STUDENTS)}, got {student!r}")
     out = Path(out)
     sim_params = dict(sim_params or {})
-    try:
-        sim_cfg, task_cfg = load_sim_params(overrides=sim_params)
-        cfg = load_config(method, overrides={"mirror_augment": 0.0}, profile=DEFAULT_PROFILE)
-    except ValueError as err:
-        raise ImitationError(" ".join(str(err).split())) from None
-    task = NavTask(None, task_cfg, sim_cfg)
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
               "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
               "mirror": mirror, "loss": loss, "student": student, "monitor": monitor}
+    task, agent = student_agent(method, sim_params, student, seed)
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
     except EvaluationError as err:
@@ -254,14 +248,6 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
             limiter = CollisionMonitor(task, margin=monitor)
         except ValueError as err:
             raise ImitationError(f"--monitor: {err}") from None
-    torch.manual_seed(seed)
-    agent = Agent(cfg, task.obs_dim, task.act_dim)
-    if student == "gru":  # the agent carries it (checkpoints, evaluation); its critics idle
-        from pdsac_learner.policy import RecurrentPolicy
-        from pdsac_learner.sac import ADAM
-
-        agent.policy = RecurrentPolicy(task.obs_dim, task.act_dim)
-        agent.actor_opt = torch.optim.Adam(agent.policy.parameters(), lr=cfg.actor_lr, **ADAM)
     worlds = rooms(seed, n_rooms, world)
     if len(worlds) == 1 and n_rooms > 1:  # one world: its share of the flights
         episodes *= n_rooms
@@ -314,6 +300,33 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         echo(f"iteration {it} ({r['flown_by']}): {r['success_rate']:.1f} % of {r['episodes']} "
              f"flights arrived; {r['frames']} frames, loss {r['loss']:.4f}, {r['seconds']:.0f} s")
     return rows
+
+
+def student_agent(method: str, sim_params: dict, student: str, seed: int) -> tuple:
+    """(the run's NavTask, a fresh learner Agent of method carrying the student): the
+    policy of the Agent, or a RecurrentPolicy in its place (checkpoints and evaluation read
+    it as the Agent's; its critics idle)."""
+    import torch
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.task import NavTask
+
+    from pdsac_learner.config import DEFAULT_PROFILE, load_config
+    from pdsac_learner.sac import ADAM, Agent
+
+    try:
+        sim_cfg, task_cfg = load_sim_params(overrides=sim_params)
+        cfg = load_config(method, overrides={"mirror_augment": 0.0}, profile=DEFAULT_PROFILE)
+    except ValueError as err:
+        raise ImitationError(" ".join(str(err).split())) from None
+    task = NavTask(None, task_cfg, sim_cfg)
+    torch.manual_seed(seed)
+    agent = Agent(cfg, task.obs_dim, task.act_dim)
+    if student == "gru":
+        from pdsac_learner.policy import RecurrentPolicy
+
+        agent.policy = RecurrentPolicy(task.obs_dim, task.act_dim)
+        agent.actor_opt = torch.optim.Adam(agent.policy.parameters(), lr=cfg.actor_lr, **ADAM)
+    return task, agent
 
 
 def main(argv: list[str] | None = None) -> int:

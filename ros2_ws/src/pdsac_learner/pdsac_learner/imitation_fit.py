@@ -2,8 +2,11 @@
 (the method's reactive policy) or flight by flight (policy.RecurrentPolicy), and the mirror
 images of the frames. Torch and numpy only.
 
-    fit(policy, observations, labels, epochs, generator, loss="mse") -> last pass's mean loss
-    fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse")
+    fit(policy, observations, labels, epochs, generator, loss="mse", anneal=False)
+        -> last pass's mean loss
+    fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse",
+                  anneal=False)
+    sequence_loss(policy, observations, labels, lengths, loss="mse") -> the mean loss, no fit
     fit_batches(lengths, frames, student) -> optimiser steps per pass
     mirrored(observations, labels, mirror) -> the frames followed by their mirror images
 """
@@ -19,13 +22,24 @@ SEQUENCES = 8  # flights per batch of the recurrent student's fit (about 1500 fr
 LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
 
 
+def _optimiser(policy, steps: int, anneal: bool) -> tuple:
+    """(Adam at LR, its schedule stepped once per batch: constant, or with anneal a cosine
+    from LR to 0 over steps batches)."""
+    import torch
+
+    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    if anneal:
+        return opt, torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(steps, 1))
+    return opt, torch.optim.lr_scheduler.ConstantLR(opt, factor=1.0, total_iters=0)
+
+
 def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, generator,
-        loss_name: str = "mse") -> float:
+        loss_name: str = "mse", anneal: bool = False) -> float:
     """epochs passes of Adam over the aggregate; the last pass's mean loss (LOSSES)."""
     import torch
 
     x, y = torch.as_tensor(observations), torch.as_tensor(labels)
-    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    opt, schedule = _optimiser(policy, epochs * -(-len(x) // BATCH), anneal)
     loss_sum = 0.0
     for _ in range(epochs):
         order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
@@ -36,6 +50,7 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
             opt.zero_grad()
             loss.backward()
             opt.step()
+            schedule.step()
             loss_sum += float(loss.detach()) * len(idx)
     return loss_sum / max(len(x), 1)
 
@@ -63,15 +78,17 @@ def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.nda
 
 
 def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
-                  epochs: int, generator, loss_name: str = "mse") -> float:
+                  epochs: int, generator, loss_name: str = "mse", anneal: bool = False
+                  ) -> float:
     """fit for a recurrent policy: each batch is SEQUENCES whole flights (lengths: their frame
     counts, in order), padded to the longest and run from the flight's start, the loss averaged
     over the real frames. The flights are grouped by length (little padding) and the groups
-    shuffled each pass. The last pass's mean loss."""
+    shuffled each pass. The last pass's mean loss. anneal: the rate falls from LR to 0 along
+    a cosine over the epochs (a constant rate ends wherever its last steps left the student)."""
     import torch
 
     groups = _padded_groups(observations, labels, lengths)
-    opt = torch.optim.Adam(policy.parameters(), lr=LR)
+    opt, schedule = _optimiser(policy, epochs * len(groups), anneal)
     loss_sum, frames = 0.0, 0
     for _ in range(epochs):
         loss_sum, frames = 0.0, 0
@@ -84,9 +101,25 @@ def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths:
             opt.zero_grad()
             loss.backward()
             opt.step()
+            schedule.step()
             loss_sum += float(loss.detach()) * float(n_real)
             frames += int(n_real)
     return loss_sum / max(frames, 1)
+
+
+def sequence_loss(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
+                  loss_name: str = "mse") -> float:
+    """The mean loss per frame of a recurrent policy over whole flights, without fitting."""
+    import torch
+
+    total, frames = 0.0, 0
+    with torch.no_grad():
+        for x, y, mask in _padded_groups(observations, labels, lengths):
+            err = policy(x)[0] - y
+            per_frame = (err.abs() if loss_name == "l1" else err.square()).sum(-1)
+            total += float((per_frame * mask).sum())
+            frames += int(mask.sum())
+    return total / max(frames, 1)
 
 
 def fit_batches(lengths: np.ndarray, frames: int, student: str) -> int:
