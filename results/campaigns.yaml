@@ -299,6 +299,21 @@ campaigns:
         --room-set confirm --rooms-only
         --out results/imitation-gru-scan-grid-6-confirm/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-6; done
+  - folder: imitation-gru-scan-grid-annealed
+    title: "E39's students fit 10 more passes over their whole aggregate with a learning rate falling to 0 (cosine), no new flights (issue 22; docs/experiments.md E41)"
+    label: E39's GRU + scan grid students, annealed last fit, generated rooms
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do mkdir -p results/imitation-gru-scan-grid-annealed/runs/random/dagger &&
+        cp -r results/imitation-gru-scan-grid/runs/random/dagger/seed$s
+        results/imitation-gru-scan-grid-annealed/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.imitation_anneal
+        --out results/imitation-gru-scan-grid-annealed/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-annealed/runs/random/dagger/seed$s/checkpoints/annealed_4.pt
+        --out results/imitation-gru-scan-grid-annealed/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-annealed; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -451,6 +466,17 @@ comparisons:
     max_loss: 5
   - title: DAgger's GRU student with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-gru-scan-grid, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: An annealed last fit of the GRU student with the scan grid against E39's students as they were, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, name: DAgger GRU student + the scan grid, annealed last fit}
+    worse: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid 5 iterations}
+  - title: DAgger's GRU student with the scan grid and an annealed last fit on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid, annealed, trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid and an annealed last fit on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid, annealed, trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
