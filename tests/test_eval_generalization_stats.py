@@ -223,9 +223,13 @@ def test_campaigns_make_one_results_page_and_one_headline(tmp_path):
     assert "\n| `b` | random | PDSAC-P |" in block
     assert block == headline.headline(docs, compared)
     assert text.endswith(f"{headline.HEADLINE_END}\nend\n")
-    assert "- Setting C: SAC with C > SAC: paper holds, navigation holds" in block
+    # under it, the comparisons of headline campaigns (b) only; c's two are counted
+    assert [r["headline"] for r in compared] == [False, True, False]
     assert "- Generated rooms: random > env2: held-out rooms holds." in block
-    assert "- Not run: sac (c) >= sac (a): paper no runs yet" in block
+    assert "Setting C: SAC with C" not in block and "Not run:" not in block
+    assert ("- 2 more of campaigns not in this table (settings and methods tried on the way): "
+            "docs/results.md.") in block
+    assert "| Setting C: SAC with C > SAC | paper |" in md  # results.md has them all
     assert "| env2 | SAC | 30k | 0.00 | 25.0 [0.0, 50.0] |" in block
     assert "Verdicts in" not in block  # one method: no relation
     assert "made by `make a`; `" in block and "made by `make b1` and `make b2`;" in block

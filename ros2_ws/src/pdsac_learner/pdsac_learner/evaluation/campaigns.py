@@ -25,8 +25,10 @@ The campaigns file (results/campaigns.yaml; YAML):
       judged like the paper's relations (stats.improvement, stats.verdict) on each protocol's
       final evaluations, and on the held-out rooms' mean success (HELDOUT) where either side's
       runs have a generalization.json (a side trained on world random: on HELDOUT alone);
-      written to comparisons.json beside the file, into docs/results.md, and as one verdict
-      line each under the README's table.
+      written to comparisons.json beside the file (each with "headline": whether its better
+      side is a headline campaign's) and into docs/results.md; under the README's table one
+      verdict line each for those whose better side is a headline campaign's (a setting's
+      campaign, headline: false, is counted there, its lines in docs/results.md).
       A side may add `scored_in: R` (a paper room): its runs, trained in W, are scored by
       their generalisation suite's entries for R (generalization.json; paper and navigation
       protocols), and the comparison is made in R alone (e.g. runs trained on generated rooms
@@ -325,7 +327,9 @@ def main(argv: list[str] | None = None) -> int:
                     else f"In `{name}/`.")
             parts += [f"## {c.title}", "", made, "",
                       report.markdown(doc, "", figures, args.out.parent, depth=1)]
-        compared = [compare(c, args.reps) for c in comparisons]
+        front = {c.folder for c in campaigns if c.headline}
+        compared = [{**compare(c, args.reps), "headline": c.better.folder in front}
+                    for c in comparisons]
         if compared:
             written.append(write_text_atomic(args.campaigns.parent / "comparisons.json",
                                              json.dumps(compared, indent=1)))

@@ -12,8 +12,9 @@
     headline(docs, comparisons): also one line per comparison across campaigns
         (campaigns.compare's results: a setting against the default), its verdict per protocol,
         for those that hold or are refuted somewhere (or have no runs yet); those only
-        inconclusive and those with too few seeds on every protocol are counted, a line each
-        (docs/results.md has them all).
+        inconclusive, those with too few seeds on every protocol and those whose better side
+        is not a headline campaign (result["headline"] false: a setting's, or a method the
+        table does not show) are counted, a line each (docs/results.md has them all).
     replace_headline(text, block, name) -> text with the lines between HEADLINE_BEGIN and
         HEADLINE_END replaced by block (ValueError without the markers).
 """
@@ -98,6 +99,8 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
         # A front door: the comparisons decided somewhere (holds or refuted) or not run yet;
         # those only inconclusive and those of too few seeds are counted (docs/results.md).
         shown = {"holds", "refuted", "no runs yet", None}
+        others = sum(1 for r in comparisons if not r.get("headline", True))
+        comparisons = [r for r in comparisons if r.get("headline", True)]
         verdicts = [{e.get("verdict") for e in r["variants"].values()} for r in comparisons]
         decided = [r for r, v in zip(comparisons, verdicts, strict=True) if not v or v & shown]
         open_ = sum(1 for v in verdicts if v and not v & shown and "inconclusive" in v)
@@ -111,6 +114,9 @@ def headline(docs: dict | list[dict], comparisons: list[dict] | None = None) -> 
         if len(decided) + open_ < len(comparisons):
             md.append(f"- {len(comparisons) - len(decided) - open_} more with too few seeds "
                       f"for a verdict (anecdotes): docs/results.md.")
+        if others:
+            md.append(f"- {others} more of campaigns not in this table (settings and methods "
+                      f"tried on the way): docs/results.md.")
     sources = "; ".join(d.get("source", "-") for d in docs)
     md += ["", f"Source: {sources}; tables, intervals and figures: "
            "[docs/results.md](docs/results.md)."]
