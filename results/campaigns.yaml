@@ -469,14 +469,14 @@ comparisons:
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: An annealed last fit of the GRU student with the scan grid against E39's students as they were, generated rooms (issue 22)
-    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, name: DAgger GRU student + the scan grid, annealed last fit}
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, name: DAgger GRU student + the scan grid + an annealed last fit}
     worse: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid 5 iterations}
   - title: DAgger's GRU student with the scan grid and an annealed last fit on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
-    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid, annealed, trained on generated rooms}
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid + an annealed last fit trained on generated rooms}
     worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
     max_loss: 5
   - title: DAgger's GRU student with the scan grid and an annealed last fit on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
-    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid, annealed, trained on generated rooms}
+    better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid + an annealed last fit trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
