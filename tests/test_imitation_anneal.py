@@ -124,3 +124,18 @@ def test_anneal_bad_input_is_one_line(tmp_path, gru_run):
                                *extra], capture_output=True, text=True, timeout=120)
         assert proc.returncode == 2, proc.stderr
         assert proc.stderr.startswith("imitation_anneal: ") and proc.stderr.count("\n") == 1
+
+
+def test_anneal_fits_a_reactive_student_of_a_run_without_flight_lengths(tmp_path):
+    """The mlp student's anneal, frame by frame; frames.npz of a run from before the flights'
+    lengths were kept reads as one block (its batch count only)."""
+    out = tmp_path / "mlp"
+    imitation.train(out, seed=1, n_rooms=1, episodes=2, iterations=1, epochs=1,
+                    echo=lambda text: None)
+    with np.load(out / "frames.npz") as data:
+        observations, labels = data["observations"], data["labels"]
+    np.savez(out / "frames.npz", observations=observations, labels=labels)
+    row = imitation_anneal.anneal(out, epochs=4, echo=lambda text: None)
+    assert row["iteration"] == 0 and row["frames"] == len(observations)  # no mirror images
+    assert row["loss_after"] < row["loss_before"]
+    assert (out / "checkpoints" / "annealed_0.pt").is_file()

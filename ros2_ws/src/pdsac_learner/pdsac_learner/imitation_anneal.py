@@ -76,8 +76,10 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
         raise ImitationError(str(err)) from None
     try:
         with np.load(out / "frames.npz") as data:
-            observations, labels, lengths = (data["observations"], data["labels"],
-                                             data["lengths"])
+            observations, labels = data["observations"], data["labels"]
+            # an mlp run from before the flights' lengths were kept: one block (as _resume)
+            lengths = (data["lengths"] if "lengths" in data.files
+                       else np.array([len(observations)], dtype=np.int64))
     except (OSError, KeyError, ValueError):
         raise ImitationError(f"{out / 'frames.npz'} is missing or unreadable") from None
     if config.get("mirror"):
