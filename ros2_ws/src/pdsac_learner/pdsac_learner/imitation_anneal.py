@@ -27,23 +27,17 @@ from pathlib import Path
 import numpy as np
 
 from pdsac_learner.imitation import METHOD, ImitationError
-from pdsac_learner.imitation_fit import fit, fit_batches, fit_sequences, mirrored, sequence_loss
+from pdsac_learner.imitation_fit import (
+    fit,
+    fit_batches,
+    fit_sequences,
+    frame_loss,
+    mirrored,
+    sequence_loss,
+)
 
 FIELDS = ("iteration", "epochs", "frames", "loss_before", "loss_after", "last_pass_loss",
           "seconds")
-
-
-def _frame_loss(policy, observations, labels, loss_name: str) -> float:
-    """The reactive student's mean loss per frame, without fitting (batches of 65536)."""
-    import torch
-
-    total = 0.0
-    with torch.no_grad():
-        for first in range(0, len(observations), 65536):
-            err = policy.deterministic(torch.as_tensor(observations[first:first + 65536])) - \
-                torch.as_tensor(labels[first:first + 65536])
-            total += float((err.abs() if loss_name == "l1" else err.square()).sum())
-    return total / max(len(observations), 1)
 
 
 def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
@@ -89,7 +83,7 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
     def mean_loss() -> float:
         if student == "gru":
             return sequence_loss(agent.policy, observations, labels, lengths, loss_name)
-        return _frame_loss(agent.policy, observations, labels, loss_name)
+        return frame_loss(agent.policy, observations, labels, loss_name)
 
     began = time.monotonic()
     generator = torch.Generator().manual_seed(int(config.get("seed", 0)))

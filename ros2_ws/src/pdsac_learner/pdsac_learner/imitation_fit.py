@@ -7,6 +7,7 @@ images of the frames. Torch and numpy only.
     fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse",
                   anneal=False)
     sequence_loss(policy, observations, labels, lengths, loss="mse") -> the mean loss, no fit
+    frame_loss(policy, observations, labels, loss="mse") -> the same for a reactive policy
     fit_batches(lengths, frames, student) -> optimiser steps per pass
     mirrored(observations, labels, mirror) -> the frames followed by their mirror images
 """
@@ -20,6 +21,11 @@ BATCH = 512  # frames per batch of the reactive student's fit
 SEQUENCES = 8  # flights per batch of the recurrent student's fit (about 1500 frames)
 
 LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
+
+
+def _per_frame(err, loss_name: str):
+    """Each frame's error (LOSSES): the squared or absolute errors summed over the actions."""
+    return (err.abs() if loss_name == "l1" else err.square()).sum(-1)
 
 
 def _optimiser(policy, steps: int, anneal: bool) -> tuple:
@@ -46,7 +52,7 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
         for first in range(0, len(x), BATCH):
             idx = order[first:first + BATCH]
             err = policy.deterministic(x[idx]) - y[idx]
-            loss = (err.abs() if loss_name == "l1" else err.square()).sum(-1).mean()
+            loss = _per_frame(err, loss_name).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -95,7 +101,7 @@ def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths:
         for g in torch.randperm(len(groups), generator=generator).tolist():
             x, y, mask = groups[g]
             err = policy(x)[0] - y
-            per_frame = (err.abs() if loss_name == "l1" else err.square()).sum(-1)
+            per_frame = _per_frame(err, loss_name)
             n_real = mask.sum()
             loss = (per_frame * mask).sum() / n_real
             opt.zero_grad()
@@ -116,10 +122,24 @@ def sequence_loss(policy, observations: np.ndarray, labels: np.ndarray, lengths:
     with torch.no_grad():
         for x, y, mask in _padded_groups(observations, labels, lengths):
             err = policy(x)[0] - y
-            per_frame = (err.abs() if loss_name == "l1" else err.square()).sum(-1)
+            per_frame = _per_frame(err, loss_name)
             total += float((per_frame * mask).sum())
             frames += int(mask.sum())
     return total / max(frames, 1)
+
+
+def frame_loss(policy, observations: np.ndarray, labels: np.ndarray,
+               loss_name: str = "mse") -> float:
+    """The mean loss per frame of a reactive policy, without fitting (batches of 65536)."""
+    import torch
+
+    total = 0.0
+    with torch.no_grad():
+        for first in range(0, len(observations), 65536):
+            err = (policy.deterministic(torch.as_tensor(observations[first:first + 65536]))
+                   - torch.as_tensor(labels[first:first + 65536]))
+            total += float(_per_frame(err, loss_name).sum())
+    return total / max(len(observations), 1)
 
 
 def fit_batches(lengths: np.ndarray, frames: int, student: str) -> int:
