@@ -7,7 +7,7 @@ ARGS ?=
 test-fast: setup
 	@scripts/test.sh --fast $(ARGS)
 
-.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-navigator bench-auth chaos reproduce results lock clean
+.PHONY: setup test test-fast lint train bench-sim bench-learner bench-graph bench-imitation bench-navigator bench-auth chaos reproduce results lock clean
 
 setup:
 	@scripts/bootstrap.sh
@@ -29,6 +29,10 @@ bench-learner: setup
 
 bench-graph: setup
 	@$(IN_ENV) python -m pdsac_learner.benchmarks.graph $(ARGS)
+
+# ~1 min: the GRU student's DAgger fit per frame at 8 / 16 / 32 / 64 flights per batch; JSON.
+bench-imitation: setup
+	@$(IN_ENV) python -m pdsac_learner.benchmarks.imitation $(ARGS)
 
 # Signing + verification cost per message and the learner's share of it (pdsac_learner.auth).
 bench-auth: setup

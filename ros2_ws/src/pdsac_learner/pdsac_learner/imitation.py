@@ -6,7 +6,7 @@ the map. ROS-free and in process.
     python -m pdsac_learner.imitation --out DIR [--seed 0] [--rooms 40] [--episodes 25]
         [--iterations 5] [--epochs 10] [--method pdsac-p] [--world random]
         [--sim-param KEY:=VALUE ...] [--no-expert-reverse] [--expert-turn-scale RAD] [--mirror]
-        [--loss mse|l1] [--student mlp|gru] [--monitor MARGIN]
+        [--loss mse|l1] [--student mlp|gru [--fit-flights 8]] [--monitor MARGIN]
 
 Iteration 0 flies the expert; every later one flies the student of the one before. Each flight
 is `episodes` navigation-protocol draws (starts anywhere, goals >= 3 m away, both reachable) in
@@ -40,6 +40,8 @@ forward only; a turn proportional to the heading error), docs/worlds.md has what
 reset at each episode's start), fit along whole flights (batches of SEQUENCES flights, the loss
 averaged over their frames) instead of shuffled frames; the reactive student (mlp, the method's
 policy) stalls where its turn changes sign with its heading (docs/experiments.md E29).
+--fit-flights N: N flights per batch of the GRU's fit (default imitation_fit.SEQUENCES): fewer,
+larger steps, the fit (most of an iteration's time) cheaper per frame (make bench-imitation).
 --monitor MARGIN (m): the student's flights go through hydrone_sim.monitor.CollisionMonitor (its
 forward command limited where the scan's outline would come nearer than collision_range +
 MARGIN), so a flight that would end at a collision goes on from the wall and the teacher
@@ -64,7 +66,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pdsac_learner.imitation_fit import LOSSES, fit, fit_batches, fit_sequences, mirrored
+from pdsac_learner.imitation_fit import LOSSES, SEQUENCES, fit, fit_batches, fit_sequences, mirrored
 
 ROOM_SEED = 23  # the rooms' rng is [ROOM_SEED, seed, room]; the held-out rooms' 22_000_022
 STUDENTS = ("mlp", "gru")  # the method's policy, or policy.RecurrentPolicy
@@ -182,7 +184,7 @@ def _resume(out: Path, config: dict, agent):
         raise ImitationError(f"{cfg_path} is unreadable") from None
     # written before --world and the expert's options existed
     old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
-           "loss": "mse", "student": "mlp", "monitor": None, **old}
+           "loss": "mse", "student": "mlp", "monitor": None, "fit_flights": SEQUENCES, **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "
@@ -212,7 +214,7 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
           sim_params: dict | None = None, echo=print, world: str = "random",
           expert_reverse: bool = True, expert_turn_scale: float = 0.0,
           mirror: bool = False, loss: str = "mse", student: str = "mlp",
-          monitor: float | None = None) -> list[dict]:
+          monitor: float | None = None, fit_flights: int = SEQUENCES) -> list[dict]:
     """Runs (or continues) DAgger into out; returns imitation.csv's rows."""
     import torch
     from hydrone_sim.config import write_params_file
@@ -223,19 +225,23 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
     from pdsac_learner.evaluation.trials import EvaluationError
 
     for name, value, low in (("rooms", n_rooms, 1), ("episodes", episodes, 1),
-                             ("iterations", iterations, 1), ("epochs", epochs, 1)):
+                             ("iterations", iterations, 1), ("epochs", epochs, 1),
+                             ("fit-flights", fit_flights, 1)):
         if value < low:
             raise ImitationError(f"--{name} must be >= {low}, got {value}")
     if loss not in LOSSES:
         raise ImitationError(f"--loss must be one of {', '.join(LOSSES)}, got {loss!r}")
     if student not in STUDENTS:
         raise ImitationError(f"--student must be one of {', '.join(STUDENTS)}, got {student!r}")
+    if fit_flights != SEQUENCES and student != "gru":
+        raise ImitationError("--fit-flights is the GRU student's batch: use it with --student gru")
     out = Path(out)
     sim_params = dict(sim_params or {})
     config = {"seed": seed, "rooms": n_rooms, "episodes": episodes, "iterations": iterations,
               "epochs": epochs, "method": method, "sim_params": sim_params, "world": world,
               "expert_reverse": expert_reverse, "expert_turn_scale": expert_turn_scale,
-              "mirror": mirror, "loss": loss, "student": student, "monitor": monitor}
+              "mirror": mirror, "loss": loss, "student": student, "monitor": monitor,
+              "fit_flights": fit_flights}
     task, agent = student_agent(method, sim_params, student, seed)
     try:
         expert = Expert(expert_reverse, expert_turn_scale)
@@ -279,10 +285,11 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
                    else (observations, labels))
         fit_lengths = np.concatenate([lengths, lengths]) if mirror else lengths
         if student == "gru":
-            fit_loss = fit_sequences(agent.policy, *fit_set, fit_lengths, epochs, generator, loss)
+            fit_loss = fit_sequences(agent.policy, *fit_set, fit_lengths, epochs, generator, loss,
+                                     sequences=fit_flights)
         else:
             fit_loss = fit(agent.policy, *fit_set, epochs, generator, loss)
-        agent.updates += epochs * fit_batches(fit_lengths, len(fit_set[0]), student)
+        agent.updates += epochs * fit_batches(fit_lengths, len(fit_set[0]), student, fit_flights)
         counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
         rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
                      "episodes": len(outcomes), "arrived": counts["arrived"],
@@ -358,6 +365,8 @@ def main(argv: list[str] | None = None) -> int:
                    "squared (the labels' mean) or absolute (their median)")
     p.add_argument("--student", default="mlp", choices=STUDENTS, help="the method's policy "
                    "(mlp) or a recurrent one (gru: a memory of the flight so far)")
+    p.add_argument("--fit-flights", type=int, default=SEQUENCES, metavar="N", help="flights "
+                   f"per batch of the GRU student's fit (default {SEQUENCES})")
     p.add_argument("--monitor", type=float, default=None, metavar="MARGIN", help="fly the "
                    "student through the collision monitor with this margin (m)")
     args = p.parse_args(argv)
@@ -367,7 +376,7 @@ def main(argv: list[str] | None = None) -> int:
               args.method, parse_sim_params(args.sim_param), world=args.world,
               expert_reverse=args.expert_reverse, expert_turn_scale=args.expert_turn_scale,
               mirror=args.mirror, loss=args.loss, student=args.student,
-              monitor=args.monitor)
+              monitor=args.monitor, fit_flights=args.fit_flights)
     except (ImitationError, EvaluationError, OSError) as err:
         print(f"imitation: {one_line(err)}", file=sys.stderr)
         return 2

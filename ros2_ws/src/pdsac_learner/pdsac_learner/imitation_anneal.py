@@ -6,8 +6,8 @@ learning rate that falls to zero, no new flights.
 DAgger (pdsac_learner.imitation) fits each iteration's student at a constant rate (Adam at
 imitation_fit.LR), so the last checkpoint is wherever the last steps of its last pass left it.
 This starts from DIR's last checkpoint (ckpt_<n>.pt) and fits it to DIR/frames.npz as its run
-did (the same student, loss, mirror images, flight-by-flight batches for a GRU, and the fit's
-shuffling state from the checkpoint) for `epochs` passes along a cosine from LR to 0. Writes
+did (the same student, loss, mirror images, the run's batches of flights for a GRU, and the
+fit's shuffling state from the checkpoint) for `epochs` passes along a cosine from LR to 0. Writes
 (atomically) DIR/checkpoints/annealed_<n>.pt, an ordinary learner checkpoint (extra: method
 "dagger", iteration n, frames, annealed: epochs) for evaluation, and DIR/annealed.csv: the
 aggregate's mean loss under the checkpoint before and after (no fit in those two passes), the
@@ -28,6 +28,7 @@ import numpy as np
 
 from pdsac_learner.imitation import METHOD, ImitationError
 from pdsac_learner.imitation_fit import (
+    SEQUENCES,
     fit,
     fit_batches,
     fit_sequences,
@@ -61,6 +62,7 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
     if not done:
         raise ImitationError(f"{out / 'checkpoints'} has no ckpt_<n>.pt: run the DAgger first")
     student, loss_name = config.get("student", "mlp"), config.get("loss", "mse")
+    sequences = int(config.get("fit_flights", SEQUENCES))  # the run's batch of flights
     task, agent = student_agent(config.get("method", "pdsac-p"), config.get("sim_params", {}),
                                 student, int(config.get("seed", 0)))
     source = out / "checkpoints" / f"ckpt_{done[-1]}.pt"
@@ -93,11 +95,11 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
     before = mean_loss()
     if student == "gru":
         last = fit_sequences(agent.policy, observations, labels, lengths, epochs, generator,
-                             loss_name, anneal=True)
+                             loss_name, anneal=True, sequences=sequences)
     else:
         last = fit(agent.policy, observations, labels, epochs, generator, loss_name,
                    anneal=True)
-    agent.updates += epochs * fit_batches(lengths, len(observations), student)
+    agent.updates += epochs * fit_batches(lengths, len(observations), student, sequences)
     row = {"iteration": done[-1], "epochs": epochs, "frames": len(observations),
            "loss_before": round(before, 5), "loss_after": round(mean_loss(), 5),
            "last_pass_loss": round(last, 5), "seconds": round(time.monotonic() - began, 1)}

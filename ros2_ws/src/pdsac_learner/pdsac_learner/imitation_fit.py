@@ -5,10 +5,10 @@ images of the frames. Torch and numpy only.
     fit(policy, observations, labels, epochs, generator, loss="mse", anneal=False)
         -> last pass's mean loss
     fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse",
-                  anneal=False)
+                  anneal=False, sequences=SEQUENCES)
     sequence_loss(policy, observations, labels, lengths, loss="mse") -> the mean loss, no fit
     frame_loss(policy, observations, labels, loss="mse") -> the same for a reactive policy
-    fit_batches(lengths, frames, student) -> optimiser steps per pass
+    fit_batches(lengths, frames, student, sequences=SEQUENCES) -> optimiser steps per pass
     mirrored(observations, labels, mirror) -> the frames followed by their mirror images
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 
 LR = 1e-3
 BATCH = 512  # frames per batch of the reactive student's fit
-SEQUENCES = 8  # flights per batch of the recurrent student's fit (about 1500 frames)
+SEQUENCES = 8  # flights per batch of the recurrent student's fit by default (~1500 frames)
 
 LOSSES = ("mse", "l1")  # per frame: the squared / absolute errors summed over the actions
 
@@ -61,9 +61,10 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
     return loss_sum / max(len(x), 1)
 
 
-def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray) -> list:
+def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
+                   sequences: int = SEQUENCES) -> list:
     """The flights (lengths: their frame counts, in order) sorted by length into groups of
-    SEQUENCES, each padded to its longest once: [(x [B, T, obs], y [B, T, act], mask [B, T])]."""
+    `sequences`, each padded to its longest once: [(x [B, T, obs], y [B, T, act], mask [B, T])]."""
     import torch
 
     ends = np.cumsum(lengths)
@@ -71,8 +72,8 @@ def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.nda
                      key=lambda flight: flight[0])  # stable: equal lengths keep their order
     x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
     groups = []
-    for i in range(0, len(flights), SEQUENCES):
-        batch = flights[i:i + SEQUENCES]
+    for i in range(0, len(flights), sequences):
+        batch = flights[i:i + sequences]
         longest = batch[-1][0]
         x = x_all.new_zeros(len(batch), longest, x_all.shape[1])
         y = y_all.new_zeros(len(batch), longest, y_all.shape[1])
@@ -84,16 +85,18 @@ def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.nda
 
 
 def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
-                  epochs: int, generator, loss_name: str = "mse", anneal: bool = False
-                  ) -> float:
-    """fit for a recurrent policy: each batch is SEQUENCES whole flights (lengths: their frame
+                  epochs: int, generator, loss_name: str = "mse", anneal: bool = False,
+                  sequences: int = SEQUENCES) -> float:
+    """fit for a recurrent policy: each batch is `sequences` whole flights (lengths: their frame
     counts, in order), padded to the longest and run from the flight's start, the loss averaged
     over the real frames. The flights are grouped by length (little padding) and the groups
     shuffled each pass. The last pass's mean loss. anneal: the rate falls from LR to 0 along
-    a cosine over the epochs (a constant rate ends wherever its last steps left the student)."""
+    a cosine over the epochs (a constant rate ends wherever its last steps left the student).
+    More flights per batch: fewer, larger steps, each frame cheaper (the GRU's steps along time
+    are sequential, so a batch's cost grows slower than its size: make bench-imitation)."""
     import torch
 
-    groups = _padded_groups(observations, labels, lengths)
+    groups = _padded_groups(observations, labels, lengths, sequences)
     opt, schedule = _optimiser(policy, epochs * len(groups), anneal)
     loss_sum, frames = 0.0, 0
     for _ in range(epochs):
@@ -142,10 +145,11 @@ def frame_loss(policy, observations: np.ndarray, labels: np.ndarray,
     return total / max(len(observations), 1)
 
 
-def fit_batches(lengths: np.ndarray, frames: int, student: str) -> int:
+def fit_batches(lengths: np.ndarray, frames: int, student: str,
+                sequences: int = SEQUENCES) -> int:
     """The optimiser steps of one pass (the agent's update counter)."""
     if student == "gru":
-        return -(-int((lengths > 0).sum()) // SEQUENCES)
+        return -(-int((lengths > 0).sum()) // sequences)
     return -(-frames // BATCH)
 
 
