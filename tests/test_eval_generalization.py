@@ -240,7 +240,14 @@ def test_suite_command_scores_the_confirmation_rooms_alone(tmp_path, capsys):
         ("confirm/room00", "navigation", 100)]
     assert doc["room_set"] == "confirm" and doc["heldout"]["rooms"] == 1
     assert doc["heldout"]["collision_rate_mean"] == 100.0  # it climbs into the ceiling
-    assert "confirmation rooms (1): success 0.0 % (min 0.0), collision 100.0 %" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "confirmation rooms (1): success 0.0 % (min 0.0), collision 100.0 %" in printed
+    # Every summary line names the set it pooled, none calls the confirmation rooms held-out.
+    causes = doc["heldout"]["collision_causes"]
+    assert (f"confirmation collisions by cause: altitude {causes['altitude']}, scan "
+            f"{causes['scan']}, contact {causes['contact']} of 100") in printed
+    assert "confirmation timeouts: stalled 0, wandering 0 of 0" in printed
+    assert "held-out" not in printed
 
 
 @pytest.mark.parametrize("case", ["missing", "rooms", "room-set", "trials", "run-settings",

@@ -342,10 +342,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{kind} rooms ({held['rooms']}): success {held['success_rate_mean']:.1f} % "
               f"(min {held['success_rate_min']:.1f}), collision "
               f"{held['collision_rate_mean']:.1f} %, timeout {held['timeout_rate_mean']:.1f} %")
-        print(f"held-out rooms by start-goal distance: {format_bins(held['by_distance'])}")
-        print(f"held-out rooms by widest passage: {format_bins(held['by_passage'])}")
-        print(f"held-out collisions by cause: {outcomes.format_counts(held['collision_causes'])}")
-        print(f"held-out timeouts: {outcomes.format_counts(held['timeout_kinds'])}")
+        print(f"{kind} rooms by start-goal distance: {format_bins(held['by_distance'])}")
+        print(f"{kind} rooms by widest passage: {format_bins(held['by_passage'])}")
+        print(f"{kind} collisions by cause: {outcomes.format_counts(held['collision_causes'])}")
+        print(f"{kind} timeouts: {outcomes.format_counts(held['timeout_kinds'])}")
     print(f"{len(scored['results'])} evaluations, {doc['steps']} steps in {seconds:.1f} s")
     print(f"json: {path}")
     return 0
