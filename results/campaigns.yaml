@@ -256,6 +256,7 @@ campaigns:
   - folder: imitation-gru-scan-grid
     title: "DAgger from the forward-only expert with mirror images, a GRU student and the scan grid (11 x 11) in its input, 5 iterations of 40 rooms x 25 flights (issue 22; docs/experiments.md E39)"
     label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
@@ -281,6 +282,7 @@ campaigns:
   - folder: imitation-gru-scan-grid-confirm
     title: "E39's policies (DAgger GRU student + the scan grid, 5 iterations) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E40)"
     label: E39 on the confirmation rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
@@ -314,6 +316,28 @@ campaigns:
         --checkpoint results/imitation-gru-scan-grid-annealed/runs/random/dagger/seed$s/checkpoints/annealed_4.pt
         --out results/imitation-gru-scan-grid-annealed/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-annealed; done
+  - folder: imitation-gru-scan-grid-64
+    title: "E39's DAgger (forward-only expert, mirror images, GRU student, the scan grid, 5 iterations of 40 rooms x 25 flights) with the fit's batch at 64 flights instead of 8 (issue 22; docs/experiments.md E42)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64
+        --out results/imitation-gru-scan-grid-64/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-64/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru-scan-grid-64/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-64; done
+  - folder: imitation-gru-scan-grid-64-confirm
+    title: "E42's policies (E39's DAgger, the fit in batches of 64 flights) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E42)"
+    label: E42 on the confirmation rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-64/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --room-set confirm --rooms-only
+        --out results/imitation-gru-scan-grid-64-confirm/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-64; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -477,6 +501,17 @@ comparisons:
     max_loss: 5
   - title: DAgger's GRU student with the scan grid and an annealed last fit on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-gru-scan-grid-annealed, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid + an annealed last fit trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: The GRU student with the scan grid fit in batches of 64 flights against 8 (E39), generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-64, world: random, method: dagger, name: DAgger GRU student + the scan grid fit in batches of 64 flights}
+    worse: {folder: imitation-gru-scan-grid, world: random, method: dagger, name: DAgger GRU student + the scan grid fit in batches of 8 flights}
+  - title: DAgger's GRU student with the scan grid fit in batches of 64 flights on generated rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-64, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid fit in batches of 64 flights trained on generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid fit in batches of 64 flights on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-64, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid fit in batches of 64 flights trained on generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
