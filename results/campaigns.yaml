@@ -317,11 +317,11 @@ campaigns:
         --out results/imitation-gru-scan-grid-annealed/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-annealed; done
   - folder: imitation-gru-scan-grid-64
-    title: "E39's DAgger (forward-only expert, mirror images, GRU student, the scan grid, 5 iterations of 40 rooms x 25 flights) with the fit's batch at 64 flights instead of 8 (issue 22; docs/experiments.md E42)"
+    title: "E39's DAgger (forward-only expert, mirror images, GRU student, the scan grid, 5 iterations of 40 rooms x 25 flights) with the fit's batch at 64 flights instead of 8, seeds 3 and 4 added after the first three (issue 22; docs/experiments.md E42)"
     label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, generated rooms
     commands:
       - >-
-        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        for s in 0 1 2 3 4; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
         --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64
         --out results/imitation-gru-scan-grid-64/runs/random/dagger/seed$s &&
         python -m pdsac_learner.evaluation.generalization
@@ -333,7 +333,7 @@ campaigns:
     label: E42 on the confirmation rooms
     commands:
       - >-
-        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        for s in 0 1 2 3 4; do python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation-gru-scan-grid-64/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --room-set confirm --rooms-only
         --out results/imitation-gru-scan-grid-64-confirm/eval/random/dagger/seed$s
