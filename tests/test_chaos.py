@@ -13,14 +13,14 @@ from test_graph_common import kill_run, run_processes
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
-@pytest.mark.timeout(600)  # 1-3 min alone; CI beside a training run saw more than 180 s
+@pytest.mark.timeout(900)  # 1-3 min alone; 551 s beside two DAgger runs on 2 cores (session 37)
 def test_short_chaos_schedule(ros_domain, tmp_path):
     out = tmp_path / "chaos"
     try:
         done = subprocess.run(
             [sys.executable, "-m", "pdsac_learner.chaos", "--short", "--seed", "1", "--out",
              str(out), "--learner-domain", str(ros_domain)],
-            capture_output=True, text=True, timeout=540)
+            capture_output=True, text=True, timeout=840)
     finally:
         kill_run(out)  # only acts when the run was cut short
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
