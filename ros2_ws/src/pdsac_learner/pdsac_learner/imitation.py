@@ -71,6 +71,10 @@ from pdsac_learner.imitation_fit import LOSSES, SEQUENCES, fit, fit_batches, fit
 ROOM_SEED = 23  # the rooms' rng is [ROOM_SEED, seed, room]; the held-out rooms' 22_000_022
 STUDENTS = ("mlp", "gru")  # the method's policy, or policy.RecurrentPolicy
 METHOD = "dagger"  # the checkpoints' extra["method"]
+# what a config.json from before an option existed meant by its absence (resume, anneal)
+CONFIG_DEFAULTS = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0,
+                   "mirror": False, "loss": "mse", "student": "mlp", "monitor": None,
+                   "fit_flights": SEQUENCES}
 FIELDS = ("iteration", "flown_by", "episodes", "arrived", "collisions", "timeouts",
           "success_rate", "frames", "loss", "seconds")
 
@@ -182,9 +186,7 @@ def _resume(out: Path, config: dict, agent):
         old = json.loads(cfg_path.read_text())
     except ValueError:
         raise ImitationError(f"{cfg_path} is unreadable") from None
-    # written before --world and the expert's options existed
-    old = {"world": "random", "expert_reverse": True, "expert_turn_scale": 0.0, "mirror": False,
-           "loss": "mse", "student": "mlp", "monitor": None, "fit_flights": SEQUENCES, **old}
+    old = {**CONFIG_DEFAULTS, **old}
     if {k: v for k, v in old.items() if k != "iterations"} != {
             k: v for k, v in config.items() if k != "iterations"}:
         raise ImitationError(f"{out} was made with other arguments ({cfg_path}); use another "

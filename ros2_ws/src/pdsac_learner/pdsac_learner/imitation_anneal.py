@@ -26,9 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pdsac_learner.imitation import METHOD, ImitationError
+from pdsac_learner.imitation import CONFIG_DEFAULTS, METHOD, ImitationError
 from pdsac_learner.imitation_fit import (
-    SEQUENCES,
     fit,
     fit_batches,
     fit_sequences,
@@ -61,8 +60,8 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
     done = sorted(int(p.stem.split("_")[1]) for p in (out / "checkpoints").glob("ckpt_*.pt"))
     if not done:
         raise ImitationError(f"{out / 'checkpoints'} has no ckpt_<n>.pt: run the DAgger first")
-    student, loss_name = config.get("student", "mlp"), config.get("loss", "mse")
-    sequences = int(config.get("fit_flights", SEQUENCES))  # the run's batch of flights
+    config = {**CONFIG_DEFAULTS, **config}  # an older run's config means the defaults
+    student, loss_name, sequences = config["student"], config["loss"], int(config["fit_flights"])
     task, agent = student_agent(config.get("method", "pdsac-p"), config.get("sim_params", {}),
                                 student, int(config.get("seed", 0)))
     source = out / "checkpoints" / f"ckpt_{done[-1]}.pt"
@@ -78,7 +77,7 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
                        else np.array([len(observations)], dtype=np.int64))
     except (OSError, KeyError, ValueError):
         raise ImitationError(f"{out / 'frames.npz'} is missing or unreadable") from None
-    if config.get("mirror"):
+    if config["mirror"]:
         observations, labels = mirrored(observations, labels, task.mirror())
         lengths = np.concatenate([lengths, lengths])
 

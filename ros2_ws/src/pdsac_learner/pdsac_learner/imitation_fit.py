@@ -133,14 +133,14 @@ def sequence_loss(policy, observations: np.ndarray, labels: np.ndarray, lengths:
 
 def frame_loss(policy, observations: np.ndarray, labels: np.ndarray,
                loss_name: str = "mse") -> float:
-    """The mean loss per frame of a reactive policy, without fitting (batches of 65536)."""
+    """The mean loss per frame of a reactive policy, without fitting (in chunks of frames)."""
     import torch
 
-    total = 0.0
+    total, chunk = 0.0, 65536  # frames per forward pass: bounds the memory, not the result
     with torch.no_grad():
-        for first in range(0, len(observations), 65536):
-            err = (policy.deterministic(torch.as_tensor(observations[first:first + 65536]))
-                   - torch.as_tensor(labels[first:first + 65536]))
+        for first in range(0, len(observations), chunk):
+            err = (policy.deterministic(torch.as_tensor(observations[first:first + chunk]))
+                   - torch.as_tensor(labels[first:first + chunk]))
             total += float(_per_frame(err, loss_name).sum())
     return total / max(len(observations), 1)
 
