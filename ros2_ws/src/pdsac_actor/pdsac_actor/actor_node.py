@@ -17,7 +17,8 @@
 - explorer_steps_per_update D > 0 (pdsac.yaml): an explorer waits before a control step while
   it is more than D steps per learner update ahead (pdsac_actor.pacing, from the weights'
   learner_updates), so that K explorers give K times the data per update of one.
-- Learner away: batches wait in a bounded outbox (oldest dropped beyond outbox_batches).
+- Learner away (or not yet discovered): batches and episode stats wait in bounded outboxes
+  (oldest dropped beyond outbox_batches, EPISODE_OUTBOX), sent once its subscriptions match.
   Sim away or restarting: the episode is aborted and resets are retried with backoff.
 - n_envs > 1 (explorers): the sim's n_envs envs run N episodes at once through its batch topics
   (hydrone_sim.lockstep_client.BatchLockstepClient): one policy forward for all N per step, per env the
@@ -27,7 +28,7 @@
   the world cannot produce abort the episode(s) (counted, throttled warning).
 - auth_key_file (or $HYDRONE_AUTH_KEY_FILE) set: weights are taken only when signed by the
   learner and not replayed (pdsac_learner.auth.WeightsGuard); batches and episodes are signed
-  for the learner's run nonce when sent (batches wait in the outbox until a nonce is known).
+  for the learner's run nonce when sent (both wait in their outboxes until a nonce is known).
 - SIGINT / SIGTERM: the current step ends, executors shut down before their contexts (no abort
   at exit), exit code 0.
 
@@ -83,6 +84,9 @@ EPISODES_QOS = EXPERIENCE_QOS
 # learner's reader depth at a time, so a burst never overflows its keep-last history; the rest
 # follows with the next flushes (one per batch, and every wait loop's turn).
 FLUSH_BURST = 25
+# Episode stats kept while no learner listens (an explorer with N envs ends N at a time, before
+# the learner's subscription is discovered too: published then, they were lost); ~200 B each.
+EPISODE_OUTBOX = 2000
 WEIGHTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -242,6 +246,7 @@ class Actor:
         self.packer = TransitionPacker(params["batch_size"] * self.n_envs, self.task.obs_dim,
                                        self.task.act_dim)
         self.outbox = Outbox(params["outbox_batches"])
+        self.episode_outbox = Outbox(EPISODE_OUTBOX)
         # Rows not yet with the learner: the packer's partial batch and the n-step tails.
         in_flight = self.n_envs * (params["batch_size"] + params["n_step"])
         pace = 0.0 if self.evaluate else params["explorer_steps_per_update"]
@@ -351,15 +356,18 @@ class Actor:
         self.flush_outbox()
 
     def flush_outbox(self) -> None:
-        # Reliable + keep-last: with no learner matched the batches would be lost, so keep them;
+        # Reliable + keep-last: with no learner matched the messages would be lost, so keep them;
         # with a key, also until the learner's run nonce is known (signed at sending time, so
-        # batches kept across a learner restart carry the new run's nonce).
+        # messages kept across a learner restart carry the new run's nonce).
         nonce = self.weights_guard.nonce
-        if (len(self.outbox) and self.experience_pub.get_subscription_count() > 0
-                and (nonce or not self.weights_guard.enabled)):
-            for msg in self.outbox.pop(FLUSH_BURST):
-                self.signer.sign(msg, nonce)
-                self.experience_pub.publish(msg)
+        if not nonce and self.weights_guard.enabled:
+            return
+        for outbox, publisher in ((self.outbox, self.experience_pub),
+                                  (self.episode_outbox, self.episodes_pub)):
+            if len(outbox) and publisher.get_subscription_count() > 0:
+                for msg in outbox.pop(FLUSH_BURST):
+                    self.signer.sign(msg, nonce)
+                    publisher.publish(msg)
 
     # --- episodes --------------------------------------------------------------------------
     def episode_goal(self) -> np.ndarray | None:
@@ -501,19 +509,23 @@ class Actor:
         msg.final_distance = float(np.linalg.norm(position - goal))
         msg.duration = float(duration)
         msg.goal.x, msg.goal.y, msg.goal.z = (float(v) for v in goal)
-        self.signer.sign(msg, self.weights_guard.nonce)
-        self.episodes_pub.publish(msg)
+        self.episode_outbox.push(msg)
         self.episodes += 1
+        self.flush_outbox()
 
     def log_progress(self) -> None:
         now = time.monotonic()
         if now - self._last_log >= self.p["log_every"]:
             rate = (self.steps - self._last_steps) / (now - self._last_log)
             paced = f", waited {self.paced_wait:.0f} s for the learner" if self.paced_wait else ""
+            unsent = len(self.episode_outbox)
+            waiting = f", {unsent} episode(s) unsent" if unsent else ""
+            lost = self.episode_outbox.dropped
+            waiting += f", dropped {lost} episode(s)" if lost else ""
             self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
                           f"policy v{self.policy_version}, sent {self.sequence} batches, "
                           f"outbox {len(self.outbox)}, dropped {self.outbox.dropped} batches"
-                          f"{paced}")
+                          f"{waiting}{paced}")
             self._last_log, self._last_steps = now, self.steps
 
     def _spin_sim_until(self, done, stop, timeout: float | None = None) -> bool:
@@ -565,11 +577,11 @@ class Actor:
             self.log_progress()
         if not self.evaluate:  # the rows collected so far are whole transitions too
             self.queue_batch(self.packer.flush())
-            self._drain_outbox(timeout=1.0)
+        self._drain_outbox(timeout=1.0)
 
     def _drain_outbox(self, timeout: float) -> None:
         deadline = time.monotonic() + timeout
-        while len(self.outbox) and time.monotonic() < deadline:
+        while (len(self.outbox) or len(self.episode_outbox)) and time.monotonic() < deadline:
             self.flush_outbox()
             time.sleep(0.05)
 

@@ -1,7 +1,9 @@
-"""The actor node against a live sim node, with this test as its learner: experience buffered
-while no learner listens, weights taken at once, weights of another architecture rejected."""
+"""The actor node against a live sim node, with this test as its learner: experience and episode
+stats buffered while no learner listens, weights taken at once, weights of another architecture
+rejected."""
 
 import array
+import re
 import subprocess
 import threading
 import time
@@ -30,6 +32,11 @@ def short_episodes(folder: Path, max_steps: int = 30) -> Path:
     return path
 
 
+def unsent(log: Path) -> list[int]:
+    """The actor's progress lines' counts of episode stats waiting for a learner."""
+    return [int(n) for n in re.findall(r"(\d+) episode\(s\) unsent", log.read_text())]
+
+
 def weights_message(version: int, hidden, truncate: bool = False):
     from hydrone_msgs.msg import PolicyWeights
     from pdsac_learner.policy import GaussianPolicy, flatten_policy
@@ -48,7 +55,7 @@ class FakeLearner:
 
     def __init__(self, domain: int) -> None:
         import rclpy
-        from hydrone_msgs.msg import EpisodeStats, PolicyWeights
+        from hydrone_msgs.msg import PolicyWeights
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
@@ -62,12 +69,16 @@ class FakeLearner:
         self.reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.weights = self.node.create_publisher(PolicyWeights, "/pdsac/policy", latched)
         self.episodes, self.batches = [], []
-        self.node.create_subscription(EpisodeStats, "/pdsac/episodes", self.episodes.append,
-                                      self.reliable)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()
+
+    def listen_to_episodes(self) -> None:
+        from hydrone_msgs.msg import EpisodeStats
+
+        self.node.create_subscription(EpisodeStats, "/pdsac/episodes", self.episodes.append,
+                                      self.reliable)
 
     def listen_to_experience(self) -> None:
         from hydrone_msgs.msg import TransitionBatch
@@ -96,12 +107,16 @@ def test_actor_buffers_takes_and_rejects_weights(procs, ros_env, ros_domain, tmp
         [exe("pdsac_actor", "actor"), "--ros-args", "-p", "actor_id:=1", "-p", "role:=explore",
          "-p", f"learner_domain:={ros_domain}", "-p", f"sim_domain_base:={ros_domain}",
          "-p", "actor_hidden:=[16,16]", "-p", f"sim_config:={config}", "-p", "batch_size:=20",
-         "-p", "step_timeout:=3.0"],
+         "-p", "step_timeout:=3.0", "-p", "log_every:=0.5"],
         env=ros_env, stdout=open(actor_log, "w"))
     learner = FakeLearner(ros_domain)
     try:
-        # No experience subscriber yet: after 3 episodes (> 20 transitions) batches are waiting.
-        wait_for(lambda: len(learner.episodes) >= 3, 90, what="3 episodes")
+        # Nobody listens yet: after 3 episodes (> 20 transitions) their stats and the batches
+        # wait in the actor's outboxes (its progress line counts the unsent episodes).
+        wait_for(lambda: max(unsent(actor_log), default=0) >= 3, 90, what="3 episodes unsent")
+        learner.listen_to_episodes()
+        wait_for(lambda: len(learner.episodes) >= 3, 30, what="the 3 kept episodes")
+        assert [m.episode for m in learner.episodes[:3]] == [0, 1, 2]  # none lost, in order
         assert all(m.policy_version == 0 and m.actor_id == 1 for m in learner.episodes)
         assert all(m.steps <= 30 and m.outcome in (1, 2, 3) for m in learner.episodes)
         learner.listen_to_experience()
