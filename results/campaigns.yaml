@@ -319,6 +319,7 @@ campaigns:
   - folder: imitation-gru-scan-grid-64
     title: "E39's DAgger (forward-only expert, mirror images, GRU student, the scan grid, 5 iterations of 40 rooms x 25 flights) with the fit's batch at 64 flights instead of 8, seeds 3 and 4 added after the first three (issue 22; docs/experiments.md E42)"
     label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, generated rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2 3 4; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
@@ -331,6 +332,7 @@ campaigns:
   - folder: imitation-gru-scan-grid-64-confirm
     title: "E42's policies (E39's DAgger, the fit in batches of 64 flights) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E42)"
     label: E42 on the confirmation rooms
+    headline: false
     commands:
       - >-
         for s in 0 1 2 3 4; do python -m pdsac_learner.evaluation.generalization
@@ -338,6 +340,28 @@ campaigns:
         --room-set confirm --rooms-only
         --out results/imitation-gru-scan-grid-64-confirm/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-64; done
+  - folder: imitation-gru-scan-grid-80
+    title: "E42's DAgger (forward-only expert, mirror images, GRU student, the scan grid, the fit in batches of 64 flights, 5 iterations) on 80 generated training rooms x 25 flights instead of 40 (issue 22; docs/experiments.md E43)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, 80 generated rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64 --rooms 80
+        --out results/imitation-gru-scan-grid-80/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-80/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru-scan-grid-80/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-80; done
+  - folder: imitation-gru-scan-grid-80-confirm
+    title: "E43's policies (E42's DAgger on 80 training rooms) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E43)"
+    label: E43 on the confirmation rooms
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-80/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --room-set confirm --rooms-only
+        --out results/imitation-gru-scan-grid-80-confirm/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-80; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -512,6 +536,17 @@ comparisons:
     max_loss: 5
   - title: DAgger's GRU student with the scan grid fit in batches of 64 flights on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-gru-scan-grid-64, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid fit in batches of 64 flights trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: The GRU student with the scan grid on 80 generated training rooms against 40 (E42), fit in batches of 64 flights, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, name: DAgger GRU student + the scan grid on 80 training rooms}
+    worse: {folder: imitation-gru-scan-grid-64, world: random, method: dagger, name: DAgger GRU student + the scan grid on 40 training rooms}
+  - title: DAgger's GRU student with the scan grid on 80 generated training rooms against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid trained on 80 generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid on 80 generated training rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on 80 generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
