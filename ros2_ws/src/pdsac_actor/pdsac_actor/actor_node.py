@@ -286,6 +286,9 @@ class Actor:
             TransitionBatch, "/pdsac/experience", EXPERIENCE_QOS)
         self.episodes_pub = self.learner_node.create_publisher(
             EpisodeStats, "/pdsac/episodes", EPISODES_QOS)
+        # each outbox with the publisher that empties it (flush_outbox, _drain_outbox)
+        self.outboxes = ((self.outbox, self.experience_pub),
+                         (self.episode_outbox, self.episodes_pub))
         self.learner_node.create_subscription(PolicyWeights, "/pdsac/policy",
                                               self.on_weights, WEIGHTS_QOS)
         self.learner_thread = threading.Thread(target=self._spin_learner, daemon=True)
@@ -362,8 +365,7 @@ class Actor:
         nonce = self.weights_guard.nonce
         if not nonce and self.weights_guard.enabled:
             return
-        for outbox, publisher in ((self.outbox, self.experience_pub),
-                                  (self.episode_outbox, self.episodes_pub)):
+        for outbox, publisher in self.outboxes:
             if len(outbox) and publisher.get_subscription_count() > 0:
                 for msg in outbox.pop(FLUSH_BURST):
                     self.signer.sign(msg, nonce)
@@ -518,10 +520,9 @@ class Actor:
         if now - self._last_log >= self.p["log_every"]:
             rate = (self.steps - self._last_steps) / (now - self._last_log)
             paced = f", waited {self.paced_wait:.0f} s for the learner" if self.paced_wait else ""
-            unsent = len(self.episode_outbox)
-            waiting = f", {unsent} episode(s) unsent" if unsent else ""
-            lost = self.episode_outbox.dropped
-            waiting += f", dropped {lost} episode(s)" if lost else ""
+            kept = self.episode_outbox
+            waiting = (f", {len(kept)} episode(s) unsent" if len(kept) else "") + (
+                f", dropped {kept.dropped} episode(s)" if kept.dropped else "")
             self.log.info(f"episodes {self.episodes}, steps {self.steps} ({rate:.0f}/s), "
                           f"policy v{self.policy_version}, sent {self.sequence} batches, "
                           f"outbox {len(self.outbox)}, dropped {self.outbox.dropped} batches"
@@ -581,7 +582,7 @@ class Actor:
 
     def _drain_outbox(self, timeout: float) -> None:
         deadline = time.monotonic() + timeout
-        while (len(self.outbox) or len(self.episode_outbox)) and time.monotonic() < deadline:
+        while any(len(o) for o, _ in self.outboxes) and time.monotonic() < deadline:
             self.flush_outbox()
             time.sleep(0.05)
 
