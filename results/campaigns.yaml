@@ -341,11 +341,11 @@ campaigns:
         --out results/imitation-gru-scan-grid-64-confirm/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-64; done
   - folder: imitation-gru-scan-grid-80
-    title: "E42's DAgger (forward-only expert, mirror images, GRU student, the scan grid, the fit in batches of 64 flights, 5 iterations) on 80 generated training rooms x 25 flights instead of 40 (issue 22; docs/experiments.md E43)"
+    title: "E42's DAgger (forward-only expert, mirror images, GRU student, the scan grid, the fit in batches of 64 flights, 5 iterations) on 80 generated training rooms x 25 flights instead of 40 (issue 22; docs/experiments.md E43; seeds 3 and 4 added after the first three, pre-registered)"
     label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, 80 generated rooms
     commands:
       - >-
-        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        for s in 0 1 2 3 4; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
         --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64 --rooms 80
         --out results/imitation-gru-scan-grid-80/runs/random/dagger/seed$s &&
         python -m pdsac_learner.evaluation.generalization
@@ -353,11 +353,11 @@ campaigns:
         --out results/imitation-gru-scan-grid-80/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-80; done
   - folder: imitation-gru-scan-grid-80-confirm
-    title: "E43's policies (E42's DAgger on 80 training rooms) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E43)"
+    title: "E43's policies (E42's DAgger on 80 training rooms) on the 20 confirmation rooms: the method the held-out rooms chose, scored once on rooms that chose nothing (issue 22; docs/experiments.md E43; seeds 3 and 4 added after the first three, pre-registered)"
     label: E43 on the confirmation rooms
     commands:
       - >-
-        for s in 0 1 2; do python -m pdsac_learner.evaluation.generalization
+        for s in 0 1 2 3 4; do python -m pdsac_learner.evaluation.generalization
         --checkpoint results/imitation-gru-scan-grid-80/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --room-set confirm --rooms-only
         --out results/imitation-gru-scan-grid-80-confirm/eval/random/dagger/seed$s
