@@ -362,6 +362,19 @@ campaigns:
         --room-set confirm --rooms-only
         --out results/imitation-gru-scan-grid-80-confirm/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-80; done
+  - folder: imitation-gru-scan-grid-160
+    title: "E43's DAgger (forward-only expert, mirror images, GRU student, the scan grid, the fit in batches of 64 flights, 5 iterations) on 160 generated training rooms x 13 flights instead of 80 x 25: about the same frames over twice the rooms (issue 22; docs/experiments.md E44)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, 160 generated rooms x 13 flights
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64 --rooms 160 --episodes 13
+        --out results/imitation-gru-scan-grid-160/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-160/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru-scan-grid-160/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-160; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -547,6 +560,17 @@ comparisons:
     max_loss: 5
   - title: DAgger's GRU student with the scan grid on 80 generated training rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on 80 generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: The GRU student with the scan grid on 160 generated training rooms x 13 flights against 80 x 25 (E43), about the same frames, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-160, world: random, method: dagger, name: DAgger GRU student + the scan grid on 160 training rooms x 13 flights}
+    worse: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, name: DAgger GRU student + the scan grid on 80 training rooms x 25 flights}
+  - title: DAgger's GRU student with the scan grid on 160 generated training rooms x 13 flights against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-160, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid trained on 160 generated rooms}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid on 160 generated training rooms x 13 flights against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-160, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on 160 generated rooms}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
   - title: A sixth DAgger iteration of the GRU student with the scan grid against five, generated rooms (issue 22)
