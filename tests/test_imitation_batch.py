@@ -28,7 +28,8 @@ def test_fit_sequences_steps_once_per_group_of_that_many_flights(monkeypatch):
     lengths = rng.integers(5, 40, size=15).astype(np.int64)
     x = rng.uniform(0, 1, (int(lengths.sum()), 6)).astype(np.float32)
     y = rng.uniform(-1, 1, (len(x), 3)).astype(np.float32)
-    groups = imitation_fit._padded_groups(x, y, lengths, 4)
+    found, padded = imitation_fit._batches(x, y, lengths, 4)
+    groups = [padded(g) for g in range(len(found))]
     assert [len(g[0]) for g in groups] == [4, 4, 4, 3]
     assert int(sum(g[2].sum() for g in groups)) == lengths.sum()  # every real frame, once
     assert [g[0].shape[1] for g in groups] == sorted(lengths)[3::4] + [max(lengths)]
@@ -38,6 +39,44 @@ def test_fit_sequences_steps_once_per_group_of_that_many_flights(monkeypatch):
                                     3, torch.Generator().manual_seed(0), sequences=sequences)
         assert made[-1][1].last_epoch == 3 * steps
         assert imitation_fit.fit_batches(lengths, len(x), "gru", sequences) == steps
+
+
+def test_mirror_images_made_batch_by_batch_fit_exactly_as_the_copied_aggregate():
+    """fit_sequences(mirror=...) pads each batch's mirror images when it uses them (no copy of
+    the aggregate); the student, its loss and the batches are bit for bit those of a fit to
+    mirrored(...) with the lengths twice, and sequence_loss agrees with the same."""
+    import torch
+    from hydrone_sim.config import load_sim_params
+    from hydrone_sim.task import NavTask
+    from pdsac_learner.policy import RecurrentPolicy
+
+    sim, task_cfg = load_sim_params(overrides={"scan_grid": 5})
+    task = NavTask(None, task_cfg, sim)
+    mirror = task.mirror()
+    rng = np.random.default_rng(1)
+    lengths = rng.integers(3, 30, size=9).astype(np.int64)
+    x = rng.uniform(0, 1, (int(lengths.sum()), task.obs_dim)).astype(np.float32)
+    y = rng.uniform(-1, 1, (len(x), 3)).astype(np.float32)
+    mx, my = imitation_fit.mirrored(x, y, mirror)
+    twice = np.concatenate([lengths, lengths])
+    lazy, padded_lazy = imitation_fit._batches(x, y, lengths, 4, mirror)
+    copied, padded_copied = imitation_fit._batches(mx, my, twice, 4)
+    assert lazy == copied and len(lazy) == 5  # 18 flights in groups of 4
+    for g in range(len(lazy)):
+        for a, b in zip(padded_lazy(g), padded_copied(g), strict=True):
+            assert torch.equal(a, b)
+    students, losses = [], []
+    for args in ((x, y, lengths, mirror), (mx, my, twice, None)):
+        torch.manual_seed(0)
+        students.append(RecurrentPolicy(task.obs_dim, 3, hidden=8, encoder=16))
+        losses.append(imitation_fit.fit_sequences(students[-1], *args[:3], 2,
+                                                  torch.Generator().manual_seed(0),
+                                                  sequences=4, mirror=args[3]))
+    assert losses[0] == losses[1]
+    for a, b in zip(students[0].parameters(), students[1].parameters(), strict=True):
+        assert torch.equal(a, b)
+    assert (imitation_fit.sequence_loss(students[0], x, y, lengths, mirror=mirror)
+            == imitation_fit.sequence_loss(students[0], mx, my, twice))
 
 
 def test_a_run_records_its_batch_resumes_only_with_it_and_the_anneal_reuses_it(tmp_path):
@@ -93,6 +132,8 @@ def test_the_benchmark_prints_each_batch_rate_and_steps(capsys, tmp_path):
     two, eight = result["batches"]["2"], result["batches"]["8"]
     assert (two["steps_per_pass"], eight["steps_per_pass"]) == (3, 1)
     assert eight["speedup_vs_8"] == 1.0 and two["frames_per_cpu_s"] > 0
+    assert result["aggregate_mb"] == round(result["frames"] * 13 * 4 / 2**20, 1)
+    assert result["fit_peak_extra_mb"] >= 0
     assert two["speedup_vs_8"] == pytest.approx(two["frames_per_cpu_s"]
                                                 / eight["frames_per_cpu_s"], rel=1e-2)
     lengths = np.array([30, 20, 50], dtype=np.int64)

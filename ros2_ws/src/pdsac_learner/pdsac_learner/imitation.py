@@ -58,7 +58,6 @@ Bad input: one line, exit 2. Score a checkpoint with
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import sys
 import time
@@ -166,9 +165,7 @@ def fly(world, student, expert, episodes: int, rng, sim_params: dict | None = No
 def _write_npz(path: Path, **arrays) -> None:
     from pdsac_learner.atomic import write_atomic
 
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)
-    write_atomic(path, lambda f: f.write(buf.getvalue()))
+    write_atomic(path, lambda f: np.savez(f, **arrays))  # streamed: no copy in memory
 
 
 def _resume(out: Path, config: dict, agent):
@@ -283,15 +280,15 @@ def train(out: str | Path, seed: int = 0, n_rooms: int = 40, episodes: int = 25,
         new = [np.concatenate(parts) for parts in zip(*flown, strict=True)]
         observations, labels, lengths = new if observations is None else [
             np.concatenate(pair) for pair in zip((observations, labels, lengths), new, strict=True)]
-        fit_set = (mirrored(observations, labels, mirror_map) if mirror
-                   else (observations, labels))
         fit_lengths = np.concatenate([lengths, lengths]) if mirror else lengths
-        if student == "gru":
-            fit_loss = fit_sequences(agent.policy, *fit_set, fit_lengths, epochs, generator, loss,
-                                     sequences=fit_flights)
+        if student == "gru":  # the mirror images made batch by batch: no copy of the aggregate
+            fit_loss = fit_sequences(agent.policy, observations, labels, lengths, epochs,
+                                     generator, loss, sequences=fit_flights, mirror=mirror_map)
         else:
-            fit_loss = fit(agent.policy, *fit_set, epochs, generator, loss)
-        agent.updates += epochs * fit_batches(fit_lengths, len(fit_set[0]), student, fit_flights)
+            fit_loss = fit(agent.policy, *(mirrored(observations, labels, mirror_map) if mirror
+                                           else (observations, labels)), epochs, generator, loss)
+        agent.updates += epochs * fit_batches(fit_lengths, int(fit_lengths.sum()), student,
+                                              fit_flights)
         counts = {k: outcomes.count(k) for k in ("arrived", "collision", "timeout")}
         rows.append({"iteration": it, "flown_by": "expert" if it == 0 else "student",
                      "episodes": len(outcomes), "arrived": counts["arrived"],

@@ -77,13 +77,14 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
                        else np.array([len(observations)], dtype=np.int64))
     except (OSError, KeyError, ValueError):
         raise ImitationError(f"{out / 'frames.npz'} is missing or unreadable") from None
-    if config["mirror"]:
-        observations, labels = mirrored(observations, labels, task.mirror())
-        lengths = np.concatenate([lengths, lengths])
+    mirror = task.mirror() if config["mirror"] else None
+    if mirror is not None and student != "gru":  # the GRU's fit makes them batch by batch
+        observations, labels = mirrored(observations, labels, mirror)
+    fit_lengths = np.concatenate([lengths, lengths]) if mirror is not None else lengths
 
     def mean_loss() -> float:
         if student == "gru":
-            return sequence_loss(agent.policy, observations, labels, lengths, loss_name)
+            return sequence_loss(agent.policy, observations, labels, lengths, loss_name, mirror)
         return frame_loss(agent.policy, observations, labels, loss_name)
 
     began = time.monotonic()
@@ -94,12 +95,12 @@ def anneal(out: str | Path, epochs: int = 10, echo=print) -> dict:
     before = mean_loss()
     if student == "gru":
         last = fit_sequences(agent.policy, observations, labels, lengths, epochs, generator,
-                             loss_name, anneal=True, sequences=sequences)
+                             loss_name, anneal=True, sequences=sequences, mirror=mirror)
     else:
         last = fit(agent.policy, observations, labels, epochs, generator, loss_name,
                    anneal=True)
-    agent.updates += epochs * fit_batches(lengths, len(observations), student, sequences)
-    row = {"iteration": done[-1], "epochs": epochs, "frames": len(observations),
+    agent.updates += epochs * fit_batches(fit_lengths, int(fit_lengths.sum()), student, sequences)
+    row = {"iteration": done[-1], "epochs": epochs, "frames": int(fit_lengths.sum()),
            "loss_before": round(before, 5), "loss_after": round(mean_loss(), 5),
            "last_pass_loss": round(last, 5), "seconds": round(time.monotonic() - began, 1)}
     save_checkpoint(out / "checkpoints" / f"annealed_{done[-1]}.pt", agent,

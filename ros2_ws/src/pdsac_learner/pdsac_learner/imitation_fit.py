@@ -5,8 +5,9 @@ images of the frames. Torch and numpy only.
     fit(policy, observations, labels, epochs, generator, loss="mse", anneal=False)
         -> last pass's mean loss
     fit_sequences(policy, observations, labels, lengths, epochs, generator, loss="mse",
-                  anneal=False, sequences=SEQUENCES)
-    sequence_loss(policy, observations, labels, lengths, loss="mse") -> the mean loss, no fit
+                  anneal=False, sequences=SEQUENCES, mirror=None)
+    sequence_loss(policy, observations, labels, lengths, loss="mse", mirror=None)
+        -> the mean loss, no fit
     frame_loss(policy, observations, labels, loss="mse") -> the same for a reactive policy
     fit_batches(lengths, frames, student, sequences=SEQUENCES) -> optimiser steps per pass
     mirrored(observations, labels, mirror) -> the frames followed by their mirror images
@@ -61,48 +62,70 @@ def fit(policy, observations: np.ndarray, labels: np.ndarray, epochs: int, gener
     return loss_sum / max(len(x), 1)
 
 
-def _padded_groups(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
-                   sequences: int = SEQUENCES) -> list:
-    """The flights (lengths: their frame counts, in order) sorted by length into groups of
-    `sequences`, each padded to its longest once: [(x [B, T, obs], y [B, T, act], mask [B, T])]."""
-    import torch
-
+def _flight_groups(lengths: np.ndarray, sequences: int = SEQUENCES, mirror=None) -> list:
+    """The flights (lengths: their frame counts, in order; with mirror, followed by the same
+    lengths again for their mirror images) sorted by length into groups of `sequences`: each
+    group a list of (frame count, first frame), the first frames counted in the frames followed
+    by their mirror images (the order `mirrored` gives)."""
+    lengths = np.concatenate([lengths, lengths]) if mirror is not None else lengths
     ends = np.cumsum(lengths)
     flights = sorted(((int(n), int(e - n)) for e, n in zip(ends, lengths, strict=True) if n > 0),
                      key=lambda flight: flight[0])  # stable: equal lengths keep their order
+    return [flights[i:i + sequences] for i in range(0, len(flights), sequences)]
+
+
+def _padded(x_all, y_all, group: list, mirror=None) -> tuple:
+    """One group's flights padded to its longest: (x [B, T, obs], y [B, T, act], mask [B, T]).
+    Built when the batch is used, so the fit holds no copy of the aggregate: a first frame past
+    the aggregate's end is its mirror image (mirror: NavTask.mirror(), as `mirrored`)."""
+    longest, total = group[-1][0], len(x_all)
+    x = x_all.new_zeros(len(group), longest, x_all.shape[1])
+    y = y_all.new_zeros(len(group), longest, y_all.shape[1])
+    mask = x_all.new_zeros(len(group), longest)
+    for j, (n, first) in enumerate(group):
+        if first < total:
+            x[j, :n], y[j, :n] = x_all[first:first + n], y_all[first:first + n]
+        else:
+            index, obs_sign, act_sign = mirror
+            src = slice(first - total, first - total + n)
+            x[j, :n] = x_all[src][:, index] * x_all.new_tensor(obs_sign)
+            y[j, :n] = y_all[src] * y_all.new_tensor(act_sign)
+        mask[j, :n] = 1
+    return x, y, mask
+
+
+def _batches(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
+             sequences: int = SEQUENCES, mirror=None) -> tuple:
+    """(the groups of _flight_groups, a function building group g's padded tensors); the
+    tensors share the arrays' memory (torch.as_tensor)."""
+    import torch
+
     x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
-    groups = []
-    for i in range(0, len(flights), sequences):
-        batch = flights[i:i + sequences]
-        longest = batch[-1][0]
-        x = x_all.new_zeros(len(batch), longest, x_all.shape[1])
-        y = y_all.new_zeros(len(batch), longest, y_all.shape[1])
-        mask = x_all.new_zeros(len(batch), longest)
-        for j, (n, first) in enumerate(batch):
-            x[j, :n], y[j, :n], mask[j, :n] = x_all[first:first + n], y_all[first:first + n], 1
-        groups.append((x, y, mask))
-    return groups
+    groups = _flight_groups(lengths, sequences, mirror)
+    return groups, lambda g: _padded(x_all, y_all, groups[g], mirror)
 
 
 def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
                   epochs: int, generator, loss_name: str = "mse", anneal: bool = False,
-                  sequences: int = SEQUENCES) -> float:
+                  sequences: int = SEQUENCES, mirror=None) -> float:
     """fit for a recurrent policy: each batch is `sequences` whole flights (lengths: their frame
     counts, in order), padded to the longest and run from the flight's start, the loss averaged
     over the real frames. The flights are grouped by length (little padding) and the groups
     shuffled each pass. The last pass's mean loss. anneal: the rate falls from LR to 0 along
     a cosine over the epochs (a constant rate ends wherever its last steps left the student).
+    mirror (NavTask.mirror()): the flights are followed by their mirror images, exactly as a
+    fit to `mirrored(observations, labels, mirror)` with the lengths twice, without the copy.
     More flights per batch: fewer, larger steps, each frame cheaper (the GRU's steps along time
     are sequential, so a batch's cost grows slower than its size: make bench-imitation)."""
     import torch
 
-    groups = _padded_groups(observations, labels, lengths, sequences)
+    groups, padded = _batches(observations, labels, lengths, sequences, mirror)
     opt, schedule = _optimiser(policy, epochs * len(groups), anneal)
     loss_sum, frames = 0.0, 0
     for _ in range(epochs):
         loss_sum, frames = 0.0, 0
         for g in torch.randperm(len(groups), generator=generator).tolist():
-            x, y, mask = groups[g]
+            x, y, mask = padded(g)
             err = policy(x)[0] - y
             per_frame = _per_frame(err, loss_name)
             n_real = mask.sum()
@@ -117,13 +140,16 @@ def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths:
 
 
 def sequence_loss(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
-                  loss_name: str = "mse") -> float:
-    """The mean loss per frame of a recurrent policy over whole flights, without fitting."""
+                  loss_name: str = "mse", mirror=None) -> float:
+    """The mean loss per frame of a recurrent policy over whole flights (with mirror: and their
+    mirror images, as fit_sequences), without fitting."""
     import torch
 
     total, frames = 0.0, 0
+    groups, padded = _batches(observations, labels, lengths, mirror=mirror)
     with torch.no_grad():
-        for x, y, mask in _padded_groups(observations, labels, lengths):
+        for g in range(len(groups)):
+            x, y, mask = padded(g)
             err = policy(x)[0] - y
             per_frame = _per_frame(err, loss_name)
             total += float((per_frame * mask).sum())

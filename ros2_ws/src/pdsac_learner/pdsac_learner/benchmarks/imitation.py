@@ -5,7 +5,7 @@ iteration's time, at several batches of flights in one run.
         [--batches 8 16 32 64] [--rounds 3] [--obs-dim 147] [--seed 0]
 
 Times one pass of imitation_fit.fit_sequences (policy.RecurrentPolicy forward, backward and Adam
-step over whole flights, padded per group, the groups built once per pass) at each batch of
+step over whole flights, each group padded as its batch is used) at each batch of
 flights, from a fresh student each time. The flights: the first --flights of a DAgger run's
 frames.npz (--frames: its lengths, observations and labels), or synthetic ones (lengths uniform
 in 100..300 frames, around the 184 of a teacher's flight; random observations of --obs-dim
@@ -13,7 +13,10 @@ values, 147 with the scan grid: the cost does not depend on them). Rounds altern
 batches, so they see the same machine load, and the best round counts. One torch thread (as
 imitation runs). Prints JSON: per batch, frames fitted per CPU-second of this process (which
 time-sharing with other processes does not dilute) and per wall second, optimiser steps per
-pass, and `speedup_vs_8` (the default batch, imitation_fit.SEQUENCES) from this run's rates.
+pass, and `speedup_vs_8` (the default batch, imitation_fit.SEQUENCES) from this run's rates;
+`aggregate_mb`, the flights' arrays, and `fit_peak_extra_mb`, how far the process's peak
+resident memory rose over the fits above what it held before them (each batch is padded as it
+is used, so this is about one batch's tensors and the GRU's graph, whatever the aggregate).
 A DAgger iteration's fit takes about epochs x 2 (mirror images) x aggregate frames /
 frames_per_cpu_s seconds of one core.
 """
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import sys
 import time
 
@@ -99,11 +103,15 @@ def main(argv: list[str] | None = None) -> int:
         observations, labels, lengths = flights(args.frames, args.flights, args.obs_dim,
                                                 args.seed)
         torch.set_num_threads(1)
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
         result = {"threads": 1, "flights": len(lengths), "frames": int(lengths.sum()),
                   "obs_dim": int(observations.shape[1]),
                   "source": args.frames or "synthetic",
                   "batches": bench(observations, labels, lengths, list(dict.fromkeys(
-                      args.batches)), args.rounds, args.seed)}
+                      args.batches)), args.rounds, args.seed),
+                  "aggregate_mb": round((observations.nbytes + labels.nbytes) / 2**20, 1),
+                  "fit_peak_extra_mb": round((resource.getrusage(resource.RUSAGE_SELF)
+                                              .ru_maxrss - before) / 1024, 1)}
     except BenchError as err:
         print(f"bench-imitation: {err}", file=sys.stderr)
         return 2
