@@ -74,35 +74,32 @@ def _flight_groups(lengths: np.ndarray, sequences: int = SEQUENCES, mirror=None)
     return [flights[i:i + sequences] for i in range(0, len(flights), sequences)]
 
 
-def _padded(x_all, y_all, group: list, mirror=None) -> tuple:
+def _padded(observations: np.ndarray, labels: np.ndarray, group: list, mirror=None) -> tuple:
     """One group's flights padded to its longest: (x [B, T, obs], y [B, T, act], mask [B, T]).
     Built when the batch is used, so the fit holds no copy of the aggregate: a first frame past
     the aggregate's end is its mirror image (mirror: NavTask.mirror(), as `mirrored`)."""
-    longest, total = group[-1][0], len(x_all)
-    x = x_all.new_zeros(len(group), longest, x_all.shape[1])
-    y = y_all.new_zeros(len(group), longest, y_all.shape[1])
-    mask = x_all.new_zeros(len(group), longest)
+    import torch
+
+    longest, total = group[-1][0], len(observations)
+    x = torch.zeros(len(group), longest, observations.shape[1], dtype=torch.float32)
+    y = torch.zeros(len(group), longest, labels.shape[1], dtype=torch.float32)
+    mask = torch.zeros(len(group), longest, dtype=torch.float32)
     for j, (n, first) in enumerate(group):
         if first < total:
-            x[j, :n], y[j, :n] = x_all[first:first + n], y_all[first:first + n]
+            frames = observations[first:first + n], labels[first:first + n]
         else:
-            index, obs_sign, act_sign = mirror
             src = slice(first - total, first - total + n)
-            x[j, :n] = x_all[src][:, index] * x_all.new_tensor(obs_sign)
-            y[j, :n] = y_all[src] * y_all.new_tensor(act_sign)
+            frames = _mirror_images(observations[src], labels[src], mirror)
+        x[j, :n], y[j, :n] = (torch.as_tensor(a) for a in frames)
         mask[j, :n] = 1
     return x, y, mask
 
 
 def _batches(observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
              sequences: int = SEQUENCES, mirror=None) -> tuple:
-    """(the groups of _flight_groups, a function building group g's padded tensors); the
-    tensors share the arrays' memory (torch.as_tensor)."""
-    import torch
-
-    x_all, y_all = torch.as_tensor(observations), torch.as_tensor(labels)
+    """(the groups of _flight_groups, a function building group g's padded tensors)."""
     groups = _flight_groups(lengths, sequences, mirror)
-    return groups, lambda g: _padded(x_all, y_all, groups[g], mirror)
+    return groups, lambda g: _padded(observations, labels, groups[g], mirror)
 
 
 def fit_sequences(policy, observations: np.ndarray, labels: np.ndarray, lengths: np.ndarray,
@@ -181,6 +178,11 @@ def fit_batches(lengths: np.ndarray, frames: int, student: str,
 
 def mirrored(observations: np.ndarray, labels: np.ndarray, mirror) -> tuple:
     """The frames followed by their mirror images (mirror: NavTask.mirror())."""
+    images = _mirror_images(observations, labels, mirror)
+    return np.concatenate([observations, images[0]]), np.concatenate([labels, images[1]])
+
+
+def _mirror_images(observations: np.ndarray, labels: np.ndarray, mirror) -> tuple:
+    """(the frames' mirror images, their labels'): mirror is NavTask.mirror()."""
     index, obs_sign, act_sign = mirror
-    return (np.concatenate([observations, observations[:, index] * obs_sign]),
-            np.concatenate([labels, labels * act_sign]))
+    return observations[:, index] * obs_sign, labels * act_sign
