@@ -273,3 +273,55 @@ def test_suite_command_bad_input_is_one_line_and_exit_2(case, tmp_path, capsys):
             "run-settings": "obs_dim 26",
             "monitor": "--monitor: the collision monitor's margin must be >= 0 m"}[case] in err
     assert not (tmp_path / "out").exists()
+
+
+def test_an_ensemble_flies_the_mean_of_its_members_actions(tmp_path, monkeypatch):
+    """Two checkpoints, one flying full ahead and one full astern: alone the first hits env1's
+    walls; as one they cancel out and hover (stalled timeouts), and the JSON names both."""
+    from pdsac_learner.evaluation.policies import CheckpointPolicy, EnsemblePolicy
+
+    ahead = _climbing_checkpoint(tmp_path / "ahead.pt", mean=(5.0, 0.0, 0.0))
+    astern = _climbing_checkpoint(tmp_path / "astern.pt", mean=(-5.0, 0.0, 0.0))
+    members = [CheckpointPolicy(ahead), CheckpointPolicy(astern)]
+    obs = np.zeros(members[0].policy.obs_dim, dtype=np.float32)
+    actions = [m(obs) for m in members]
+    assert actions[0][0] > 0.99 and actions[1][0] < -0.99
+    ensemble = EnsemblePolicy(members)
+    np.testing.assert_allclose(ensemble(obs), (actions[0] + actions[1]) / 2, atol=1e-7)
+    assert abs(ensemble(obs)[0]) < 1e-6 and ensemble.path == members[0].path
+
+    monkeypatch.setattr(gen, "SUITE_WORLDS", ("env1",))
+    monkeypatch.setattr(gen, "PROTOCOLS", ("paper",))
+    docs = {}
+    for name, ckpts in (("alone", [ahead]), ("both", [ahead, astern])):
+        assert gen.main(["--checkpoint", *ckpts, "--out", str(tmp_path / name), "--rooms", "0",
+                         "--trials-per-target", "1"]) == 0
+        docs[name] = json.loads((tmp_path / name / "generalization.json").read_text())
+    alone, both = docs["alone"]["results"][0], docs["both"]["results"][0]
+    assert alone["collision_causes"]["scan"] >= 3 and alone["timeouts"] <= 1
+    assert both["collisions"] == 0 and both["timeout_kinds"] == {"stalled": 4, "wandering": 0}
+    assert docs["alone"]["checkpoints"] == [ahead]
+    assert docs["both"]["checkpoints"] == [ahead, astern] and docs["both"]["checkpoint"] == ahead
+    assert docs["both"]["method"] == "pdsac-p"
+
+
+def test_an_ensemble_needs_an_out_folder_and_one_set_of_run_settings(tmp_path, capsys):
+    from hydrone_sim.config import write_params_file
+
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+    a = _climbing_checkpoint(tmp_path / "a" / "c.pt")
+    b = _climbing_checkpoint(tmp_path / "b" / "c.pt")
+    assert gen.main(["--checkpoint", a, b]) == 2
+    assert capsys.readouterr().err == ("generalization: several checkpoints need --out (the "
+                                       "folder of the ensemble's generalization.json)\n")
+    write_params_file(tmp_path / "b" / "sim_params.yaml", ["observe_altitude:=true"])
+    assert gen.main(["--checkpoint", a, b, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"generalization: checkpoint {b} was trained with other settings than {a} "
+                   "(their runs' sim_params.yaml differ)\n")
+    assert not (tmp_path / "out").exists() and not (tmp_path / "a" / "eval").exists()
+    with pytest.raises(gen.EvaluationError, match="at least 2"):
+        from pdsac_learner.evaluation.policies import CheckpointPolicy, EnsemblePolicy
+
+        EnsemblePolicy([CheckpointPolicy(a)])

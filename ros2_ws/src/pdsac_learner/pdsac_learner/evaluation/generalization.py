@@ -5,6 +5,9 @@ in and rooms it has never seen.
         [--rooms N] [--seed 0] [--trials-per-target 25] [--label NAME]
         [--sim-config FILE] [--sim-param KEY:=VALUE ...] [--monitor MARGIN]
         [--room-set heldout|confirm] [--rooms-only]
+    python -m pdsac_learner.evaluation.generalization --checkpoint CKPT CKPT [...] --out DIR
+        [...]: several checkpoints flown as one (policies.EnsemblePolicy: the mean of their
+        actions); they must share their run's settings, and DIR is required
     python -m pdsac_learner.evaluation.generalization --expert --out DIR [...]: the same
         suite flown by the privileged expert (pdsac_learner.evaluation.expert), which knows
         the map and the pose: what the drone's limits allow, not a mapless policy
@@ -23,7 +26,8 @@ pdsac_learner.evaluation.sweep.evaluate_variant, i.e. evaluation.loop.evaluate):
                        navigation protocol (100 committed episodes each); --rooms N: the first N
 --room-set confirm scores the confirmation rooms (confirm/room00..19, hydrone_sim.heldout.SETS)
 in their place, --rooms-only skips the four worlds. Writes DIR/generalization.json (default
-DIR: <checkpoint folder>/eval), atomically: checkpoint, updates, method, label, seed,
+DIR: <checkpoint folder>/eval), atomically: checkpoint (the first), checkpoints (all of
+    them), updates, method, label, seed,
     trials_per_target, rooms, room_set, sim_params, monitor (m or null), wall_seconds, steps,
     results: [{world, protocol, trials, success_rate, collision_rate, timeout_rate,
                reward_mean, reward_std, mean_time_to_goal, arrived, collisions, timeouts,
@@ -256,10 +260,24 @@ def statistics(root: str | Path, reps: int | None = None) -> dict:
     return {"table": table, "claims": claims}
 
 
+def member_settings(checkpoints: list[Path], sim_config: str = "") -> dict:
+    """The run settings every checkpoint's run shares (loop.training_settings; told once), or an
+    EvaluationError naming the first checkpoint whose run was set up otherwise."""
+    from pdsac_learner.evaluation.loop import training_settings
+
+    settings = training_settings(checkpoints[0], sim_config)
+    for other in checkpoints[1:]:
+        if training_settings(other, sim_config, echo=lambda text: None) != settings:
+            raise EvaluationError(f"checkpoint {other} was trained with other settings than "
+                                  f"{checkpoints[0]} (their runs' sim_params.yaml differ)")
+    return settings
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="generalization", description=__doc__.split("\n\n")[0])
     flown = parser.add_mutually_exclusive_group(required=True)
-    flown.add_argument("--checkpoint", help="learner checkpoint (ckpt_*.pt)")
+    flown.add_argument("--checkpoint", nargs="+", help="learner checkpoint (ckpt_*.pt); "
+                       "several: flown as one, the mean of their actions")
     flown.add_argument("--expert", action="store_true", help="fly the privileged expert "
                        "(pdsac_learner.evaluation.expert: a bound on the drone's limits)")
     parser.add_argument("--out", type=Path, help="folder of generalization.json (default: "
@@ -282,14 +300,18 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         from pdsac_learner.atomic import write_text_atomic
-        from pdsac_learner.evaluation.loop import make_task, parse_sim_params, training_settings
-        from pdsac_learner.evaluation.policies import CheckpointPolicy
+        from pdsac_learner.evaluation.loop import make_task, parse_sim_params
+        from pdsac_learner.evaluation.policies import CheckpointPolicy, EnsemblePolicy
         from pdsac_learner.evaluation.results import json_safe
 
+        checkpoints = [Path(c).expanduser() for c in args.checkpoint or []]
         if args.expert and not args.out:
             raise EvaluationError("--expert needs --out (the folder of its generalization.json)")
-        sim_params = {**(training_settings(args.checkpoint, args.sim_config)
-                         if args.checkpoint else {}), **parse_sim_params(args.sim_param)}
+        if len(checkpoints) > 1 and not args.out:
+            raise EvaluationError("several checkpoints need --out (the folder of the "
+                                  "ensemble's generalization.json)")
+        sim_params = {**(member_settings(checkpoints, args.sim_config) if checkpoints else {}),
+                      **parse_sim_params(args.sim_param)}
 
         heldout_keys(args.rooms, args.room_set)  # bad --rooms / --room-set before any work
         if args.trials_per_target < 1:
@@ -302,8 +324,9 @@ def main(argv: list[str] | None = None) -> int:
             checkpoint, policy, method = "", Expert(), Expert.label
             updates = 0
         else:
-            checkpoint = Path(args.checkpoint).expanduser()
-            policy = CheckpointPolicy(checkpoint, task.obs_dim, task.act_dim)
+            checkpoint = checkpoints[0]
+            members = [CheckpointPolicy(c, task.obs_dim, task.act_dim) for c in checkpoints]
+            policy = members[0] if len(members) == 1 else EnsemblePolicy(members)
             # a checkpoint trained otherwise than by the learner (pdsac_learner.imitation) says
             # so in its extra; the learner's name their method in their config
             method = policy.extra.get("method") or policy.config.get("method", "")
@@ -323,7 +346,8 @@ def main(argv: list[str] | None = None) -> int:
                        room_set=args.room_set, worlds=not args.rooms_only)
         seconds = time.monotonic() - started
         held = scored["heldout"]
-        doc = {"checkpoint": str(checkpoint), "updates": updates,
+        doc = {"checkpoint": str(checkpoint), "checkpoints": [str(c) for c in checkpoints],
+               "updates": updates,
                "method": method, "label": args.label or ("expert" if args.expert else ""),
                "seed": args.seed, "trials_per_target": args.trials_per_target,
                "rooms": held["rooms"], "room_set": args.room_set, "sim_params": sim_params,

@@ -1,6 +1,8 @@
 """What evaluation flies: any callable obs -> action (Policy; one with reset() is told when an
 episode starts), or a learner checkpoint's deterministic policy (CheckpointPolicy: tanh of the
-Gaussian mean, or a recurrent student's action, its memory reset at each episode's start).
+Gaussian mean, or a recurrent student's action, its memory reset at each episode's start), or
+several checkpoints' policies flown as one (EnsemblePolicy: the mean of their actions, each
+member keeping its own memory).
 """
 
 from __future__ import annotations
@@ -66,6 +68,31 @@ class CheckpointPolicy:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.policy.act(obs, deterministic=True)
+
+
+class EnsemblePolicy:
+    """Several checkpoints' deterministic policies as one: each member sees every observation
+    (a recurrent one keeps its own memory), the action is the mean of theirs (in [-1, 1] as
+    each of them is). Its method, config, extra and updates are the first member's."""
+
+    def __init__(self, members: list[CheckpointPolicy]):
+        if len(members) < 2:
+            raise EvaluationError(f"an ensemble needs at least 2 checkpoints, got {len(members)}")
+        dims = {(m.policy.obs_dim, m.policy.act_dim) for m in members}
+        if len(dims) > 1:
+            raise EvaluationError("the ensemble's checkpoints have policies of different "
+                                  f"(obs_dim, act_dim): {sorted(dims)}")
+        self.members = list(members)
+        first = self.members[0]
+        self.path, self.config, self.extra, self.updates = (first.path, first.config,
+                                                             first.extra, first.updates)
+
+    def reset(self) -> None:
+        for member in self.members:
+            member.reset()
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.mean([member(obs) for member in self.members], axis=0).astype(np.float32)
 
 
 def as_policy(obj) -> Policy:
