@@ -375,6 +375,19 @@ campaigns:
         --checkpoint results/imitation-gru-scan-grid-160/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
         --out results/imitation-gru-scan-grid-160/eval/random/dagger/seed$s
         --label dagger-mirror-forward-gru-scan-grid-160; done
+  - folder: imitation-gru-scan-grid-80x50
+    title: "E43's DAgger (forward-only expert, mirror images, GRU student, the scan grid, the fit in batches of 64 flights, 5 iterations) on its 80 generated training rooms x 50 flights instead of 25: twice the frames on the same rooms (issue 22; docs/experiments.md E45)"
+    label: DAgger from the forward-only expert + mirror images + the scan grid, GRU student, fit in batches of 64 flights, 80 generated rooms x 50 flights
+    headline: false
+    commands:
+      - >-
+        for s in 0 1 2; do python -m pdsac_learner.imitation --seed $s --mirror --student gru
+        --no-expert-reverse --sim-param scan_grid:=11 --fit-flights 64 --rooms 80 --episodes 50
+        --out results/imitation-gru-scan-grid-80x50/runs/random/dagger/seed$s &&
+        python -m pdsac_learner.evaluation.generalization
+        --checkpoint results/imitation-gru-scan-grid-80x50/runs/random/dagger/seed$s/checkpoints/ckpt_4.pt
+        --out results/imitation-gru-scan-grid-80x50/eval/random/dagger/seed$s
+        --label dagger-mirror-forward-gru-scan-grid-80x50; done
   - folder: dagger-finetune
     title: "PDSAC-P fine-tuned from the DAgger student: the student's policy, fresh critics held 3k updates, 20k updates on generated rooms, paced (issue 22; docs/experiments.md E25)"
     label: PDSAC-P from the DAgger student, generated rooms
@@ -590,5 +603,16 @@ comparisons:
     max_loss: 5
   - title: DAgger with the scan grid on generated rooms against PDSAC-P trained in the room itself, env 3 (issue 22)
     better: {folder: imitation-scan-grid, world: random, method: dagger, scored_in: env3, name: DAgger student + the scan grid trained on generated rooms}
+    worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
+    max_loss: 5
+  - title: The GRU student with the scan grid on 80 generated training rooms x 50 flights against 80 x 25 (E43), twice the frames on the same rooms, generated rooms (issue 22)
+    better: {folder: imitation-gru-scan-grid-80x50, world: random, method: dagger, name: DAgger GRU student + the scan grid on 80 training rooms x 50 flights}
+    worse: {folder: imitation-gru-scan-grid-80, world: random, method: dagger, name: DAgger GRU student + the scan grid on 80 training rooms x 25 flights}
+  - title: DAgger's GRU student with the scan grid on 80 generated training rooms x 50 flights against PDSAC-P trained in the room itself, env 2 (issue 22)
+    better: {folder: imitation-gru-scan-grid-80x50, world: random, method: dagger, scored_in: env2, name: DAgger GRU student + the scan grid trained on 80 generated rooms x 50 flights}
+    worse: {folder: medium-paced2, world: env2, method: pdsac-p, name: PDSAC-P trained in env 2}
+    max_loss: 5
+  - title: DAgger's GRU student with the scan grid on 80 generated training rooms x 50 flights against PDSAC-P trained in the room itself, env 3 (issue 22)
+    better: {folder: imitation-gru-scan-grid-80x50, world: random, method: dagger, scored_in: env3, name: DAgger GRU student + the scan grid trained on 80 generated rooms x 50 flights}
     worse: {folder: medium-paced2, world: env3, method: pdsac-p, name: PDSAC-P trained in env 3}
     max_loss: 5
